@@ -1,0 +1,42 @@
+# DEMiR-CF developer entry points. `make help` lists them.
+PY        ?= python3
+VENV      := .venv
+VPY       := $(VENV)/bin/python
+STAMP     := $(VENV)/.installed
+TLA_STAMP := $(VENV)/.tla-path
+
+.PHONY: help setup check generate test lint fuzz demo clean
+
+help: ## list the targets
+	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  %-10s %s\n", $$1, $$2}'
+
+$(STAMP): pyproject.toml
+	$(PY) -m venv $(VENV)
+	$(VPY) -m pip install --quiet --upgrade pip
+	$(VPY) -m pip install --quiet -e '.[dev]'
+	touch $@
+
+$(TLA_STAMP): scripts/install-tla-checker.sh | $(STAMP)
+	scripts/install-tla-checker.sh > $@.tmp && mv $@.tmp $@
+
+setup: $(STAMP) $(TLA_STAMP) ## virtualenv, Python packages and the pinned model checker
+
+check: setup ## model-check every spec model in spec/manifest.json (TLC too when TLA2TOOLS_JAR is set)
+	$(VPY) scripts/check_models.py --tla "$$(cat $(TLA_STAMP))"
+
+generate: setup ## regenerate generated/ from spec/
+	$(VPY) -m codegen
+
+lint: setup ## ruff over the Python code
+	$(VPY) -m ruff check .
+	$(VPY) -m ruff format --check .
+
+test: setup ## lint, drift check, model checking, mutants and the Python tests
+	$(VPY) -m ruff check .
+	TLA_BIN="$$(cat $(TLA_STAMP))" $(VPY) -m pytest $(PYTEST_ARGS)
+
+demo: setup ## run the reference mission (the simulator is not built yet)
+	$(VPY) -m demircf demo
+
+clean: ## remove the virtualenv and caches
+	rm -rf $(VENV) .pytest_cache .ruff_cache .hypothesis
