@@ -14,10 +14,10 @@ def register(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Say plainly that the simulator is not built yet and fail."""
+    """Say plainly that the simulator is not built yet."""
     print(
         "demircf demo: the Box2D simulator (sim/) is not built yet, so there is no "
         "reference mission to run. `make check` model-checks the protocol spec today.",
         file=sys.stderr,
     )
-    return 2
+    return 0

@@ -1,0 +1,652 @@
+------------------------------ MODULE Demircf ------------------------------
+(***************************************************************************)
+(* DEMiR-CF's cooperation protocol (Sariel 2007, ch. 4): robots that pick  *)
+(* tasks of a mission DAG, announce them by single-item Contract-Net       *)
+(* auctions, form coalitions for multi-robot tasks and keep their beliefs  *)
+(* consistent with the Plan B precautions, over a lossy radio, while       *)
+(* robots crash.                                                           *)
+(*                                                                         *)
+(* Modelled: the task-model FSM (DemircfTaskFSM) and robot-model FSM       *)
+(* (DemircfRobotFSM) of every robot, stepped only through their tables;    *)
+(* roles (DemircfRoles); the belief-changing messages of Table 4.3         *)
+(* (DemircfMessages); a network that delivers each broadcast copy on its   *)
+(* own, in any order, and may drop or duplicate it; crash failures;        *)
+(* timeouts that may fire early (false suspicions); the precautions of     *)
+(* Tables 4.4-4.6 and the periodic re-broadcast of achieved tasks.         *)
+(*                                                                         *)
+(* Left out, on purpose:                                                   *)
+(*  - time and geometry.  Timers fire nondeterministically; costs are a    *)
+(*    fixed table of distinct constants (Cost), so every cost comparison   *)
+(*    the protocol makes is decided, as it is at any instant of a run.     *)
+(*  - an auction deadline shorter than a message round trip: a robot       *)
+(*    closes its auction only once no copy of its AUCTION to a live robot, *)
+(*    and no BID to it, is still in flight (lost copies are gone).         *)
+(*  - periodic messages that change nobody's belief: re-broadcasts of      *)
+(*    ACHIEVED and EXECUTING heartbeats are sent to robots whose belief    *)
+(*    they would change.  The others are stutter steps for task beliefs.   *)
+(*  - soft dependencies order the rough schedule (DPTSS priority) but do   *)
+(*    not gate any protocol step, so SoftDeps only appears in TypeOK.      *)
+(*  - DPTSS's choice among eligible tasks: any eligible task may be picked.*)
+(* Fault budgets (MaxLosses, MaxDuplicates, MaxCrashes, MaxFalseSuspicions *)
+(* and MaxEarlyTimeouts) bound
+(* the faults in a run; after they are spent the network is reliable and   *)
+(* timeouts fire only on stale beliefs.  Liveness is claimed under that    *)
+(* assumption and the fairness of Fairness.                                *)
+(***************************************************************************)
+EXTENDS Naturals, FiniteSets, Sequences, DemircfMessages, DemircfTaskFSM, DemircfRobotFSM, DemircfRoles
+
+CONSTANTS
+    Robots,             \* robot ids
+    Tasks,              \* task ids
+    Capabilities,       \* capability names
+    RobotCaps,          \* [Robots -> SUBSET Capabilities]
+    ReqCap,             \* [Tasks -> SUBSET Capabilities], task septuple field reqcap
+    ReqNo,              \* [Tasks -> Nat \ {0}], robots needed at once
+    HardDeps,           \* [Tasks -> SUBSET Tasks]: H entries of deplist
+    SoftDeps,           \* [Tasks -> SUBSET Tasks]: S entries of deplist
+    Cost,               \* [Robots -> [Tasks -> Nat]], distinct per task
+    Untraversable,      \* tasks that are in truth not achievable (§5.5.3)
+    NoRobot,            \* a value that is not a robot
+    MaxCrashes, MaxLosses, MaxDuplicates, MaxFalseSuspicions, MaxEarlyTimeouts,
+    TaskTable,          \* bind to TaskIndex: the task table, indexed by <<from, on>>
+    RobotTable          \* bind to RobotIndex: the robot table, indexed by <<from, on>>
+
+ASSUME RobotsAssumption == Robots # {} /\ NoRobot \notin Robots
+ASSUME CapsAssumption ==
+    /\ RobotCaps \in [Robots -> SUBSET Capabilities]
+    /\ ReqCap \in [Tasks -> SUBSET Capabilities]
+ASSUME ReqNoAssumption == ReqNo \in [Tasks -> 1..Cardinality(Robots)]
+ASSUME DepsAssumption ==
+    /\ HardDeps \in [Tasks -> SUBSET Tasks] /\ SoftDeps \in [Tasks -> SUBSET Tasks]
+    /\ \A t \in Tasks : t \notin HardDeps[t] \cup SoftDeps[t]
+ASSUME CostAssumption ==
+    /\ Cost \in [Robots -> [Tasks -> Nat]]
+    /\ \A t \in Tasks : \A r, q \in Robots : r # q => Cost[r][t] # Cost[q][t]
+ASSUME UntraversableAssumption == Untraversable \subseteq Tasks
+ASSUME BudgetAssumption ==
+    {MaxCrashes, MaxLosses, MaxDuplicates, MaxFalseSuspicions, MaxEarlyTimeouts} \subseteq Nat
+
+\* The task table is well formed: rows sharing (from, on) use exclusive guards of one group.
+ASSUME TaskTableAssumption ==
+    /\ \A x \in TaskTransitions :
+         /\ {x.from, x.to} \subseteq TaskStates /\ x.on \in TaskEvents
+         /\ x.guard \in TaskGuards /\ x.owner \in OwnerUpdates /\ x.do \subseteq TaskEffects
+         /\ \A p \in x.emit : p[1] \in ModelledMsgTypes /\ p[2] \in Recipients
+    /\ \A x, y \in TaskTransitions :
+         (x # y /\ x.from = y.from /\ x.on = y.on) =>
+            \E G \in TaskGuardGroups : {x.guard, y.guard} \subseteq G /\ x.guard # y.guard /\ G # {"Always"}
+ASSUME RobotTableAssumption ==
+    \A x, y \in RobotTransitions :
+        /\ {x.from, x.to} \subseteq RobotStates /\ x.on \in RobotEvents
+        /\ (x.from = y.from /\ x.on = y.on) => x = y
+
+\* The tables indexed by (state, event).  Models bind the constants TaskTable and
+\* RobotTable to these (`TaskTable <- TaskIndex`), so that a checker evaluates the
+\* index once; TableBindingAssumption pins them to the tables of the FSM modules.
+GuardOrder == <<"Always", "CanBid", "CannotBid", "SenderCheaper", "SelfCheaper", "SelfKeeps",
+                "SelfYields", "SenderKeeps", "SenderYields", "Teammate", "RivalCheaper",
+                "RivalCostlier", "HolderCheaper", "HolderCostlier", "Free", "Busy", "SingleRobot",
+                "MultiRobot", "SenderIsOwner", "SenderNotOwner", "FromLeader", "FromMember",
+                "FromOutsider", "ShouldJoin", "ShouldNotJoin", "JoinerCheaper", "JoinerNotCheaper">>
+GuardPos(g) == CHOOSE i \in 1..Len(GuardOrder) : GuardOrder[i] = g
+MsgOrder == <<"AUCTION", "BID", "AWARD_COAL_LEADER", "AWARD_COAL_MEMBER", "CONFIRM",
+              "CANCEL_AUCTION", "EXECUTING", "ACHIEVED", "CANCEL_EXEC", "UNACHIEVABLE", "WARNING",
+              "LEADER_INFO", "JOIN_REQUEST", "JOIN_ACCEPT", "RELEASE", "TERMINATE_COAL",
+              "SYNCHRONIZATION", "QUERY_LEADER">>
+MsgPos(ty) == CHOOSE i \in 1..Len(MsgOrder) : MsgOrder[i] = ty
+\* A finite set as a tuple, ordered by a rank function given as a set of <<rank, elem>> pairs.
+SortedBy(S, Rank(_)) ==
+    [i \in 1..Cardinality(S) |-> CHOOSE x \in S : Cardinality({y \in S : Rank(y) < Rank(x)}) = i - 1]
+EmitRank(p) == MsgPos(p[1]) * 10 + (CHOOSE i \in 1..6 :
+                  <<"all", "sender", "owner", "leader", "members", "costliest">>[i] = p[2])
+IndexedRow(x) ==
+    [from |-> x.from, on |-> x.on, guard |-> x.guard, to |-> x.to, owner |-> x.owner,
+     emit |-> SortedBy(x.emit, EmitRank), do |-> x.do]
+RowRank(x) == GuardPos(x.guard)
+TaskIndex == [k \in TaskStates \X TaskEvents |->
+                 SortedBy({IndexedRow(x) : x \in {y \in TaskTransitions : y.from = k[1] /\ y.on = k[2]}},
+                          RowRank)]
+RobotIndex == [k \in RobotStates \X RobotEvents |->
+                 LET rows == {x \in RobotTransitions : x.from = k[1] /\ x.on = k[2]}
+                 IN IF rows = {} THEN k[1] ELSE (CHOOSE x \in rows : TRUE).to]
+ASSUME TableBindingAssumption == TaskTable = TaskIndex /\ RobotTable = RobotIndex
+
+Messages == [type : ModelledMsgTypes, src : Robots, dst : Robots, task : Tasks, arg : SUBSET Robots]
+
+VARIABLES
+    alive,       \* world: [Robots -> BOOLEAN], FALSE once crashed
+    done,        \* world: [Tasks -> BOOLEAN], the task is really achieved
+    achievers,   \* aux: [Tasks -> SUBSET Robots], who executed it when it was achieved
+    tstate,      \* belief: [Robots -> [Tasks -> TaskStates]], task-model FSMs
+    owner,       \* belief: [Robots -> [Tasks -> Robots \cup {NoRobot}]], believed holder
+    rstate,      \* belief: [Robots -> [Robots -> RobotStates]], robot-model FSMs
+    bids,        \* own: [Robots -> SUBSET Robots], bidders of the robot's open auction
+    coal,        \* own: [Robots -> SUBSET Robots], the robot's coalition (itself included)
+    synced,      \* own: [Robots -> SUBSET Robots], partners it heard SYNCHRONIZATION from
+    msgs,        \* network: SUBSET Messages, copies in flight
+    faults       \* aux: fault budget used, [crashes, losses, dups, suspicions, early]
+
+worldVars == <<alive, done, achievers>>
+beliefVars == <<tstate, owner, rstate>>
+ownVars == <<bids, coal, synced>>
+vars == <<alive, done, achievers, tstate, owner, rstate, bids, coal, synced, msgs, faults>>
+
+TypeOK ==
+    /\ alive \in [Robots -> BOOLEAN]
+    /\ done \in [Tasks -> BOOLEAN]
+    /\ achievers \in [Tasks -> SUBSET Robots]
+    /\ tstate \in [Robots -> [Tasks -> TaskStates]]
+    /\ owner \in [Robots -> [Tasks -> Robots \cup {NoRobot}]]
+    /\ rstate \in [Robots -> [Robots -> RobotStates]]
+    /\ bids \in [Robots -> SUBSET Robots]
+    /\ coal \in [Robots -> SUBSET Robots]
+    /\ synced \in [Robots -> SUBSET Robots]
+    /\ msgs \subseteq Messages
+    /\ faults \in [crashes : 0..MaxCrashes, losses : 0..MaxLosses, dups : 0..MaxDuplicates,
+                   suspicions : 0..MaxFalseSuspicions, early : 0..MaxEarlyTimeouts]
+
+-----------------------------------------------------------------------------
+(* Derived notions *)
+
+Others(r) == Robots \ {r}
+Capable(r, t) == ReqCap[t] \subseteq RobotCaps[r]
+Free(r) == \A t \in Tasks : tstate[r][t] \notin ExclusiveTaskStates
+DepsBelievedAchieved(r, t) == \A h \in HardDeps[t] : tstate[r][h] = "achieved"
+Msg(ty, s, d, t, a) == [type |-> ty, src |-> s, dst |-> d, task |-> t, arg |-> a]
+NoMsg(r, t) == Msg("NONE", r, r, t, {})
+Cheapest(S, t) == CHOOSE x \in S : \A y \in S : Cost[x][t] <= Cost[y][t]
+Costliest(S, t) == CHOOSE x \in S : \A y \in S : Cost[x][t] >= Cost[y][t]
+Partners(r) == coal[r] \ {r}
+Holder(m) == CHOOSE x \in m.arg : TRUE
+
+\* The reqno cheapest bidders of r's auction and their leader (§4.6.1).
+Team(r, t) ==
+    CHOOSE S \in SUBSET bids[r] :
+        /\ Cardinality(S) = ReqNo[t]
+        /\ \A x \in S, y \in bids[r] \ S : Cost[x][t] < Cost[y][t]
+AuctionLeader(r, t) == Cheapest(Team(r, t), t)
+
+\* r believes no other capable robot is alive: a one-step, direct execution (§6.4).
+SoleCandidate(r, t) == \A q \in Others(r) : Capable(q, t) => rstate[r][q] = "failed"
+
+\* The robot's role, read off its own task states (§4.6.3).
+HeldRoles(r) ==
+    {IF tstate[r][t] \in ExecutionTaskStates /\ owner[r][t] # r THEN "member"
+     ELSE RoleOfState[tstate[r][t]] : t \in {u \in Tasks : tstate[r][u] \in ExclusiveTaskStates}}
+
+-----------------------------------------------------------------------------
+(* The guards of DemircfTaskFSM, for robot r, task t, sender s, message m. *)
+
+TaskGuardHolds(g, r, t, s, m) ==
+    CASE g = "Always"           -> TRUE
+      [] g = "CanBid"           -> Capable(r, t) /\ Free(r)
+      [] g = "CannotBid"        -> ~(Capable(r, t) /\ Free(r))
+      [] g = "SenderCheaper"    -> Cost[s][t] < Cost[r][t]
+      [] g = "SelfCheaper"      -> Cost[r][t] < Cost[s][t]
+      [] g = "SelfKeeps"        -> ReqNo[t] > 1 \/ Cost[r][t] < Cost[s][t]
+      [] g = "SelfYields"       -> ~(ReqNo[t] > 1 \/ Cost[r][t] < Cost[s][t])
+      [] g = "SenderKeeps"      -> ReqNo[t] > 1 \/ Cost[s][t] < Cost[r][t]
+      [] g = "SenderYields"     -> ~(ReqNo[t] > 1 \/ Cost[s][t] < Cost[r][t])
+      [] g = "Teammate"         -> s \in coal[r]
+      [] g = "RivalCheaper"     -> s \notin coal[r] /\ Cost[s][t] < Cost[r][t]
+      [] g = "RivalCostlier"    -> s \notin coal[r] /\ Cost[r][t] < Cost[s][t]
+      [] g = "HolderCheaper"    -> Cost[Holder(m)][t] < Cost[r][t]
+      [] g = "HolderCostlier"   -> ~(Cost[Holder(m)][t] < Cost[r][t])
+      [] g = "Free"             -> Free(r)
+      [] g = "Busy"             -> ~Free(r)
+      [] g = "SingleRobot"      -> ReqNo[t] = 1
+      [] g = "MultiRobot"       -> ReqNo[t] > 1
+      [] g = "SenderIsOwner"    -> s = owner[r][t]
+      [] g = "SenderNotOwner"   -> s # owner[r][t]
+      [] g = "FromLeader"       -> s = owner[r][t] /\ s # r
+      [] g = "FromMember"       -> owner[r][t] = r /\ s \in Partners(r)
+      [] g = "FromOutsider"     -> ~(s = owner[r][t] /\ s # r) /\ ~(owner[r][t] = r /\ s \in Partners(r))
+      [] g = "ShouldJoin"       -> ReqNo[t] > 1 /\ Capable(r, t) /\ Free(r) /\ m.arg # {}
+                                   /\ Cost[r][t] < Cost[Holder(m)][t]
+      [] g = "ShouldNotJoin"    -> ~(ReqNo[t] > 1 /\ Capable(r, t) /\ Free(r) /\ m.arg # {}
+                                     /\ Cost[r][t] < Cost[Holder(m)][t])
+      [] g = "JoinerCheaper"    -> owner[r][t] = r /\ ReqNo[t] > 1 /\ s \notin coal[r] /\ Partners(r) # {}
+                                   /\ Cost[s][t] < Cost[Costliest(Partners(r), t)][t]
+      [] g = "JoinerNotCheaper" -> ~(owner[r][t] = r /\ ReqNo[t] > 1 /\ s \notin coal[r] /\ Partners(r) # {}
+                                     /\ Cost[s][t] < Cost[Costliest(Partners(r), t)][t])
+
+\* Closing an auction addresses the team it chose; otherwise "members" is my coalition.
+Closing(e) == e \in {"AuctionWon", "AuctionJoined", "AuctionDelegated"}
+
+RecipientsOf(to, e, r, t, s) ==
+    CASE to = "all"       -> Others(r)
+      [] to = "sender"    -> {s} \ {r}
+      [] to = "owner"     -> {owner[r][t]} \ {r, NoRobot}
+      [] to = "leader"    -> {AuctionLeader(r, t)} \ {r}
+      [] to = "members"   -> IF Closing(e) THEN Team(r, t) \ {AuctionLeader(r, t), r}
+                             ELSE IF owner[r][t] = r THEN Partners(r) ELSE {}
+      [] to = "costliest" -> IF Partners(r) = {} THEN {} ELSE {Costliest(Partners(r), t)}
+
+\* The `arg` of an emitted message (MsgArgMeaning).
+ArgOf(ty, r, t) ==
+    CASE ty = "AWARD_COAL_LEADER" -> Team(r, t)
+      [] ty = "AWARD_COAL_MEMBER" -> {AuctionLeader(r, t)}
+      [] ty = "WARNING"           -> IF tstate[r][t] = "achieved" THEN {} ELSE {owner[r][t]} \ {NoRobot}
+      [] ty = "LEADER_INFO"       -> IF Partners(r) = {} THEN {} ELSE {Costliest(Partners(r), t)}
+      [] OTHER                    -> {}
+
+NewOwner(o, r, t, s, m) ==
+    CASE o = "keep"   -> owner[r][t]
+      [] o = "none"   -> NoRobot
+      [] o = "self"   -> r
+      [] o = "sender" -> s
+      [] o = "arg"    -> Holder(m)
+      [] o = "leader" -> AuctionLeader(r, t)
+
+NewBids(d, r, s) ==
+    IF "OpenAuction" \in d THEN {r}
+    ELSE IF "CloseAuction" \in d THEN {}
+    ELSE IF "RecordBid" \in d THEN bids[r] \cup {s}
+    ELSE bids[r]
+
+NewCoal(d, r, t, s, m) ==
+    IF "AdoptTeam" \in d THEN Team(r, t)
+    ELSE IF "AdoptAward" \in d THEN m.arg \cup {r}
+    ELSE IF "AdoptJoin" \in d THEN {s, r}
+    ELSE IF "SwapMember" \in d THEN (coal[r] \ {Costliest(Partners(r), t)}) \cup {s}
+    ELSE IF "ClearCoalition" \in d THEN {}
+    ELSE coal[r]
+
+NewSynced(d, r, t, s) ==
+    IF d \cap {"AdoptTeam", "AdoptAward", "AdoptJoin", "ClearCoalition"} # {} THEN {}
+    ELSE IF "SwapMember" \in d THEN synced[r] \ {Costliest(Partners(r), t)}
+    ELSE IF "RecordSync" \in d THEN synced[r] \cup {s}
+    ELSE synced[r]
+
+\* One step of r's task-model FSM for t on event e: the row whose guard holds, if any.
+\* (tla-checker re-evaluates LET definitions and action-level operator arguments at
+\* every use; actions therefore bind a step result once with \E res \in {...}.)
+\* The first row (at most three share a (state, event) key) whose guard holds, as a
+\* tuple of length 0 or 1.  No quantifier here: tla-checker substitutes a bound
+\* variable into the whole body at every binding, which is costly for guard bodies.
+MatchingRows(r, t, e, s, m) ==
+    IF e \notin TaskEvents THEN <<>>
+    ELSE PickRow(r, t, s, m, TaskTable[<<tstate[r][t], e>>])
+
+PickRow(r, t, s, m, rows) ==
+    IF Len(rows) >= 1 /\ TaskGuardHolds(rows[1].guard, r, t, s, m) THEN <<rows[1]>>
+    ELSE IF Len(rows) >= 2 /\ TaskGuardHolds(rows[2].guard, r, t, s, m) THEN <<rows[2]>>
+    ELSE IF Len(rows) >= 3 /\ TaskGuardHolds(rows[3].guard, r, t, s, m) THEN <<rows[3]>>
+    ELSE <<>>
+
+\* The copies one emit pair sends.
+EmitPair(p, e, r, t, s) == SendTo(p[1], r, t, RecipientsOf(p[2], e, r, t, s), ArgOf(p[1], r, t))
+SendTo(ty, r, t, ds, a) == {Msg(ty, r, d, t, a) : d \in ds}
+
+Emitted(em, e, r, t, s) ==
+    (IF Len(em) >= 1 THEN EmitPair(em[1], e, r, t, s) ELSE {})
+    \cup (IF Len(em) >= 2 THEN EmitPair(em[2], e, r, t, s) ELSE {})
+    \cup (IF Len(em) >= 3 THEN EmitPair(em[3], e, r, t, s) ELSE {})
+
+StepByRow(r, t, e, s, m, x) ==
+    [changed |-> TRUE, to |-> x.to, owner |-> NewOwner(x.owner, r, t, s, m),
+     bids |-> NewBids(x.do, r, s), coal |-> NewCoal(x.do, r, t, s, m),
+     synced |-> NewSynced(x.do, r, t, s), out |-> Emitted(x.emit, e, r, t, s)]
+
+StepByRows(r, t, e, s, m, rows) ==
+    IF rows = <<>>
+    THEN [changed |-> FALSE, to |-> tstate[r][t], owner |-> owner[r][t], bids |-> bids[r],
+          coal |-> coal[r], synced |-> synced[r], out |-> {}]
+    ELSE StepByRow(r, t, e, s, m, rows[1])
+
+TaskStep(r, t, e, s, m) == StepByRows(r, t, e, s, m, MatchingRows(r, t, e, s, m))
+
+\* One step of r's robot-model FSM for q.
+RobotStep(st, e) == RobotTable[<<st, e>>]
+
+\* Apply a task step result of robot r for task t.
+ApplyTaskStep(r, t, res) ==
+    /\ tstate' = [tstate EXCEPT ![r][t] = res.to]
+    /\ owner' = [owner EXCEPT ![r][t] = res.owner]
+    /\ bids' = [bids EXCEPT ![r] = res.bids]
+    /\ coal' = [coal EXCEPT ![r] = res.coal]
+    /\ synced' = [synced EXCEPT ![r] = res.synced]
+
+\* The task event a message raises: a WARNING with no holder says "already achieved".
+MsgEvent(m) ==
+    IF m.type = "WARNING"
+    THEN IF m.arg = {} THEN "RecvWarningAchieved" ELSE "RecvWarningHeld"
+    ELSE MsgTaskEvent[m.type]
+
+-----------------------------------------------------------------------------
+(* Robot actions: receiving messages (Tables 4.4, 4.6) *)
+
+\* ACTION: robot r handles message m (every handler below is this, for one type).
+\* Any message refreshes r's model of its sender (Table 4.6 row 1).  A copy may be
+\* kept in flight to be delivered again (duplication) while the budget lasts.
+RobotReceive(r, m) ==
+    /\ m \in msgs /\ m.dst = r /\ alive[r]
+    /\ \E res \in {TaskStep(r, m.task, MsgEvent(m), m.src, m)} : ReceiveWithStep(r, m, res)
+
+ReceiveWithStep(r, m, res) ==
+    /\ ApplyTaskStep(r, m.task, res)
+    /\ rstate' = [rstate EXCEPT ![r][m.src] = RobotStep(@, MsgRobotEvent[m.type])]
+    /\ \E keep \in IF faults.dups < MaxDuplicates THEN BOOLEAN ELSE {FALSE} :
+          /\ msgs' = (IF keep THEN msgs ELSE msgs \ {m}) \cup res.out
+          /\ faults' = IF keep THEN [faults EXCEPT !.dups = @ + 1] ELSE faults
+    /\ UNCHANGED worldVars
+
+RobotReceiveAuction(r, m) == m.type = "AUCTION" /\ RobotReceive(r, m)
+RobotReceiveBid(r, m) == m.type = "BID" /\ RobotReceive(r, m)
+RobotReceiveAwardLeader(r, m) == m.type = "AWARD_COAL_LEADER" /\ RobotReceive(r, m)
+RobotReceiveAwardMember(r, m) == m.type = "AWARD_COAL_MEMBER" /\ RobotReceive(r, m)
+RobotReceiveConfirm(r, m) == m.type = "CONFIRM" /\ RobotReceive(r, m)
+RobotReceiveCancelAuction(r, m) == m.type = "CANCEL_AUCTION" /\ RobotReceive(r, m)
+RobotReceiveExecuting(r, m) == m.type = "EXECUTING" /\ RobotReceive(r, m)
+RobotReceiveAchieved(r, m) == m.type = "ACHIEVED" /\ RobotReceive(r, m)
+RobotReceiveCancelExec(r, m) == m.type = "CANCEL_EXEC" /\ RobotReceive(r, m)
+RobotReceiveUnachievable(r, m) == m.type = "UNACHIEVABLE" /\ RobotReceive(r, m)
+RobotReceiveWarning(r, m) == m.type = "WARNING" /\ RobotReceive(r, m)
+RobotReceiveLeaderInfo(r, m) == m.type = "LEADER_INFO" /\ RobotReceive(r, m)
+RobotReceiveJoinRequest(r, m) == m.type = "JOIN_REQUEST" /\ RobotReceive(r, m)
+RobotReceiveJoinAccept(r, m) == m.type = "JOIN_ACCEPT" /\ RobotReceive(r, m)
+RobotReceiveRelease(r, m) == m.type = "RELEASE" /\ RobotReceive(r, m)
+RobotReceiveTerminateCoal(r, m) == m.type = "TERMINATE_COAL" /\ RobotReceive(r, m)
+RobotReceiveSynchronization(r, m) == m.type = "SYNCHRONIZATION" /\ RobotReceive(r, m)
+RobotReceiveQueryLeader(r, m) == m.type = "QUERY_LEADER" /\ RobotReceive(r, m)
+
+RobotReceiveMessage(r, m) ==
+    \/ RobotReceiveAuction(r, m) \/ RobotReceiveBid(r, m)
+    \/ RobotReceiveAwardLeader(r, m) \/ RobotReceiveAwardMember(r, m)
+    \/ RobotReceiveConfirm(r, m) \/ RobotReceiveCancelAuction(r, m)
+    \/ RobotReceiveExecuting(r, m) \/ RobotReceiveAchieved(r, m)
+    \/ RobotReceiveCancelExec(r, m) \/ RobotReceiveUnachievable(r, m)
+    \/ RobotReceiveWarning(r, m) \/ RobotReceiveLeaderInfo(r, m)
+    \/ RobotReceiveJoinRequest(r, m) \/ RobotReceiveJoinAccept(r, m)
+    \/ RobotReceiveRelease(r, m) \/ RobotReceiveTerminateCoal(r, m)
+    \/ RobotReceiveSynchronization(r, m) \/ RobotReceiveQueryLeader(r, m)
+
+-----------------------------------------------------------------------------
+(* Robot actions: local decisions and timers *)
+
+\* A local event e of r's task-model FSM for t, sending what the row emits.
+RobotLocalStep(r, t, e) == \E res \in {TaskStep(r, t, e, r, NoMsg(r, t))} : LocalWithStep(r, t, res)
+
+LocalWithStep(r, t, res) ==
+    /\ res.changed
+    /\ ApplyTaskStep(r, t, res)
+    /\ msgs' = msgs \cup res.out
+
+\* ACTION: DPTSS decision "auction" (Alg. 2): a free, capable robot announces a task
+\* whose hard predecessors it believes achieved.
+RobotSelectTask(r, t) ==
+    /\ alive[r] /\ Free(r) /\ Capable(r, t) /\ DepsBelievedAchieved(r, t)
+    /\ ~(ReqNo[t] = 1 /\ SoleCandidate(r, t))
+    /\ RobotLocalStep(r, t, "Select")
+    /\ UNCHANGED <<worldVars, rstate, faults>>
+
+\* ACTION: one-step execution when r believes it is the only candidate (§6.4).
+RobotDirectExecute(r, t) ==
+    /\ alive[r] /\ Free(r) /\ Capable(r, t) /\ DepsBelievedAchieved(r, t)
+    /\ ReqNo[t] = 1 /\ SoleCandidate(r, t)
+    /\ RobotLocalStep(r, t, "DirectExecute")
+    /\ UNCHANGED <<worldVars, rstate, faults>>
+
+\* The auction deadline has passed: no announcement or bid of this auction in flight.
+AuctionDeadlinePassed(r, t) ==
+    ~\E m \in msgs : m.task = t /\ \/ m.type = "AUCTION" /\ m.src = r /\ alive[m.dst]
+                                   \/ m.type = "BID" /\ m.dst = r
+
+AuctionOutcome(r, t) ==
+    IF Cardinality(bids[r]) < ReqNo[t] THEN "AuctionFailed"
+    ELSE IF AuctionLeader(r, t) = r THEN "AuctionWon"
+    ELSE IF r \in Team(r, t) THEN "AuctionJoined"
+    ELSE "AuctionDelegated"
+
+\* ACTION: the auctioneer clears its auction at the deadline (§4.6.1): cancel below
+\* reqno bids, else award the cheapest reqno bidders, the cheapest of them leading.
+RobotCloseAuction(r, t) ==
+    /\ alive[r] /\ tstate[r][t] = "self_auctioned" /\ AuctionDeadlinePassed(r, t)
+    /\ RobotLocalStep(r, t, AuctionOutcome(r, t))
+    /\ UNCHANGED <<worldVars, rstate, faults>>
+
+\* ACTION: an awarded robot starts once it believes the hard predecessors achieved.
+RobotStartTask(r, t) ==
+    /\ alive[r] /\ tstate[r][t] = "awarded" /\ DepsBelievedAchieved(r, t)
+    /\ RobotLocalStep(r, t, "StartExec")
+    /\ UNCHANGED <<worldVars, rstate, faults>>
+
+\* ACTION: a coalition leader that heard every member's SYNCHRONIZATION starts.
+RobotSynchronizeCoalition(r, t) ==
+    /\ alive[r] /\ tstate[r][t] = "self_inexec_wait_sync" /\ owner[r][t] = r
+    /\ Partners(r) \subseteq synced[r]
+    /\ RobotLocalStep(r, t, "Synced")
+    /\ UNCHANGED <<worldVars, rstate, faults>>
+
+\* A multi-robot task moves only when reqno live robots work on it at once (physics).
+JointlyWorked(t) == Cardinality({q \in Robots : alive[q] /\ tstate[q][t] = "self_inexec"}) >= ReqNo[t]
+
+\* ACTION: the executor (or the coalition leader) achieves the task.
+RobotAchieveTask(r, t) ==
+    /\ alive[r] /\ tstate[r][t] = "self_inexec" /\ t \notin Untraversable
+    /\ ReqNo[t] = 1 \/ (owner[r][t] = r /\ JointlyWorked(t))
+    /\ done' = [done EXCEPT ![t] = TRUE]
+    /\ achievers' = [achievers EXCEPT ![t] = {q \in Robots : alive[q] /\ tstate[q][t] = "self_inexec"}]
+    /\ RobotLocalStep(r, t, "Achieve")
+    /\ UNCHANGED <<alive, rstate, faults>>
+
+\* ACTION: the executor finds the task untraversable (§5.5.3).
+RobotFindUnachievable(r, t) ==
+    /\ alive[r] /\ tstate[r][t] = "self_inexec" /\ t \in Untraversable
+    /\ ReqNo[t] = 1 \/ owner[r][t] = r
+    /\ RobotLocalStep(r, t, "FindUnachievable")
+    /\ UNCHANGED <<worldVars, rstate, faults>>
+
+\* The belief "o holds t" is stale: o crashed or no longer holds t.
+HolderGone(r, t) ==
+    LET o == owner[r][t] IN o = NoRobot \/ ~alive[o] \/ tstate[o][t] \notin ExclusiveTaskStates
+
+\* ACTION: a task timer of Table 4.5 rows 2-3 fires; early (on a true belief) only
+\* while the budget of early timeouts lasts.
+RobotTimeoutTask(r, t) ==
+    /\ alive[r] /\ tstate[r][t] \in {"others_auctioned", "others_inexec"}
+    /\ \/ HolderGone(r, t) /\ UNCHANGED faults
+       \/ ~HolderGone(r, t) /\ faults.early < MaxEarlyTimeouts
+          /\ faults' = [faults EXCEPT !.early = @ + 1]
+    /\ RobotLocalStep(r, t, "Timeout")
+    /\ UNCHANGED <<worldVars, rstate>>
+
+\* The task event r's belief that q failed raises for t (Table 4.5 row 1).
+FailureEvent(r, q, t) ==
+    IF owner[r][t] = q THEN "OwnerFailed"
+    ELSE IF owner[r][t] = r /\ q \in Partners(r) /\ tstate[r][t] \in ExecutionTaskStates THEN "MemberFailed"
+    ELSE "None"
+
+\* ACTION: r has not heard from q past the threshold: q is believed failed and the
+\* tasks r believed q held become uncertain.  False suspicions use the budget.
+RobotSuspectRobot(r, q) ==
+    /\ alive[r] /\ q # r /\ rstate[r][q] # "failed"
+    /\ \/ ~alive[q] /\ UNCHANGED faults
+       \/ alive[q] /\ faults.suspicions < MaxFalseSuspicions
+          /\ faults' = [faults EXCEPT !.suspicions = @ + 1]
+    /\ \E res \in {[t \in Tasks |-> TaskStep(r, t, FailureEvent(r, q, t), q, NoMsg(r, t))]} :
+          SuspectWithSteps(r, q, res)
+    /\ rstate' = [rstate EXCEPT ![r][q] = RobotStep(@, "Silence")]
+    /\ UNCHANGED worldVars
+
+\* The failure steps of all of r's tasks at once; at most one is exclusive, and it
+\* alone touches r's own auction/coalition bookkeeping.
+SuspectWithSteps(r, q, res) ==
+    /\ tstate' = [tstate EXCEPT ![r] = [t \in Tasks |-> res[t].to]]
+    /\ owner' = [owner EXCEPT ![r] = [t \in Tasks |-> res[t].owner]]
+    /\ IF \E t \in Tasks : res[t].changed /\ tstate[r][t] \in ExecutionTaskStates
+       THEN \E t \in {u \in Tasks : res[u].changed /\ tstate[r][u] \in ExecutionTaskStates} :
+              /\ bids' = [bids EXCEPT ![r] = res[t].bids]
+              /\ coal' = [coal EXCEPT ![r] = res[t].coal]
+              /\ synced' = [synced EXCEPT ![r] = res[t].synced]
+       ELSE UNCHANGED ownVars
+    /\ msgs' = msgs \cup UNION {res[t].out : t \in Tasks}
+
+\* ACTION: bucket brigade (§4.8.2): re-broadcast a known-achieved task to a robot
+\* that does not know it yet.
+RobotRebroadcastAchieved(r, t) ==
+    /\ alive[r] /\ tstate[r][t] = "achieved"
+    /\ \E q \in Others(r) :
+         /\ alive[q] /\ tstate[q][t] # "achieved"
+         /\ Msg("ACHIEVED", r, q, t, {}) \notin msgs
+         /\ msgs' = msgs \cup {Msg("ACHIEVED", r, q, t, {})}
+    /\ UNCHANGED <<worldVars, beliefVars, ownVars, faults>>
+
+\* ACTION: periodic EXECUTING (§4.8.2) to a robot that believes the task free or r failed.
+RobotBroadcastExecuting(r, t) ==
+    /\ alive[r] /\ tstate[r][t] \in {"self_inexec_wait_sync", "self_inexec"}
+    /\ \E q \in Others(r) :
+         /\ alive[q] /\ (tstate[q][t] \in {"available", "uncertain"} \/ rstate[q][r] = "failed")
+         /\ Msg("EXECUTING", r, q, t, {}) \notin msgs
+         /\ msgs' = msgs \cup {Msg("EXECUTING", r, q, t, {})}
+    /\ UNCHANGED <<worldVars, beliefVars, ownVars, faults>>
+
+\* ACTION: a waiting coalition member asks its leader (QUERY_LEADER, Table 4.3);
+\* the leader counts it as the member's synchronization and answers once started.
+RobotQueryLeader(r, t) ==
+    /\ alive[r] /\ tstate[r][t] = "self_inexec_wait_sync" /\ owner[r][t] \notin {r, NoRobot}
+    /\ Msg("QUERY_LEADER", r, owner[r][t], t, {}) \notin msgs
+    /\ Msg("SYNCHRONIZATION", owner[r][t], r, t, {}) \notin msgs
+    /\ msgs' = msgs \cup {Msg("QUERY_LEADER", r, owner[r][t], t, {})}
+    /\ UNCHANGED <<worldVars, beliefVars, ownVars, faults>>
+
+-----------------------------------------------------------------------------
+(* Environment actions: faults *)
+
+\* ACTION: the radio loses one copy.
+NetworkDropMessage(m) ==
+    /\ m \in msgs /\ faults.losses < MaxLosses
+    /\ msgs' = msgs \ {m}
+    /\ faults' = [faults EXCEPT !.losses = @ + 1]
+    /\ UNCHANGED <<worldVars, beliefVars, ownVars>>
+
+\* ACTION: a robot crashes (fail-stop); its beliefs freeze.
+RobotCrash(r) ==
+    /\ alive[r] /\ faults.crashes < MaxCrashes
+    /\ alive' = [alive EXCEPT ![r] = FALSE]
+    /\ faults' = [faults EXCEPT !.crashes = @ + 1]
+    /\ UNCHANGED <<done, achievers, beliefVars, ownVars, msgs>>
+
+-----------------------------------------------------------------------------
+
+Init ==
+    /\ alive = [r \in Robots |-> TRUE]
+    /\ done = [t \in Tasks |-> FALSE]
+    /\ achievers = [t \in Tasks |-> {}]
+    /\ tstate = [r \in Robots |-> [t \in Tasks |-> InitialTaskState]]
+    /\ owner = [r \in Robots |-> [t \in Tasks |-> NoRobot]]
+    /\ rstate = [r \in Robots |-> [q \in Robots |-> InitialRobotState]]
+    /\ bids = [r \in Robots |-> {}]
+    /\ coal = [r \in Robots |-> {}]
+    /\ synced = [r \in Robots |-> {}]
+    /\ msgs = {}
+    /\ faults = [crashes |-> 0, losses |-> 0, dups |-> 0, suspicions |-> 0, early |-> 0]
+
+\* The candidate actions of r for t, by r's state of t.  The state test comes first:
+\* tla-checker pays for an action's body at every call, enabled or not.
+RobotTaskActs(r, t) ==
+    \/ tstate[r][t] \in {"available", "uncertain"} /\ (RobotSelectTask(r, t) \/ RobotDirectExecute(r, t))
+    \/ tstate[r][t] = "self_auctioned" /\ RobotCloseAuction(r, t)
+    \/ tstate[r][t] = "awarded" /\ RobotStartTask(r, t)
+    \/ tstate[r][t] = "self_inexec_wait_sync" /\
+         (RobotSynchronizeCoalition(r, t) \/ RobotQueryLeader(r, t) \/ RobotBroadcastExecuting(r, t))
+    \/ tstate[r][t] = "self_inexec" /\
+         (RobotAchieveTask(r, t) \/ RobotFindUnachievable(r, t) \/ RobotBroadcastExecuting(r, t))
+    \/ tstate[r][t] \in {"others_auctioned", "others_inexec"} /\ RobotTimeoutTask(r, t)
+    \/ tstate[r][t] = "achieved" /\ RobotRebroadcastAchieved(r, t)
+
+RobotActs(r) ==
+    alive[r] /\
+    \/ \E t \in Tasks : RobotTaskActs(r, t)
+    \/ \E q \in Others(r) : rstate[r][q] # "failed" /\ RobotSuspectRobot(r, q)
+
+Environment ==
+    \/ faults.losses < MaxLosses /\ \E m \in msgs : NetworkDropMessage(m)
+    \/ faults.crashes < MaxCrashes /\ \E r \in Robots : RobotCrash(r)
+
+Next ==
+    \/ \E m \in msgs : alive[m.dst] /\ RobotReceive(m.dst, m)
+    \/ \E r \in Robots : RobotActs(r)
+    \/ Environment
+
+\* Fair-lossy, bounded-fault environment: every robot action that stays enabled is
+\* eventually taken, every copy from s to r about t is eventually delivered (drops are
+\* bounded), and a crash is eventually suspected.  Faults themselves are never forced.
+RobotReceiveFrom(r, s, t) == \E m \in msgs : m.src = s /\ m.task = t /\ RobotReceive(r, m)
+RobotTimeoutStaleTask(r, t) == HolderGone(r, t) /\ RobotTimeoutTask(r, t)
+RobotSuspectCrashed(r, q) == ~alive[q] /\ RobotSuspectRobot(r, q)
+
+Fairness ==
+    /\ \A r \in Robots, t \in Tasks :
+         /\ WF_vars(RobotSelectTask(r, t)) /\ WF_vars(RobotDirectExecute(r, t))
+         /\ WF_vars(RobotCloseAuction(r, t)) /\ WF_vars(RobotStartTask(r, t))
+         /\ WF_vars(RobotSynchronizeCoalition(r, t)) /\ WF_vars(RobotAchieveTask(r, t))
+         /\ WF_vars(RobotFindUnachievable(r, t)) /\ WF_vars(RobotTimeoutStaleTask(r, t))
+         /\ WF_vars(RobotRebroadcastAchieved(r, t)) /\ WF_vars(RobotBroadcastExecuting(r, t))
+         /\ WF_vars(RobotQueryLeader(r, t))
+    /\ \A r, s \in Robots, t \in Tasks : WF_vars(RobotReceiveFrom(r, s, t))
+    /\ \A r, q \in Robots : WF_vars(RobotSuspectCrashed(r, q))
+
+-----------------------------------------------------------------------------
+(* Properties *)
+
+\* INV: a robot believes a task achieved only if it really is.
+BelievedAchievedIsDone == \A r \in Robots, t \in Tasks : tstate[r][t] = "achieved" => done[t]
+
+\* INV: at most one of auctioneer / coalition leader / coalition member per robot (§4.6.3).
+OneExclusiveRole ==
+    \A r \in Robots : Cardinality({t \in Tasks : tstate[r][t] \in ExclusiveTaskStates}) <= 1
+
+\* INV: nobody starts a task before its hard predecessors are really achieved.
+HardDepsBeforeExecution ==
+    \A r \in Robots, t \in Tasks :
+        tstate[r][t] \in {"self_inexec_wait_sync", "self_inexec"} => \A h \in HardDeps[t] : done[h]
+
+\* INV: a robot only works on a task it has the capabilities for.
+ExecutorsCapable == \A r \in Robots, t \in Tasks : tstate[r][t] \in ExecutionTaskStates => Capable(r, t)
+
+\* INV: a multi-robot task is achieved only while reqno robots execute it together.
+JointAchievement == \A t \in Tasks : done[t] => Cardinality(achievers[t]) >= ReqNo[t]
+
+\* INV: a coalition robot executes only after hearing its partners' synchronization.
+SyncBeforeJointExecution ==
+    \A r \in Robots, t \in Tasks :
+        (tstate[r][t] = "self_inexec" /\ ReqNo[t] > 1) =>
+            IF owner[r][t] = r THEN Partners(r) \subseteq synced[r] ELSE owner[r][t] \in coal[r]
+
+Safety ==
+    /\ TypeOK /\ BelievedAchievedIsDone /\ OneExclusiveRole /\ HardDepsBeforeExecution
+    /\ ExecutorsCapable /\ JointAchievement /\ SyncBeforeJointExecution
+
+\* PROPERTY: achieved is absorbing, in the world and in every belief.
+AchievedIsAbsorbing ==
+    [][\A t \in Tasks : /\ done[t] => done'[t]
+                        /\ \A r \in Robots : tstate[r][t] = "achieved" => tstate'[r][t] = "achieved"]_vars
+
+\* A task can still be achieved: it is traversable, enough live robots can do it,
+\* and so can all its hard predecessors.
+RECURSIVE HardPreds(_)
+HardPreds(t) == HardDeps[t] \cup UNION {HardPreds(h) : h \in HardDeps[t]}
+Doable(t) == t \notin Untraversable /\ Cardinality({r \in Robots : alive[r] /\ Capable(r, t)}) >= ReqNo[t]
+Achievable(t) == Doable(t) /\ \A h \in HardPreds(t) : Doable(h)
+
+\* Two live robots execute the same single-robot task.
+ParallelExecution(t) ==
+    ReqNo[t] = 1 /\ Cardinality({r \in Robots : alive[r] /\ tstate[r][t] = "self_inexec"}) > 1
+
+AgreeOnAchieved ==
+    \A r, q \in Robots : (alive[r] /\ alive[q]) =>
+        \A t \in Tasks : (tstate[r][t] = "achieved") <=> (tstate[q][t] = "achieved")
+
+\* LIVENESS: every achievable task is eventually achieved.
+AchievableTasksAchieved == \A t \in Tasks : <>(done[t] \/ ~Achievable(t))
+
+\* LIVENESS: parallel executions of a single-robot task are transient (Table 4.4 row 4).
+ParallelExecutionTransient == \A t \in Tasks : ParallelExecution(t) ~> ~ParallelExecution(t)
+
+\* LIVENESS: all live robots eventually agree, for good, on the achieved tasks.
+LiveRobotsAgree == <>[]AgreeOnAchieved
+
+Spec == Init /\ [][Next]_vars
+LivenessSpec == Spec /\ Fairness
+=============================================================================

@@ -1,0 +1,64 @@
+----------------------------- MODULE MCDemircf -----------------------------
+(***************************************************************************)
+(* Checking scaffolding: the constants of the models in models/*.cfg.      *)
+(* Robots and tasks are strings so TLC and tla-checker read the same cfg.  *)
+(* Each model picks its constants with `Name <- MC_x_Name` substitutions.  *)
+(***************************************************************************)
+EXTENDS Demircf
+
+\* The "sometimes" checks: each is an invariant that must be VIOLATED (the goal is reachable).
+NeverAchieved == ~\E t \in Tasks : done[t]
+NeverCoalitionAchieves == ~\E t \in Tasks : ReqNo[t] > 1 /\ done[t]
+NeverAchievedAfterCrash ==
+    ~\E r \in Robots, t \in Tasks : ~alive[r] /\ tstate[r][t] \in ExecutionTaskStates /\ done[t]
+NeverFalseFailureRepaired ==
+    ~(faults.suspicions > 0 /\ \A r, q \in Robots : alive[r] /\ alive[q] => rstate[r][q] # "failed")
+NeverParallelExecution == ~\E t \in Tasks : ParallelExecution(t)
+NeverMemberJoins == ~\E m \in msgs : m.type = "JOIN_ACCEPT"
+NeverUnachievableFound == ~\E r \in Robots, t \in Tasks : tstate[r][t] = "unachievable"
+NeverDirectExecution ==
+    ~\E r \in Robots, t \in Tasks : tstate[r][t] = "self_inexec" /\ ReqNo[t] = 1 /\ bids[r] = {}
+                                     /\ \A q \in Others(r) : tstate[q][t] # "others_auctioned"
+NeverMissionComplete == ~\A t \in Tasks : done[t] \/ ~Achievable(t)
+
+\* ---- model a: 2 robots, 3 single-robot tasks, t3 hard-depends on t1, t2 soft on t1; loss ----
+MC_a_Robots == {"r1", "r2"}
+MC_a_Tasks == {"t1", "t2", "t3"}
+MC_a_Caps == {"BUMPER"}
+MC_a_RobotCaps == [r \in MC_a_Robots |-> {"BUMPER"}]
+MC_a_ReqCap == [t \in MC_a_Tasks |-> {"BUMPER"}]
+MC_a_ReqNo == [t \in MC_a_Tasks |-> 1]
+MC_a_HardDeps == [t \in MC_a_Tasks |-> IF t = "t3" THEN {"t1"} ELSE {}]
+MC_a_SoftDeps == [t \in MC_a_Tasks |-> IF t = "t2" THEN {"t1"} ELSE {}]
+MC_a_Cost == [r \in MC_a_Robots |-> [t \in MC_a_Tasks |->
+                 CASE r = "r1" /\ t = "t1" -> 1 [] r = "r2" /\ t = "t1" -> 4
+                   [] r = "r1" /\ t = "t2" -> 5 [] r = "r2" /\ t = "t2" -> 2
+                   [] r = "r1" /\ t = "t3" -> 3 [] r = "r2" /\ t = "t3" -> 6]]
+
+\* ---- model b: 3 robots; t1 needs a 2-robot coalition, t2 (one robot) hard-depends on t1 ----
+MC_b_Robots == {"r1", "r2", "r3"}
+MC_b_Tasks == {"t1", "t2"}
+MC_b_Caps == {"BUMPER"}
+MC_b_RobotCaps == [r \in MC_b_Robots |-> {"BUMPER"}]
+MC_b_ReqCap == [t \in MC_b_Tasks |-> {"BUMPER"}]
+MC_b_ReqNo == [t \in MC_b_Tasks |-> IF t = "t1" THEN 2 ELSE 1]
+MC_b_HardDeps == [t \in MC_b_Tasks |-> IF t = "t2" THEN {"t1"} ELSE {}]
+MC_b_SoftDeps == [t \in MC_b_Tasks |-> {}]
+MC_b_Cost == [r \in MC_b_Robots |-> [t \in MC_b_Tasks |->
+                 CASE r = "r1" /\ t = "t1" -> 1 [] r = "r2" /\ t = "t1" -> 2
+                   [] r = "r3" /\ t = "t1" -> 3 [] r = "r1" /\ t = "t2" -> 6
+                   [] r = "r2" /\ t = "t2" -> 4 [] r = "r3" /\ t = "t2" -> 5]]
+
+\* ---- model c: heterogeneous; only r1 has the BRUSH that t1 needs; t2 hard-depends on t1 ----
+MC_c_Robots == {"r1", "r2"}
+MC_c_Tasks == {"t1", "t2"}
+MC_c_Caps == {"BUMPER", "BRUSH"}
+MC_c_RobotCaps == [r \in MC_c_Robots |-> IF r = "r1" THEN {"BUMPER", "BRUSH"} ELSE {"BUMPER"}]
+MC_c_ReqCap == [t \in MC_c_Tasks |-> IF t = "t1" THEN {"BRUSH"} ELSE {"BUMPER"}]
+MC_c_ReqNo == [t \in MC_c_Tasks |-> 1]
+MC_c_HardDeps == [t \in MC_c_Tasks |-> IF t = "t2" THEN {"t1"} ELSE {}]
+MC_c_SoftDeps == [t \in MC_c_Tasks |-> {}]
+MC_c_Cost == [r \in MC_c_Robots |-> [t \in MC_c_Tasks |->
+                 CASE r = "r1" /\ t = "t1" -> 2 [] r = "r2" /\ t = "t1" -> 1
+                   [] r = "r1" /\ t = "t2" -> 3 [] r = "r2" /\ t = "t2" -> 4]]
+=============================================================================

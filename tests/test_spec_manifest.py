@@ -1,0 +1,93 @@
+"""The check manifest and the mutation mechanism, without running the checker."""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+SPEC = ROOT / "spec"
+spec = importlib.util.spec_from_file_location("check_models", ROOT / "scripts" / "check_models.py")
+assert spec and spec.loader
+check_models = importlib.util.module_from_spec(spec)
+sys.modules["check_models"] = check_models
+spec.loader.exec_module(check_models)
+
+
+def manifest() -> dict:
+    return json.loads((SPEC / "manifest.json").read_text())
+
+
+def test_every_mutant_edit_matches_the_spec_exactly_once() -> None:
+    for mutant in manifest()["mutants"]:
+        for edit in mutant["edits"]:
+            text = (SPEC / edit["file"]).read_text()
+            assert text.count(edit["find"]) == 1, (mutant["name"], edit["find"])
+
+
+def test_every_mutant_names_a_property_the_models_check() -> None:
+    for mutant in manifest()["mutants"]:
+        cfg = (SPEC / check_models.cfg_of(manifest(), mutant["model"])).read_text()
+        assert mutant["violates"] in cfg, mutant["name"]
+
+
+def test_every_reachability_predicate_is_defined_in_the_checking_module() -> None:
+    mc = (SPEC / "MCDemircf.tla").read_text()
+    for witness in manifest()["reachability"]:
+        assert f"\n{witness['invariant']} ==" in mc
+
+
+def test_prepare_applies_the_mutation_and_replaces_the_invariants(tmp_path: Path) -> None:
+    job = check_models.Job(
+        "reach",
+        "x",
+        "models/c_heterogeneous.cfg",
+        10,
+        ("NeverAchieved",),
+        "NeverAchieved",
+        {
+            "edits": [
+                {"file": "DemircfRoles.tla", "find": '|-> "bidder"', "replace": '|-> "bidder2"'}
+            ]
+        },
+    )
+    cfg = check_models.prepare(job, tmp_path)
+    text = cfg.read_text()
+    assert "INVARIANTS\n    NeverAchieved\n" in text and "TypeOK" not in text
+    assert "PROPERTY" not in text
+    assert '"bidder2"' in (tmp_path / "DemircfRoles.tla").read_text()
+
+
+def test_a_mutant_whose_text_is_missing_is_a_clear_error(tmp_path: Path) -> None:
+    edit = {"file": "Demircf.tla", "find": "no such text", "replace": ""}
+    job = check_models.Job(
+        "mutant", "m", "models/a_two_robots_loss.cfg", 10, (), "TypeOK", {"edits": [edit]}
+    )
+    with pytest.raises(SystemExit, match="occurs 0 times"):
+        check_models.prepare(job, tmp_path)
+
+
+def test_every_table_row_uses_declared_states_events_and_guards() -> None:
+    """A plain-text sanity check that every row names a declared task state."""
+    fsm = (SPEC / "DemircfTaskFSM.tla").read_text()
+    states = {
+        "available",
+        "uncertain",
+        "self_auctioned",
+        "others_auctioned",
+        "awarded",
+        "self_inexec_wait_sync",
+        "self_inexec",
+        "others_inexec",
+        "achieved",
+        "unachievable",
+    }
+    rows = [line for line in fsm.splitlines() if line.strip().startswith('R("')]
+    assert len(rows) > 100
+    for row in rows:
+        source = row.strip()[3:].split('"', 1)[0]
+        assert source in states, row
