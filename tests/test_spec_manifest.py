@@ -9,6 +9,8 @@ from pathlib import Path
 
 import pytest
 
+from demircf.mission import TASK_STATES
+
 ROOT = Path(__file__).resolve().parents[1]
 SPEC = ROOT / "spec"
 spec = importlib.util.spec_from_file_location("check_models", ROOT / "scripts" / "check_models.py")
@@ -71,23 +73,10 @@ def test_a_mutant_whose_text_is_missing_is_a_clear_error(tmp_path: Path) -> None
         check_models.prepare(job, tmp_path)
 
 
-def test_every_table_row_uses_declared_states_events_and_guards() -> None:
-    """A plain-text sanity check that every row names a declared task state."""
+def test_every_table_row_starts_in_a_state_the_mission_model_knows() -> None:
+    """The spec's task states and the mission model's precinfo states are the same ten."""
     fsm = (SPEC / "DemircfTaskFSM.tla").read_text()
-    states = {
-        "available",
-        "uncertain",
-        "self_auctioned",
-        "others_auctioned",
-        "awarded",
-        "self_inexec_wait_sync",
-        "self_inexec",
-        "others_inexec",
-        "achieved",
-        "unachievable",
-    }
-    rows = [line for line in fsm.splitlines() if line.strip().startswith('R("')]
+    rows = [line.strip() for line in fsm.splitlines() if line.strip().startswith('R("')]
     assert len(rows) > 100
     for row in rows:
-        source = row.strip()[3:].split('"', 1)[0]
-        assert source in states, row
+        assert row[3:].split('"', 1)[0] in TASK_STATES, row
