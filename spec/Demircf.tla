@@ -169,11 +169,6 @@ AuctionLeader(r, t) == Cheapest(Team(r, t), t)
 \* r believes no other capable robot is alive: a one-step, direct execution (§6.4).
 SoleCandidate(r, t) == \A q \in Others(r) : Capable(q, t) => rstate[r][q] = "failed"
 
-\* The robot's role, read off its own task states (§4.6.3).
-HeldRoles(r) ==
-    {IF tstate[r][t] \in ExecutionTaskStates /\ owner[r][t] # r THEN "member"
-     ELSE RoleOfState[tstate[r][t]] : t \in {u \in Tasks : tstate[r][u] \in ExclusiveTaskStates}}
-
 -----------------------------------------------------------------------------
 (* The guards of DemircfTaskFSM, for robot r, task t, sender s, message m. *)
 
@@ -316,7 +311,7 @@ MsgEvent(m) ==
 -----------------------------------------------------------------------------
 (* Robot actions: receiving messages (Tables 4.4, 4.6) *)
 
-\* ACTION: robot r handles message m (every handler below is this, for one type).
+\* ACTION: robot r handles message m, whatever its type (the type picks the table event).
 \* Any message refreshes r's model of its sender (Table 4.6 row 1).  A copy may be
 \* kept in flight to be delivered again (duplication) while the budget lasts.
 RobotReceive(r, m) ==
@@ -330,36 +325,6 @@ ReceiveWithStep(r, m, res) ==
           /\ msgs' = (IF keep THEN msgs ELSE msgs \ {m}) \cup res.out
           /\ faults' = IF keep THEN [faults EXCEPT !.dups = @ + 1] ELSE faults
     /\ UNCHANGED worldVars
-
-RobotReceiveAuction(r, m) == m.type = "AUCTION" /\ RobotReceive(r, m)
-RobotReceiveBid(r, m) == m.type = "BID" /\ RobotReceive(r, m)
-RobotReceiveAwardLeader(r, m) == m.type = "AWARD_COAL_LEADER" /\ RobotReceive(r, m)
-RobotReceiveAwardMember(r, m) == m.type = "AWARD_COAL_MEMBER" /\ RobotReceive(r, m)
-RobotReceiveConfirm(r, m) == m.type = "CONFIRM" /\ RobotReceive(r, m)
-RobotReceiveCancelAuction(r, m) == m.type = "CANCEL_AUCTION" /\ RobotReceive(r, m)
-RobotReceiveExecuting(r, m) == m.type = "EXECUTING" /\ RobotReceive(r, m)
-RobotReceiveAchieved(r, m) == m.type = "ACHIEVED" /\ RobotReceive(r, m)
-RobotReceiveCancelExec(r, m) == m.type = "CANCEL_EXEC" /\ RobotReceive(r, m)
-RobotReceiveUnachievable(r, m) == m.type = "UNACHIEVABLE" /\ RobotReceive(r, m)
-RobotReceiveWarning(r, m) == m.type = "WARNING" /\ RobotReceive(r, m)
-RobotReceiveLeaderInfo(r, m) == m.type = "LEADER_INFO" /\ RobotReceive(r, m)
-RobotReceiveJoinRequest(r, m) == m.type = "JOIN_REQUEST" /\ RobotReceive(r, m)
-RobotReceiveJoinAccept(r, m) == m.type = "JOIN_ACCEPT" /\ RobotReceive(r, m)
-RobotReceiveRelease(r, m) == m.type = "RELEASE" /\ RobotReceive(r, m)
-RobotReceiveTerminateCoal(r, m) == m.type = "TERMINATE_COAL" /\ RobotReceive(r, m)
-RobotReceiveSynchronization(r, m) == m.type = "SYNCHRONIZATION" /\ RobotReceive(r, m)
-RobotReceiveQueryLeader(r, m) == m.type = "QUERY_LEADER" /\ RobotReceive(r, m)
-
-RobotReceiveMessage(r, m) ==
-    \/ RobotReceiveAuction(r, m) \/ RobotReceiveBid(r, m)
-    \/ RobotReceiveAwardLeader(r, m) \/ RobotReceiveAwardMember(r, m)
-    \/ RobotReceiveConfirm(r, m) \/ RobotReceiveCancelAuction(r, m)
-    \/ RobotReceiveExecuting(r, m) \/ RobotReceiveAchieved(r, m)
-    \/ RobotReceiveCancelExec(r, m) \/ RobotReceiveUnachievable(r, m)
-    \/ RobotReceiveWarning(r, m) \/ RobotReceiveLeaderInfo(r, m)
-    \/ RobotReceiveJoinRequest(r, m) \/ RobotReceiveJoinAccept(r, m)
-    \/ RobotReceiveRelease(r, m) \/ RobotReceiveTerminateCoal(r, m)
-    \/ RobotReceiveSynchronization(r, m) \/ RobotReceiveQueryLeader(r, m)
 
 -----------------------------------------------------------------------------
 (* Robot actions: local decisions and timers *)
