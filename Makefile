@@ -5,7 +5,7 @@ VPY       := $(VENV)/bin/python
 STAMP     := $(VENV)/.installed
 TLA_STAMP := $(VENV)/.tla-path
 
-.PHONY: help setup check test lint demo clean
+.PHONY: help setup check generate test lint demo clean
 
 help: ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  %-10s %s\n", $$1, $$2}'
@@ -24,12 +24,16 @@ setup: $(STAMP) $(TLA_STAMP) ## virtualenv, Python packages and the pinned model
 check: setup ## model-check every spec model in spec/manifest.json (TLC too when TLA2TOOLS_JAR is set)
 	$(VPY) scripts/check_models.py --tla "$$(cat $(TLA_STAMP))"
 
+generate: setup ## regenerate generated/ from spec/
+	$(VPY) -m demircf generate
+
 lint: setup ## ruff over the Python code
 	$(VPY) -m ruff check .
 	$(VPY) -m ruff format --check .
 
 test: setup ## lint, drift check, model checking, mutants and the Python tests
 	$(VPY) -m ruff check .
+	$(VPY) -m demircf generate --check
 	TLA_BIN="$$(cat $(TLA_STAMP))" $(VPY) -m pytest $(PYTEST_ARGS)
 
 demo: setup ## run the reference mission (the simulator is not built yet)

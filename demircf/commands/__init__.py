@@ -5,6 +5,11 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
-from demircf.commands import demo, mission, tsp
+from demircf.commands import demo, generate, mission, tsp
 
-COMMANDS: list[Callable[[Any], None]] = [demo.register, tsp.register, mission.register]
+COMMANDS: list[Callable[[Any], None]] = [
+    demo.register,
+    tsp.register,
+    mission.register,
+    generate.register,
+]
