@@ -11,6 +11,7 @@ operators ``\\cup``, ``\\cap``, ``\\`` and ``UNION``.
 from __future__ import annotations
 
 import hashlib
+import warnings
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -19,7 +20,11 @@ from tree_sitter import Language, Node, Parser
 
 from codegen.errors import Loc, SpecError, SpecErrors
 
-LANGUAGE = Language(tree_sitter_tlaplus.language())
+with warnings.catch_warnings():
+    # tree-sitter-tlaplus 1.5.0 hands over its grammar as an int, which tree-sitter 0.25
+    # still accepts but deprecates; both are pinned in pyproject.toml.
+    warnings.filterwarnings("ignore", "int argument support", DeprecationWarning)
+    LANGUAGE = Language(tree_sitter_tlaplus.language())
 
 
 @dataclass(frozen=True, kw_only=True)
