@@ -94,6 +94,14 @@ def docstring(text: str | Sequence[str], indent: int = 0) -> str:
     return "\n".join([*lines, f'{pad}"""'])
 
 
+def comment(lines: Sequence[str], indent: int = 0) -> str:
+    """Spec comment lines as Python ``#`` comments, wrapped to the line length."""
+    pad = " " * indent
+    width = LINE_LENGTH - indent - 2
+    wrapped = [part for line in lines for part in textwrap.wrap(line, width) or [""]]
+    return "\n".join(f"{pad}# {part}".rstrip() for part in wrapped)
+
+
 def guard_doc(guard: Name, group: GuardGroup) -> str:
     """``SenderCheaper (vs SelfCheaper): <the group's comment>.``"""
     others = " / ".join(m.text for m in group.members if m.text != guard.text)
@@ -203,6 +211,7 @@ def environment() -> jinja2.Environment:
         docstring=docstring,
         described=described,
         guard_doc=guard_doc,
+        comment=comment,
         member=member,
         enum_set=enum_set,
         enum_map=enum_map,
