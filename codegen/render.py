@@ -190,11 +190,6 @@ def task_row(row: TaskRow, events: dict[str, str]) -> Expr:
     return Call("TaskTransition", fields, explode=True)
 
 
-def layout(expr: Expr, indent: int = 0, prefix: str = "", suffix: str = "") -> str:
-    """Any prepared expression, laid out."""
-    return render(expr, indent, prefix, suffix)
-
-
 def environment() -> jinja2.Environment:
     """The one Jinja2 environment codegen renders with."""
     env = jinja2.Environment(
@@ -214,12 +209,10 @@ def environment() -> jinja2.Environment:
         comment=comment,
         member=member,
         enum_set=enum_set,
-        enum_map=enum_map,
-        enum_tuple=enum_tuple,
         name_map=name_map,
         timer_map=timer_map,
         task_row=task_row,
-        layout=layout,
+        layout=render,
     )
     return env
 
