@@ -39,6 +39,7 @@ class Job:
     invariants: tuple[str, ...] = ()
     expect_violation: str | None = None
     mutation: dict | None = None
+    constraint: str | None = None
 
 
 @dataclass
@@ -69,6 +70,7 @@ def load_jobs(manifest: dict, only: set[str] | None) -> list[Job]:
                 r["max_states"],
                 (r["invariant"],),
                 r["invariant"],
+                constraint=r.get("constraint"),
             )
         )
     for mu in manifest.get("mutants", []):
@@ -81,6 +83,7 @@ def load_jobs(manifest: dict, only: set[str] | None) -> list[Job]:
                 (),
                 mu["violates"],
                 mu,
+                mu.get("constraint"),
             )
         )
     if only:
@@ -97,7 +100,8 @@ def cfg_of(manifest: dict, model: str) -> str:
 
 
 def prepare(job: Job, workdir: Path) -> Path:
-    """Copy the spec into workdir, apply the job's mutation and invariants; return the cfg."""
+    """Copy the spec into workdir, apply the job's mutation, invariants and guiding
+    constraint; return the cfg."""
     for f in SPEC_DIR.glob("*.tla"):
         shutil.copy(f, workdir / f.name)
     cfg_text = (SPEC_DIR / job.cfg).read_text()
@@ -108,6 +112,8 @@ def prepare(job: Job, workdir: Path) -> Path:
             cfg_text,
         )
         cfg_text = re.sub(r"PROPERTY \w+\n", "", cfg_text)
+    if job.constraint:
+        cfg_text = cfg_text.replace("INVARIANTS\n", f"CONSTRAINT {job.constraint}\nINVARIANTS\n", 1)
     for edit in job.mutation["edits"] if job.mutation else []:
         target = workdir / edit["file"]
         text = target.read_text()

@@ -75,6 +75,10 @@ ASSUME TaskTableAssumption ==
     /\ \A x, y \in TaskTransitions :
          (x # y /\ x.from = y.from /\ x.on = y.on) =>
             \E G \in TaskGuardGroups : {x.guard, y.guard} \subseteq G /\ x.guard # y.guard /\ G # {"Always"}
+\* RobotTimeoutTask and RobotCloseAuction fire exactly in the states whose timers say so.
+ASSUME TimerAssumption ==
+    /\ {x.state : x \in {y \in TaskTimers : y.timer = "HolderTimeout"}} = {"others_auctioned", "others_inexec"}
+    /\ {x.state : x \in {y \in TaskTimers : y.timer = "AuctionDeadline"}} = {"self_auctioned"}
 ASSUME RobotTableAssumption ==
     \A x, y \in RobotTransitions :
         /\ {x.from, x.to} \subseteq RobotStates /\ x.on \in RobotEvents

@@ -104,6 +104,14 @@ TaskEffects == {"OpenAuction", "RecordBid", "CloseAuction", "AdoptTeam", "AdoptA
 
 TaskDefault == "ignore"
 
+\* Timers a task state arms (Table 4.5 rows 2-3; the auction deadline of §4.6.1).
+\* On expiry the runtime raises "Timeout" for a HolderTimeout, and the outcome of
+\* the auction (AuctionWon/Joined/Delegated/Failed) for an AuctionDeadline.
+TaskTimers == {
+    [state |-> "self_auctioned", timer |-> "AuctionDeadline"],
+    [state |-> "others_auctioned", timer |-> "HolderTimeout"],
+    [state |-> "others_inexec", timer |-> "HolderTimeout"]}
+
 R(f, e, g, t, o, em, d) ==
     [from |-> f, on |-> e, guard |-> g, to |-> t, owner |-> o, emit |-> em, do |-> d]
 

@@ -21,6 +21,44 @@ NeverDirectExecution ==
                                      /\ \A q \in Others(r) : tstate[q][t] # "others_auctioned"
 NeverMissionComplete == ~\A t \in Tasks : done[t] \/ ~Achievable(t)
 
+NeverLeaderStartsAlone ==
+    ~\E r \in Robots, t \in Tasks : ReqNo[t] > 1 /\ owner[r][t] = r /\ tstate[r][t] = "self_inexec"
+
+\* VIEW of every model: a robot's model of another robot matters to the protocol only
+\* as "failed or not" (SoleCandidate, RobotSuspectRobot, RobotBroadcastExecuting), and
+\* RobotStep preserves that quotient, so states that differ only in idle / executing /
+\* auctioneer beliefs are bisimilar and explored once.
+ModelView ==
+    <<alive, done, achievers, tstate, owner,
+      [r \in Robots |-> [q \in Robots |-> rstate[r][q] = "failed"]],
+      bids, coal, synced, msgs, faults>>
+
+(***************************************************************************)
+(* Guides: state constraints that steer a breadth-first search towards a   *)
+(* deep goal.  A guided search only prunes, so the goal state it reports   *)
+(* is reachable in the unguided model too; the counterexample is the      *)
+(* witness trace.  Each names the robots and tasks of model b.             *)
+(***************************************************************************)
+
+\* r1 alone announces t1; t2 waits; no faults.
+GuideCoalition ==
+    /\ faults.losses = 0 /\ faults.crashes = 0
+    /\ \A r \in Robots : tstate[r]["t2"] = "available"
+    /\ \A r \in Robots \ {"r1"} : tstate[r]["t1"] # "self_auctioned"
+
+\* As GuideCoalition, but the radio may lose a copy (so r2 may miss the award).
+GuideJoin ==
+    /\ faults.crashes = 0
+    /\ \A r \in Robots : tstate[r]["t2"] = "available"
+    /\ \A r \in Robots \ {"r1"} : tstate[r]["t1"] # "self_auctioned"
+
+\* As GuideCoalition, but r2 may crash once it works on t1 (and nobody else may).
+GuideCrashRecovery ==
+    /\ faults.losses = 0 /\ alive["r1"] /\ alive["r3"]
+    /\ ~alive["r2"] => tstate["r2"]["t1"] \in ExecutionTaskStates
+    /\ \A r \in Robots : tstate[r]["t2"] = "available"
+    /\ \A r \in Robots \ {"r1"} : tstate[r]["t1"] # "self_auctioned"
+
 \* ---- model a: 2 robots, 3 single-robot tasks, t3 hard-depends on t1, t2 soft on t1; loss ----
 MC_a_Robots == {"r1", "r2"}
 MC_a_Tasks == {"t1", "t2", "t3"}
