@@ -1,0 +1,594 @@
+"""The robot brain of DEMiR-CF: one robot's beliefs, stepped only by the generated FSMs.
+
+`RobotAgent` holds what one robot believes (a task model per task, a robot model per
+other robot; thesis §4.8.1) and its own auction and coalition bookkeeping (§4.6, §4.7).
+It advances only on `tick(now, perception)` and `receive(now, msg)`, each returning the
+copies to send, so a run is a pure function of the mission, the seed and the schedule.
+
+Every belief change is one `generated.task_fsm.step()` or `generated.robot_fsm.step()`.
+The runtime implements what the spec leaves to it, exactly as `spec/Demircf.tla`
+defines it: the guards (`demircf.guards`), the recipients (`RecipientsOf`), the args
+(`ArgOf`), the owner updates (`NewOwner`), the bookkeeping (`NewBids`, `NewCoal`,
+`NewSynced`), the auction outcome (`AuctionOutcome`), direct execution (`SoleCandidate`),
+the timers of Table 4.5 and the periodic messages of §4.8.2. Emitted copies are computed
+from the beliefs before the step, as the spec's `Emitted` reads unprimed variables.
+"""
+
+from __future__ import annotations
+
+import math
+import random
+from collections.abc import Callable, Iterable, Sequence, Set
+from dataclasses import dataclass, field
+
+from demircf import auction
+from demircf.coalition import Bookkeeping, costliest
+from demircf.guards import Guards
+from demircf.messages import Message, is_geometry, problem
+from demircf.mission import DepKind, Mission, Robot, Task
+from demircf.selection import Selector, cheapest_candidate
+from generated import robot_fsm
+from generated.messages import MsgType, Recipient
+from generated.robot_fsm import MSG_ROBOT_EVENT, RobotEvent, RobotState
+from generated.task_fsm import (
+    EXCLUSIVE_TASK_STATES,
+    EXECUTION_TASK_STATES,
+    INITIAL_TASK_STATE,
+    LocalTaskEvent,
+    OwnerUpdate,
+    TaskEvent,
+    TaskState,
+    TaskStep,
+    TaskTimer,
+    step,
+)
+
+_CLOSING = frozenset(
+    {
+        LocalTaskEvent.AUCTION_WON,
+        LocalTaskEvent.AUCTION_JOINED,
+        LocalTaskEvent.AUCTION_DELEGATED,
+    }
+)
+"""Spec `Closing(e)`: events whose "members" are the team the auction chose."""
+
+_OPEN = frozenset({TaskState.AVAILABLE, TaskState.UNCERTAIN})
+"""States from which a task may be selected (spec `RobotTaskActs`)."""
+
+CostModel = Callable[[Task], float]
+"""A robot's own cost for a task, e.g. from `demircf.costs`; lower is better."""
+
+_EXECUTING = frozenset({TaskState.SELF_INEXEC_WAIT_SYNC, TaskState.SELF_INEXEC})
+"""States in which the robot sends EXECUTING heartbeats (spec `RobotBroadcastExecuting`)."""
+
+
+@dataclass(frozen=True)
+class Timing:
+    """Timer lengths and periods, in the units of `now` (Table 4.5, §4.6.1, §4.8.2).
+
+    Attributes:
+        auction_deadline: how long an auction stays open for bids (CNP deadline).
+        holder_timeout: silence about a task held by another robot (others_auctioned,
+            others_inexec) after which it becomes uncertain (Table 4.5 rows 2-3).
+        silence: silence of a robot after which it is believed failed (Table 4.5 row 1).
+        heartbeat: period of EXECUTING messages for the tasks the robot executes.
+        rebroadcast: period of ACHIEVED re-broadcasts of known-achieved tasks.
+        query: period of QUERY_LEADER while a coalition member waits for synchronization.
+        beacon: period of MY_LOCATION beacons, None for none (any message is a sign of life).
+        retry: base pause after a failed auction before selecting again (jittered).
+        max_age: copies older than this are stale and ignored.
+    """
+
+    auction_deadline: float = 3.0
+    holder_timeout: float = 20.0
+    silence: float = 30.0
+    heartbeat: float = 2.0
+    rebroadcast: float = 5.0
+    query: float = 2.0
+    beacon: float | None = None
+    retry: float = 1.0
+    max_age: float = math.inf
+
+
+@dataclass(frozen=True)
+class Perception:
+    """What the robot senses at a tick (the simulator or a stand-in fills it in).
+
+    Attributes:
+        achieved: tasks it sees achieved by the work it does (spec `RobotAchieveTask`).
+        unachievable: tasks it finds untraversable while executing them (§5.5.3).
+        new_tasks: online tasks it discovers (§4.2).
+    """
+
+    achieved: frozenset[int] = frozenset()
+    unachievable: frozenset[int] = frozenset()
+    new_tasks: tuple[Task, ...] = ()
+
+
+@dataclass
+class TaskBelief:
+    """The robot's task model of one task: FSM state, believed holder, armed timer."""
+
+    state: TaskState = INITIAL_TASK_STATE
+    owner: str | None = None
+    timer: TaskTimer | None = None
+    expires: float = math.inf
+
+
+@dataclass
+class RobotBelief:
+    """The robot's model of another robot: FSM state, capabilities, last time heard."""
+
+    state: RobotState = robot_fsm.INITIAL_ROBOT_STATE
+    caps: frozenset[str] = frozenset()
+    heard: float = 0.0
+
+
+@dataclass
+class _Periodic:
+    """When each periodic message is next due."""
+
+    heartbeat: float = 0.0
+    rebroadcast: float = 0.0
+    query: float = 0.0
+    beacon: float = 0.0
+
+
+@dataclass
+class Counters:
+    """What the agent did, for summaries and tests."""
+
+    sent: int = 0
+    received: int = 0
+    rejected: list[str] = field(default_factory=list)
+
+
+class RobotAgent:
+    """One robot of the team (§4.3), driven by the generated task and robot FSMs.
+
+    Args:
+        robot: the robot itself (id and capabilities).
+        mission: the mission as the robot first knows it; the agent keeps its own copy
+            of the tasks and learns online tasks later.
+        cost: the robot's cost for a task (lower is better), e.g. from `demircf.costs`.
+        timing: timer lengths and periods.
+        selector: the task selection rule (the DPTSS decision).
+        seed: seeds the jitter of auction retries.
+    """
+
+    def __init__(
+        self,
+        robot: Robot,
+        mission: Mission,
+        cost: CostModel,
+        timing: Timing | None = None,
+        selector: Selector = cheapest_candidate,
+        seed: int = 0,
+    ) -> None:
+        self.robot = robot
+        self.timing = timing or Timing()
+        self.selector = selector
+        self._own_cost = cost
+        self._rng = random.Random(f"{seed}:{robot.id}")
+        self.specs: dict[int, Task] = {}
+        self.tasks: dict[int, TaskBelief] = {}
+        for task_id in mission.topological_order():
+            self._learn(mission.task(task_id))
+        self.robots: dict[str, RobotBelief] = {
+            other.id: RobotBelief(caps=other.capabilities)
+            for other in mission.robots
+            if other.id != robot.id
+        }
+        self.book = Bookkeeping()
+        self.known_costs: dict[tuple[str, int], float] = {}
+        self.heard_about: dict[tuple[str, int], float] = {}
+        self._coal_since = 0.0
+        self.now = 0.0
+        self.quiet_until = -math.inf
+        self._due = _Periodic()
+        self.counters = Counters()
+        self._out: list[Message] = []
+
+    # ---- the View of demircf.guards and the Candidates of demircf.selection ----
+
+    @property
+    def me(self) -> str:
+        """The robot's id."""
+        return self.robot.id
+
+    @property
+    def coal(self) -> frozenset[str]:
+        """Spec `coal[r]`."""
+        return self.book.coal
+
+    def partners(self) -> frozenset[str]:
+        """Spec `Partners(r)`."""
+        return self.book.partners(self.me)
+
+    def capable(self, task: int) -> bool:
+        """Spec `Capable(r, t)`."""
+        return self.specs[task].reqcap <= self.robot.capabilities
+
+    def free(self) -> bool:
+        """Spec `Free(r)`: no task in an exclusive state."""
+        return not any(b.state in EXCLUSIVE_TASK_STATES for b in self.tasks.values())
+
+    def reqno(self, task: int) -> int:
+        """The task's reqno."""
+        return self.specs[task].reqno
+
+    def owner(self, task: int) -> str | None:
+        """Spec `owner[r][t]`."""
+        return self.tasks[task].owner
+
+    def state(self, task: int) -> TaskState:
+        """Spec `tstate[r][t]`."""
+        return self.tasks[task].state
+
+    def cost(self, robot: str, task: int) -> float:
+        """Spec `Cost[robot][t]` as this robot knows it: its own, or the last one heard."""
+        if robot == self.me:
+            return self._own_cost(self.specs[task])
+        return self.known_costs.get((robot, task), math.inf)
+
+    def costliest(self, robots: Set[str], task: int) -> str:
+        """Spec `Costliest(S, t)`."""
+        return costliest(robots, lambda robot: self.cost(robot, task))
+
+    def deps_believed_achieved(self, task: int) -> bool:
+        """Spec `DepsBelievedAchieved(r, t)`."""
+        hard = self.specs[task].predecessors(DepKind.HARD)
+        return all(self.tasks[h].state is TaskState.ACHIEVED for h in hard)
+
+    def sole_candidate(self, task: int) -> bool:
+        """Spec `SoleCandidate(r, t)`: every other capable robot is believed failed (§6.4)."""
+        reqcap = self.specs[task].reqcap
+        return all(
+            belief.state is RobotState.FAILED
+            for belief in self.robots.values()
+            if reqcap <= belief.caps
+        )
+
+    def candidates(self) -> Sequence[int]:
+        """Tasks this free robot may announce now (spec `RobotSelectTask`)."""
+        if not self.free() or self.now < self.quiet_until:
+            return ()
+        return [
+            task
+            for task, belief in self.tasks.items()
+            if belief.state in _OPEN and self.capable(task) and self.deps_believed_achieved(task)
+        ]
+
+    # ---- inputs ----
+
+    def add_task(self, task: Task) -> bool:
+        """Add an online task (§4.2); False when its hard or soft predecessors are unknown."""
+        if task.id in self.specs:
+            return False
+        if any(dep.task not in self.specs for dep in task.deplist):
+            return False
+        self._learn(task)
+        return True
+
+    def receive(self, now: float, msg: object) -> list[Message]:
+        """Handle one copy (Tables 4.4, 4.6) and return the copies to send."""
+        self.now = max(self.now, now)
+        why = problem(msg, self.now, self.timing.max_age)
+        if why is None and isinstance(msg, Message) and msg.dst != self.me:
+            why = f"addressed to {msg.dst}"
+        if why is not None or not isinstance(msg, Message):
+            self.counters.rejected.append(why or "not a message")
+            return []
+        self.counters.received += 1
+        self._hear(msg)
+        event = msg.event()
+        if event is None or is_geometry(msg):
+            return self._flush()
+        if msg.task not in self.specs and (msg.info is None or not self.add_task(msg.info)):
+            self.counters.rejected.append(f"unknown task {msg.task}")
+            return self._flush()
+        self._step(msg.task, event, msg.src, msg)
+        belief = self.tasks[msg.task]
+        if belief.timer is TaskTimer.HOLDER_TIMEOUT and msg.src == belief.owner:
+            belief.expires = self.now + self.timing.holder_timeout
+        return self._flush()
+
+    def tick(self, now: float, perception: Perception | None = None) -> list[Message]:
+        """Advance to `now`: perception, timers, decisions, periodic messages."""
+        self.now = max(self.now, now)
+        seen = perception or Perception()
+        for task in seen.new_tasks:
+            self.add_task(task)
+        self._perceive(seen)
+        self._check_silence()
+        self._fire_timers()
+        self._advance_tasks()
+        self._select()
+        self._periodic()
+        return self._flush()
+
+    # ---- local events ----
+
+    def _perceive(self, seen: Perception) -> None:
+        for task, event in [
+            *((t, LocalTaskEvent.ACHIEVE) for t in sorted(seen.achieved)),
+            *((t, LocalTaskEvent.FIND_UNACHIEVABLE) for t in sorted(seen.unachievable)),
+        ]:
+            belief = self.tasks.get(task)
+            if belief is None or belief.state is not TaskState.SELF_INEXEC:
+                continue
+            if self.reqno(task) == 1 or belief.owner == self.me:
+                self._local(task, event)
+
+    def _check_silence(self) -> None:
+        """Table 4.5 row 1 (spec `RobotSuspectRobot`, `FailureEvent`).
+
+        A robot is suspected when it has been silent past the threshold, and so is a
+        coalition partner (leader or member) silent past it about the coalition's task:
+        Table 4.6 registers the latest communication "both with the robot and for the
+        task", and a partner that never synchronizes would otherwise hold its coalition
+        forever.
+        """
+        for other, belief in sorted(self.robots.items()):
+            if belief.state is RobotState.FAILED:
+                continue
+            if self.now - belief.heard > self.timing.silence or self._silent_partner(other):
+                self.suspect(other)
+
+    def _silent_partner(self, other: str) -> bool:
+        if other not in self.book.coal:
+            return False
+        for task, belief in self.tasks.items():
+            if belief.state in EXECUTION_TASK_STATES and self.reqno(task) > 1:
+                heard = max(self.heard_about.get((other, task), -math.inf), self._coal_since)
+                return self.now - heard > self.timing.silence
+        return False
+
+    def suspect(self, other: str) -> None:
+        """Believe `other` failed now; the tasks it held become uncertain."""
+        events = {task: self._failure_event(other, task) for task in self.tasks}
+        for task, event in events.items():
+            if event is not None:
+                self._step(task, event, other, None)
+        belief = self.robots[other]
+        belief.state = robot_fsm.step(belief.state, RobotEvent.SILENCE).state
+
+    def _failure_event(self, other: str, task: int) -> LocalTaskEvent | None:
+        belief = self.tasks[task]
+        if belief.owner == other:
+            return LocalTaskEvent.OWNER_FAILED
+        if (
+            belief.owner == self.me
+            and other in self.partners()
+            and belief.state in EXECUTION_TASK_STATES
+        ):
+            return LocalTaskEvent.MEMBER_FAILED
+        return None
+
+    def _fire_timers(self) -> None:
+        for task, belief in list(self.tasks.items()):
+            if belief.timer is None or self.now < belief.expires:
+                continue
+            self.fire_timer(task)
+
+    def fire_timer(self, task: int) -> None:
+        """The armed timer of `task` expires now, whatever its deadline (Table 4.5)."""
+        belief = self.tasks[task]
+        if belief.timer is TaskTimer.AUCTION_DEADLINE:
+            event = auction.outcome(
+                self.me, self.book.bids, self.reqno(task), lambda r: self.cost(r, task)
+            )
+            self._local(task, event)
+            if event is LocalTaskEvent.AUCTION_FAILED:
+                self.quiet_until = self.now + self.timing.retry * (1.0 + self._rng.random())
+        elif belief.timer is TaskTimer.HOLDER_TIMEOUT:
+            self._local(task, LocalTaskEvent.TIMEOUT)
+
+    def _advance_tasks(self) -> None:
+        for task, belief in list(self.tasks.items()):
+            if belief.state is TaskState.AWARDED and self.deps_believed_achieved(task):
+                self._local(task, LocalTaskEvent.START_EXEC)
+            elif (
+                belief.state is TaskState.SELF_INEXEC_WAIT_SYNC
+                and belief.owner == self.me
+                and self.partners() <= self.book.synced
+            ):
+                self._local(task, LocalTaskEvent.SYNCED)
+
+    def _select(self) -> None:
+        """DPTSS decision "auction" (spec `RobotSelectTask`, `RobotDirectExecute`)."""
+        choice = self.selector(self)
+        if choice is None or choice not in self.candidates():
+            return
+        if self.reqno(choice) == 1 and self.sole_candidate(choice):
+            self._local(choice, LocalTaskEvent.DIRECT_EXECUTE)
+        else:
+            self._local(choice, LocalTaskEvent.SELECT)
+
+    def _periodic(self) -> None:
+        """§4.8.2 periodic messages: EXECUTING, ACHIEVED, QUERY_LEADER and beacons."""
+        timing = self.timing
+        if self.now >= self._due.heartbeat:
+            self._due.heartbeat = self.now + timing.heartbeat
+            for task, belief in self.tasks.items():
+                if belief.state in _EXECUTING:
+                    self._broadcast(MsgType.EXECUTING, task)
+        if self.now >= self._due.rebroadcast:
+            self._due.rebroadcast = self.now + timing.rebroadcast
+            for task, belief in self.tasks.items():
+                if belief.state is TaskState.ACHIEVED:
+                    self._broadcast(MsgType.ACHIEVED, task)
+        if self.now >= self._due.query:
+            self._due.query = self.now + timing.query
+            for task, belief in self.tasks.items():
+                if belief.state is TaskState.SELF_INEXEC_WAIT_SYNC and belief.owner not in (
+                    self.me,
+                    None,
+                ):
+                    self._out.append(self._copy(MsgType.QUERY_LEADER, belief.owner, task))
+        if timing.beacon is not None and self.now >= self._due.beacon:
+            self._due.beacon = self.now + timing.beacon
+            about = next(iter(self.specs), None)
+            if about is not None:
+                self._broadcast(MsgType.MY_LOCATION, about)
+
+    # ---- stepping the FSMs ----
+
+    def _local(self, task: int, event: LocalTaskEvent) -> TaskStep:
+        return self._step(task, event, self.me, None)
+
+    def _step(self, task: int, event: TaskEvent, sender: str, msg: Message | None) -> TaskStep:
+        """One step of the task model of `task`, with its emits, owner and effects."""
+        belief = self.tasks[task]
+        result = step(belief.state, event, self.guards(task, sender, msg))
+        if result.ignored:
+            return result
+        for emit in result.emit:
+            for dst in self._recipients(emit.to, event, task, sender):
+                self._out.append(
+                    self._copy(emit.msg_type, dst, task, self._arg(emit.msg_type, task))
+                )
+        new_owner = self._new_owner(result.owner, task, sender, msg)
+        arg = msg.arg if msg is not None else frozenset()
+        before = self.book.coal
+        self.book = self.book.after(
+            result.do,
+            self.me,
+            sender,
+            arg,
+            lambda: self._team(task),
+            lambda robot: self.cost(robot, task),
+        )
+        if self.book.coal != before:
+            self._coal_since = self.now
+        belief.state = result.state
+        belief.owner = new_owner
+        self._arm(belief, result.timers)
+        return result
+
+    def guards(self, task: int, sender: str, msg: Message | None) -> Guards:
+        """The guard binding for (this robot, `task`, `sender`, `msg`)."""
+        return Guards(self, task, sender, msg)
+
+    def _arm(self, belief: TaskBelief, timers: tuple[TaskTimer, ...]) -> None:
+        belief.timer = timers[0] if timers else None
+        if belief.timer is TaskTimer.AUCTION_DEADLINE:
+            belief.expires = self.now + self.timing.auction_deadline
+        elif belief.timer is TaskTimer.HOLDER_TIMEOUT:
+            belief.expires = self.now + self.timing.holder_timeout
+        else:
+            belief.expires = math.inf
+
+    def _team(self, task: int) -> frozenset[str]:
+        return auction.team(self.book.bids, self.reqno(task), lambda r: self.cost(r, task))
+
+    def _leader(self, task: int) -> str | None:
+        return auction.leader(self.book.bids, self.reqno(task), lambda r: self.cost(r, task))
+
+    def _new_owner(
+        self, update: OwnerUpdate, task: int, sender: str, msg: Message | None
+    ) -> str | None:
+        """Spec `NewOwner`."""
+        match update:
+            case OwnerUpdate.KEEP:
+                return self.tasks[task].owner
+            case OwnerUpdate.NONE:
+                return None
+            case OwnerUpdate.SELF:
+                return self.me
+            case OwnerUpdate.SENDER:
+                return sender
+            case OwnerUpdate.ARG:
+                return None if msg is None else msg.holder()
+            case OwnerUpdate.LEADER:
+                return self._leader(task)
+
+    def _recipients(self, to: Recipient, event: TaskEvent, task: int, sender: str) -> list[str]:
+        """Spec `RecipientsOf`."""
+        me = self.me
+        owner = self.tasks[task].owner
+        match to:
+            case Recipient.ALL:
+                found: Iterable[str] = self.robots
+            case Recipient.SENDER:
+                found = {sender}
+            case Recipient.OWNER:
+                found = set() if owner is None else {owner}
+            case Recipient.LEADER:
+                leader = self._leader(task)
+                found = set() if leader is None else {leader}
+            case Recipient.MEMBERS:
+                if event in _CLOSING:
+                    found = self._team(task) - {self._leader(task)}
+                elif owner == me:
+                    found = self.partners()
+                else:
+                    found = set()
+            case Recipient.COSTLIEST:
+                partners = self.partners()
+                found = {self.costliest(partners, task)} if partners else set()
+        return sorted(set(found) - {me})
+
+    def _arg(self, msg_type: MsgType, task: int) -> frozenset[str]:
+        """Spec `ArgOf`."""
+        belief = self.tasks[task]
+        match msg_type:
+            case MsgType.AWARD_COAL_LEADER:
+                return self._team(task)
+            case MsgType.AWARD_COAL_MEMBER:
+                leader = self._leader(task)
+                return frozenset() if leader is None else frozenset({leader})
+            case MsgType.WARNING:
+                if belief.state is TaskState.ACHIEVED or belief.owner is None:
+                    return frozenset()
+                return frozenset({belief.owner})
+            case MsgType.LEADER_INFO:
+                partners = self.partners()
+                return frozenset({self.costliest(partners, task)}) if partners else frozenset()
+            case _:
+                return frozenset()
+
+    def _hear(self, msg: Message) -> None:
+        """Table 4.4 row 1 and Table 4.6 row 1: model the sender, note the time and costs."""
+        belief = self.robots.get(msg.src)
+        if belief is None:
+            belief = self.robots[msg.src] = RobotBelief(caps=msg.caps)
+        belief.heard = self.now
+        self.heard_about[msg.src, msg.task] = self.now
+        event = MSG_ROBOT_EVENT.get(msg.type, RobotEvent.HEARD_OTHER)
+        belief.state = robot_fsm.step(belief.state, event).state
+        self.known_costs[msg.src, msg.task] = msg.cost
+        for robot, value in msg.costs:
+            if robot != self.me:
+                self.known_costs[robot, msg.task] = value
+
+    # ---- output ----
+
+    def _copy(
+        self, msg_type: MsgType, dst: str, task: int, arg: frozenset[str] = frozenset()
+    ) -> Message:
+        return Message(
+            type=msg_type,
+            src=self.me,
+            dst=dst,
+            task=task,
+            arg=arg,
+            cost=self.cost(self.me, task),
+            costs=tuple((robot, self.cost(robot, task)) for robot in sorted(arg)),
+            sent_at=self.now,
+            caps=self.robot.capabilities,
+            info=self.specs[task],
+        )
+
+    def _broadcast(self, msg_type: MsgType, task: int) -> None:
+        for dst in sorted(self.robots):
+            self._out.append(self._copy(msg_type, dst, task))
+
+    def _flush(self) -> list[Message]:
+        out, self._out = self._out, []
+        self.counters.sent += len(out)
+        return out
+
+    def _learn(self, task: Task) -> None:
+        self.specs[task.id] = task
+        self.tasks[task.id] = TaskBelief()
