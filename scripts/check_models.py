@@ -40,6 +40,7 @@ class Job:
     expect_violation: str | None = None
     mutation: dict | None = None
     constraint: str | None = None
+    exhaustive: bool = False
 
 
 @dataclass
@@ -60,7 +61,8 @@ def load_jobs(manifest: dict, only: set[str] | None) -> list[Job]:
     """Turn spec/manifest.json into the list of checker runs."""
     jobs: list[Job] = []
     for m in manifest["models"]:
-        jobs.append(Job("model", m["name"], m["cfg"], m["max_states"]))
+        exhaustive = m.get("exhaustive", False)
+        jobs.append(Job("model", m["name"], m["cfg"], m["max_states"], exhaustive=exhaustive))
     for r in manifest.get("reachability", []):
         jobs.append(
             Job(
@@ -149,25 +151,32 @@ def run_job(job: Job, tla: str) -> Outcome:
         proc = subprocess.run(cmd, cwd=work, capture_output=True, text=True)
         seconds = time.monotonic() - start
     result = parse_json(proc.stdout)
-    status = result.get("status", "error")
     stats = result.get("stats", {})
+    status = result.get("status", "error")
     violated = violated_name(result)
-    states = int(stats.get("states_explored", 0))
-    depth = int(stats.get("max_depth", 0))
-    if status in ("ok", "success", "max_states_exceeded"):
-        ok = job.expect_violation is None
-        detail = "exhausted" if status != "max_states_exceeded" else "bound reached"
-    elif violated is not None:
-        ok = job.expect_violation == violated
-        detail = f"violates {violated}"
-    else:
-        ok = False
-        detail = (proc.stderr.strip().splitlines() or ["checker failed"])[-1]
-    if not ok and job.expect_violation and violated is None and status != "error":
-        detail = f"{detail}; expected a violation of {job.expect_violation}"
+    ok, detail = judge(job, status, violated)
+    if detail == "checker failed":
+        detail = (proc.stderr.strip().splitlines() or [detail])[-1]
     if not ok:
         detail += "\n" + counterexample_text(result, proc)
+    states = int(stats.get("states_explored", 0))
+    depth = int(stats.get("max_depth", 0))
     return Outcome(job, status, violated, states, depth, seconds, ok, detail)
+
+
+def judge(job: Job, status: str, violated: str | None) -> tuple[bool, str]:
+    """Whether a run's status and violated property are what the manifest expects."""
+    if status in ("ok", "success", "max_states_exceeded"):
+        bounded = status == "max_states_exceeded"
+        if bounded and job.exhaustive:
+            return False, "bound reached, but the manifest asks for an exhaustive search"
+        detail = "bound reached" if bounded else "exhausted"
+        if job.expect_violation:
+            return False, f"{detail}; expected a violation of {job.expect_violation}"
+        return True, detail
+    if violated is not None:
+        return job.expect_violation == violated, f"violates {violated}"
+    return False, "checker failed"
 
 
 def parse_json(stdout: str) -> dict:

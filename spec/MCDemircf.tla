@@ -10,7 +10,8 @@ EXTENDS Demircf
 NeverAchieved == ~\E t \in Tasks : done[t]
 NeverCoalitionAchieves == ~\E t \in Tasks : ReqNo[t] > 1 /\ done[t]
 NeverAchievedAfterCrash ==
-    ~\E r \in Robots, t \in Tasks : ~alive[r] /\ tstate[r][t] \in ExecutionTaskStates /\ done[t]
+    ~\E r \in Robots, t \in Tasks :
+        ~alive[r] /\ tstate[r][t] \in ExecutionTaskStates /\ done[t] /\ r \notin achievers[t]
 NeverFalseFailureRepaired ==
     ~(faults.suspicions > 0 /\ \A r, q \in Robots : alive[r] /\ alive[q] => rstate[r][q] # "failed")
 NeverParallelExecution == ~\E t \in Tasks : ParallelExecution(t)
@@ -52,10 +53,12 @@ GuideJoin ==
     /\ \A r \in Robots : tstate[r]["t2"] = "available"
     /\ \A r \in Robots \ {"r1"} : tstate[r]["t1"] # "self_auctioned"
 
-\* As GuideCoalition, but r2 may crash once it works on t1 (and nobody else may).
+\* As GuideCoalition, but r2 crashes once awarded t1, before t1 is achieved: the
+\* leader must notice, drop the coalition and re-form it with r3.
 GuideCrashRecovery ==
     /\ faults.losses = 0 /\ alive["r1"] /\ alive["r3"]
-    /\ ~alive["r2"] => tstate["r2"]["t1"] \in ExecutionTaskStates
+    /\ ~alive["r2"] => tstate["r2"]["t1"] = "awarded"
+    /\ alive["r2"] => ~done["t1"]
     /\ \A r \in Robots : tstate[r]["t2"] = "available"
     /\ \A r \in Robots \ {"r1"} : tstate[r]["t1"] # "self_auctioned"
 
@@ -99,4 +102,12 @@ MC_c_SoftDeps == [t \in MC_c_Tasks |-> {}]
 MC_c_Cost == [r \in MC_c_Robots |-> [t \in MC_c_Tasks |->
                  CASE r = "r1" /\ t = "t1" -> 2 [] r = "r2" /\ t = "t1" -> 1
                    [] r = "r1" /\ t = "t2" -> 3 [] r = "r2" /\ t = "t2" -> 4]]
+\* ---- model d: 2 robots, 1 single-robot task, no faults: small enough to exhaust ----
+MC_d_Robots == {"r1", "r2"}
+MC_d_Tasks == {"t1"}
+MC_d_RobotCaps == [r \in MC_d_Robots |-> {"BUMPER"}]
+MC_d_ReqCap == [t \in MC_d_Tasks |-> {"BUMPER"}]
+MC_d_ReqNo == [t \in MC_d_Tasks |-> 1]
+MC_d_Deps == [t \in MC_d_Tasks |-> {}]
+MC_d_Cost == [r \in MC_d_Robots |-> [t \in MC_d_Tasks |-> IF r = "r1" THEN 2 ELSE 1]]
 =============================================================================

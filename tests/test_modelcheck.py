@@ -49,8 +49,11 @@ def test_every_model_holds_all_safety_properties_within_its_bound(tmp_path: Path
         "a_two_robots_loss",
         "b_coalition_crash",
         "c_heterogeneous",
+        "d_one_task_exhaustive",
     }
     assert all(r["ok"] and r["violated"] is None and r["states"] > 1000 for r in results)
+    exhausted = {r["name"] for r in results if r["status"] not in ("max_states_exceeded",)}
+    assert exhausted == {"d_one_task_exhaustive"}
 
 
 def test_every_mutant_is_caught_by_the_property_it_breaks(tmp_path: Path) -> None:

@@ -80,3 +80,42 @@ def test_every_table_row_starts_in_a_state_the_mission_model_knows() -> None:
     assert len(rows) > 100
     for row in rows:
         assert row[3:].split('"', 1)[0] in TASK_STATES, row
+
+
+def test_every_guide_is_defined_in_the_checking_module() -> None:
+    mc = (SPEC / "MCDemircf.tla").read_text()
+    m = manifest()
+    for entry in m["reachability"] + m["mutants"]:
+        if "constraint" in entry:
+            assert f"\n{entry['constraint']} ==" in mc, entry
+
+
+def test_prepare_adds_the_guiding_constraint(tmp_path: Path) -> None:
+    job = check_models.Job(
+        "reach",
+        "x",
+        "models/b_coalition_crash.cfg",
+        10,
+        ("NeverCoalitionAchieves",),
+        "NeverCoalitionAchieves",
+        constraint="GuideCoalition",
+    )
+    cfg = check_models.prepare(job, tmp_path).read_text()
+    assert "CONSTRAINT GuideCoalition\nINVARIANTS\n    NeverCoalitionAchieves\n" in cfg
+
+
+def test_judge_requires_exhaustion_where_the_manifest_asks_for_it() -> None:
+    bounded = check_models.Job("model", "d", "models/d_one_task_exhaustive.cfg", 10)
+    exhaustive = check_models.Job(
+        "model", "d", "models/d_one_task_exhaustive.cfg", 10, exhaustive=True
+    )
+    assert check_models.judge(bounded, "max_states_exceeded", None)[0]
+    assert not check_models.judge(exhaustive, "max_states_exceeded", None)[0]
+    assert check_models.judge(exhaustive, "ok", None) == (True, "exhausted")
+
+
+def test_judge_wants_the_named_violation() -> None:
+    reach = check_models.Job("reach", "r", "models/c_heterogeneous.cfg", 10, (), "NeverAchieved")
+    assert check_models.judge(reach, "invariant_violated", "NeverAchieved")[0]
+    assert not check_models.judge(reach, "invariant_violated", "TypeOK")[0]
+    assert not check_models.judge(reach, "ok", None)[0]
