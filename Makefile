@@ -5,7 +5,7 @@ VPY       := $(VENV)/bin/python
 STAMP     := $(VENV)/.installed
 TLA_STAMP := $(VENV)/.tla-path
 
-.PHONY: help setup check generate test lint demo clean
+.PHONY: help setup check generate test lint fuzz demo clean
 
 help: ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  %-10s %s\n", $$1, $$2}'
@@ -35,6 +35,10 @@ test: setup ## lint, drift check, model checking, mutants and the Python tests
 	$(VPY) -m ruff check .
 	$(VPY) -m demircf generate --check
 	TLA_BIN="$$(cat $(TLA_STAMP))" $(VPY) -m pytest $(PYTEST_ARGS)
+
+N ?= 2000
+fuzz: setup ## fuzz message orderings and faults with N examples (make fuzz N=2000)
+	FUZZ_EXAMPLES=$(N) FUZZ_PROGRESS=1 $(VPY) -m pytest -q -s tests/test_fuzz_protocol.py
 
 demo: setup ## run the reference mission (the simulator is not built yet)
 	$(VPY) -m demircf demo

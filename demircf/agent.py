@@ -75,7 +75,8 @@ class Timing:
         rebroadcast: period of ACHIEVED re-broadcasts of known-achieved tasks.
         query: period of QUERY_LEADER while a coalition member waits for synchronization.
         beacon: period of MY_LOCATION beacons, None for none (any message is a sign of life).
-        retry: base pause after a failed auction before selecting again (jittered).
+        retry: a failed auction pauses selection for a time drawn uniformly from
+            [0, retry), so that robots whose auctions keep colliding drift apart.
         max_age: copies older than this are stale and ignored.
     """
 
@@ -86,7 +87,7 @@ class Timing:
     rebroadcast: float = 5.0
     query: float = 2.0
     beacon: float | None = None
-    retry: float = 1.0
+    retry: float = 8.0
     max_age: float = math.inf
 
 
@@ -250,14 +251,34 @@ class RobotAgent:
         )
 
     def candidates(self) -> Sequence[int]:
-        """Tasks this free robot may announce now (spec `RobotSelectTask`)."""
+        """Tasks this free robot may announce now (spec `RobotSelectTask`).
+
+        A robot waiting for the outcome of an auction it may have bid in (a task it is
+        capable of in others_auctioned) announces nothing, so that an award does not
+        find it busy with an auction of its own; nor does it during the pause after a
+        failed auction of its own.
+        """
         if not self.free() or self.now < self.quiet_until:
+            return ()
+        if any(
+            b.state is TaskState.OTHERS_AUCTIONED and self.capable(t) for t, b in self.tasks.items()
+        ):
             return ()
         return [
             task
             for task, belief in self.tasks.items()
             if belief.state in _OPEN and self.capable(task) and self.deps_believed_achieved(task)
         ]
+
+    def executable(self, task: int) -> bool:
+        """Whether reqno capable robots, this one included, are believed alive (§4.4)."""
+        reqcap = self.specs[task].reqcap
+        alive = sum(
+            1
+            for belief in self.robots.values()
+            if reqcap <= belief.caps and belief.state is not RobotState.FAILED
+        )
+        return self.reqno(task) <= 1 + alive
 
     # ---- inputs ----
 
@@ -289,7 +310,12 @@ class RobotAgent:
             return self._flush()
         self._step(msg.task, event, msg.src, msg)
         belief = self.tasks[msg.task]
-        if belief.timer is TaskTimer.HOLDER_TIMEOUT and msg.src == belief.owner:
+        if (
+            msg.type is MsgType.EXECUTING
+            and belief.state is TaskState.OTHERS_INEXEC
+            and msg.src == belief.owner
+        ):
+            # §4.8.2: the holder's EXECUTING heartbeats show the task is still in execution.
             belief.expires = self.now + self.timing.holder_timeout
         return self._flush()
 
@@ -380,7 +406,7 @@ class RobotAgent:
             )
             self._local(task, event)
             if event is LocalTaskEvent.AUCTION_FAILED:
-                self.quiet_until = self.now + self.timing.retry * (1.0 + self._rng.random())
+                self.quiet_until = self.now + self._rng.uniform(0.0, self.timing.retry)
         elif belief.timer is TaskTimer.HOLDER_TIMEOUT:
             self._local(task, LocalTaskEvent.TIMEOUT)
 

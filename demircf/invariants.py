@@ -35,13 +35,14 @@ def safety(agents: Mapping[str, RobotAgent], world: StandIn) -> list[str]:
             if state in EXECUTION_TASK_STATES and not agent.capable(task):
                 found.append(f"ExecutorsCapable: {name} works on {task}")
             if state is TaskState.SELF_INEXEC and agent.reqno(task) > 1:
-                synced = (
-                    agent.partners() <= agent.book.synced
-                    if belief.owner == name
-                    else belief.owner in agent.coal
-                )
-                if not synced:
-                    found.append(f"SyncBeforeJointExecution: {name} executes {task}")
+                if belief.owner == name:
+                    unsynced = sorted(agent.partners() - agent.book.synced)
+                else:
+                    unsynced = [] if belief.owner in agent.coal else [str(belief.owner)]
+                if unsynced:
+                    found.append(
+                        f"SyncBeforeJointExecution: {name} executes {task} unsynced {unsynced}"
+                    )
     for task in sorted(world.done):
         if len(world.achievers.get(task, ())) < world.specs[task].reqno:
             found.append(f"JointAchievement: {task} achieved by {sorted(world.achievers[task])}")

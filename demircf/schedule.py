@@ -23,6 +23,7 @@ from demircf.invariants import Monitor, agree, believed_achieved
 from demircf.messages import Message
 from demircf.mission import Dependency, DepKind, Mission, Robot, Task
 from demircf.standin import StandIn
+from generated.messages import MsgType
 from generated.task_fsm import TaskState
 
 FUZZ_TIMING = Timing(
@@ -32,11 +33,20 @@ FUZZ_TIMING = Timing(
     heartbeat=2.0,
     rebroadcast=4.0,
     query=2.0,
-    retry=1.0,
+    retry=6.0,
 )
 """Timer lengths for schedules: short, so that healing settles in few rounds."""
 
-PARALLEL_BOUND = 6
+KNOWN_SPEC_DEFECTS = ("SyncBeforeJointExecution after SwapMember",)
+"""Violations of the spec itself that `Sandbox(waive_known=True)` does not report.
+
+A leader executing a coalition task that accepts a cheaper joiner (JoinerCheaper,
+SwapMember) keeps executing with a partner it has not heard SYNCHRONIZATION from, until
+the joiner's synchronization arrives: `SyncBeforeJointExecution` is false in between,
+in the spec as in the runtime (tests/corpus/join_swap_unsynced.json).
+"""
+
+PARALLEL_BOUND = 4
 """Healing rounds two robots may execute one single-robot task before it is a violation."""
 
 OPS = ("deliver", "drop", "dup", "crash", "tick", "advance", "suspect", "fire")
@@ -144,8 +154,11 @@ class Sandbox:
         scenario: Scenario,
         timing: Timing = FUZZ_TIMING,
         agent: AgentFactory = RobotAgent,
+        waive_known: bool = False,
     ) -> None:
         self.scenario = scenario
+        self.waive_known = waive_known
+        self.accepted: dict[tuple[str, int], set[str]] = {}
         mission = scenario.mission()
         self.agents: dict[str, RobotAgent] = {}
         for robot in mission.robots:
@@ -169,7 +182,26 @@ class Sandbox:
         """Take one step and return the invariant violations after it."""
         op, args = step[0], [int(a) for a in step[1:]]
         getattr(self, f"_op_{op}")(*args)
-        return self.monitor.check()
+        return self.check()
+
+    def check(self) -> list[str]:
+        """The monitor's violations, without the known spec defects when they are waived."""
+        return [v for v in self.monitor.check() if not self._waived(v)]
+
+    def _waived(self, violation: str) -> bool:
+        """A SyncBeforeJointExecution whose unsynced partners all joined by JOIN_ACCEPT."""
+        if not self.waive_known or not violation.startswith("SyncBeforeJointExecution"):
+            return False
+        words = violation.split(" ", 4)
+        leader, task = words[1], int(words[3])
+        unsynced = set(json.loads(words[4].removeprefix("unsynced ").replace("'", '"')))
+        return unsynced <= self.accepted.get((leader, task), set())
+
+    def _send(self, out: list[Message]) -> None:
+        for msg in out:
+            if msg.type is MsgType.JOIN_ACCEPT:
+                self.accepted.setdefault((msg.src, msg.task), set()).add(msg.dst)
+        self.inflight.extend(out)
 
     def _robot(self, index: int) -> str:
         return self.names[index % len(self.names)]
@@ -180,7 +212,7 @@ class Sandbox:
     def _deliver(self, msg: Message) -> None:
         if msg.dst in self.alive:
             self.delivered += 1
-            self.inflight.extend(self.agents[msg.dst].receive(self.now, msg))
+            self._send(self.agents[msg.dst].receive(self.now, msg))
 
     def _op_deliver(self, index: int = 0) -> None:
         pick = self._pick(index)
@@ -205,7 +237,7 @@ class Sandbox:
         name = self._robot(robot)
         if name in self.alive:
             seen = self.world.perceive(name, self.agents, self.alive)
-            self.inflight.extend(self.agents[name].tick(self.now, seen))
+            self._send(self.agents[name].tick(self.now, seen))
 
     def _op_advance(self, units: int = 1) -> None:
         self.now += max(0, units)
@@ -215,7 +247,7 @@ class Sandbox:
         agent = self.agents[name]
         if name in self.alive and suspected != name:
             agent.suspect(suspected)
-            self.inflight.extend(agent.tick(self.now))
+            self._send(agent.tick(self.now))
 
     def _op_fire(self, robot: int = 0, task: int = 0) -> None:
         name = self._robot(robot)
@@ -223,7 +255,7 @@ class Sandbox:
         armed = sorted(t for t, b in agent.tasks.items() if b.timer is not None)
         if name in self.alive and armed:
             agent.fire_timer(armed[task % len(armed)])
-            self.inflight.extend(agent.tick(self.now))
+            self._send(agent.tick(self.now))
 
     # ---- healing ----
 
@@ -262,7 +294,7 @@ class Sandbox:
                 self._deliver(self.inflight.pop(0))
             for name in sorted(self.alive):
                 self._op_tick(self.names.index(name))
-            found = self.monitor.check()
+            found = self.check()
             found += self._parallel(parallel)
             if found:
                 return found
@@ -306,9 +338,14 @@ class Outcome:
         return not self.violations
 
 
-def run(schedule: Schedule, agent: AgentFactory = RobotAgent, heal_rounds: int = 300) -> Outcome:
+def run(
+    schedule: Schedule,
+    agent: AgentFactory = RobotAgent,
+    heal_rounds: int = 300,
+    waive_known: bool = False,
+) -> Outcome:
     """Run the steps, checking safety after each, then heal and check liveness."""
-    box = Sandbox(schedule.scenario, agent=agent)
+    box = Sandbox(schedule.scenario, agent=agent, waive_known=waive_known)
     for index, each in enumerate(schedule.steps):
         found = box.apply(each)
         if found:

@@ -19,6 +19,10 @@ class Candidates(Protocol):
         """Tasks the robot may announce now, in topological order (`RobotSelectTask`)."""
         ...
 
+    def executable(self, task: int) -> bool:
+        """Whether enough capable robots are believed alive for the task's reqno (§4.4)."""
+        ...
+
     def cost(self, robot: str, task: int) -> float:
         """A robot's cost for a task."""
         ...
@@ -38,8 +42,13 @@ class Selector(Protocol):
 
 
 def cheapest_candidate(agent: Candidates) -> int | None:
-    """The candidate with the lowest own cost (ties: the earlier in topological order)."""
+    """The executable candidate with the lowest own cost (ties: the earlier in topological
+    order); a candidate that is not executable only when no other is, since the belief
+    that its robots failed may be false."""
     options = agent.candidates()
     if not options:
         return None
-    return min(enumerate(options), key=lambda pair: (agent.cost(agent.me, pair[1]), pair[0]))[1]
+    return min(
+        enumerate(options),
+        key=lambda pair: (not agent.executable(pair[1]), agent.cost(agent.me, pair[1]), pair[0]),
+    )[1]
