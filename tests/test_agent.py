@@ -1,0 +1,216 @@
+"""Unit tests of the agent runtime: auctions (§4.6), coalitions (§4.7), precautions
+(Tables 4.4-4.6), direct execution (§6.4) and message validation."""
+
+from __future__ import annotations
+
+import math
+
+from demircf.agent import Perception, RobotAgent, Timing
+from demircf.messages import Message, problem
+from demircf.mission import Mission, Robot, Task
+from generated.messages import MsgType
+from generated.robot_fsm import RobotState
+from generated.task_fsm import LocalTaskEvent, TaskState
+
+S = TaskState
+TIMING = Timing(auction_deadline=2.0, holder_timeout=10.0, silence=20.0, retry=100.0)
+
+
+def team(costs: dict[str, dict[int, float]], reqno: dict[int, int]) -> dict[str, RobotAgent]:
+    robots = [Robot(r, frozenset({"A"}), 1.0, (0.0, 0.0)) for r in costs]
+    mission = Mission([Task(t, "T", frozenset({"A"}), (), n) for t, n in reqno.items()], robots)
+    return {
+        r.id: RobotAgent(r, mission, lambda task, row=costs[r.id]: row[task.id], TIMING)
+        for r in robots
+    }
+
+
+def route(agents: dict[str, RobotAgent], out: list[Message], now: float, drop=()) -> None:
+    """Deliver copies (and what they cause) until none is left."""
+    queue = list(out)
+    while queue:
+        msg = queue.pop(0)
+        if msg.dst in agents and msg.type not in drop:
+            queue += agents[msg.dst].receive(now, msg)
+
+
+def auction(agents: dict[str, RobotAgent], auctioneer: str, task: int, now: float = 0.0) -> None:
+    agent = agents[auctioneer]
+    agent.quiet_until = math.inf
+    agent.now = now
+    route(agents, select(agent, task), now)
+
+
+def close(agents: dict[str, RobotAgent], name: str, now: float) -> None:
+    for other in agents.values():
+        other.quiet_until = math.inf
+    route(agents, agents[name].tick(now), now)
+
+
+def select(agent: RobotAgent, task: int) -> list[Message]:
+    """DPTSS chose `task`: the Select event (spec `RobotSelectTask`)."""
+    agent._local(task, LocalTaskEvent.SELECT)
+    return agent._flush()
+
+
+def test_auction_awards_the_cheapest_bidder_at_the_deadline() -> None:
+    agents = team({"R1": {0: 5}, "R2": {0: 1}, "R3": {0: 3}}, {0: 1})
+    auction(agents, "R1", 0)
+    assert agents["R1"].book.bids == {"R1", "R2", "R3"}
+    close(agents, "R1", 1.0)
+    assert agents["R1"].state(0) is S.SELF_AUCTIONED
+    close(agents, "R1", 2.0)
+    assert agents["R2"].state(0) is S.AWARDED
+    assert agents["R1"].state(0) is S.OTHERS_INEXEC  # CONFIRM from the leader
+    assert agents["R3"].state(0) is S.OTHERS_AUCTIONED
+
+
+def test_auction_cancelled_below_reqno() -> None:
+    agents = team({"R1": {0: 1}, "R2": {0: 2}}, {0: 2})
+    agents["R1"].quiet_until = math.inf
+    out = select(agents["R1"], 0)
+    route(agents, out, 0.0, drop={MsgType.BID})
+    close(agents, "R1", 2.0)
+    assert agents["R1"].state(0) is S.AVAILABLE
+    assert agents["R2"].state(0) is S.AVAILABLE  # CANCEL_AUCTION from its owner
+
+
+def test_several_auctions_at_once_bidders_bid_in_each() -> None:
+    agents = team({"R1": {0: 1, 1: 9}, "R2": {0: 9, 1: 1}, "R3": {0: 5, 1: 5}}, {0: 1, 1: 1})
+    auction(agents, "R1", 0)
+    auction(agents, "R2", 1)
+    assert agents["R3"].state(0) is S.OTHERS_AUCTIONED
+    assert agents["R3"].state(1) is S.OTHERS_AUCTIONED
+    assert "R3" in agents["R1"].book.bids and "R3" in agents["R2"].book.bids
+
+
+def test_conflicting_auctions_for_one_task_lower_cost_wins() -> None:
+    agents = team({"R1": {0: 4}, "R2": {0: 2}}, {0: 1})
+    for name in agents:
+        agents[name].quiet_until = math.inf
+    out = select(agents["R1"], 0) + select(agents["R2"], 0)
+    route(agents, out, 0.0)
+    assert agents["R2"].state(0) is S.SELF_AUCTIONED
+    assert agents["R1"].state(0) is S.OTHERS_AUCTIONED
+    close(agents, "R2", 2.0)
+    assert agents["R2"].state(0) in {S.AWARDED, S.SELF_INEXEC}
+
+
+def coalition() -> dict[str, RobotAgent]:
+    agents = team({"R1": {0: 3}, "R2": {0: 1}, "R3": {0: 6}}, {0: 2})
+    auction(agents, "R3", 0)
+    close(agents, "R3", 2.0)
+    return agents
+
+
+def test_coalition_leader_members_and_synchronization() -> None:
+    agents = coalition()
+    leader, member = agents["R2"], agents["R1"]
+    assert leader.owner(0) == "R2" and leader.coal == {"R1", "R2"}
+    assert member.owner(0) == "R2" and member.coal == {"R1", "R2"}
+    assert agents["R3"].state(0) is S.OTHERS_INEXEC
+    route(agents, member.tick(3.0), 3.0)  # StartExec: SYNCHRONIZATION to the leader
+    assert member.state(0) is S.SELF_INEXEC_WAIT_SYNC
+    route(agents, leader.tick(3.0), 3.0)  # StartExec: the leader waits for its member
+    assert leader.state(0) is S.SELF_INEXEC_WAIT_SYNC and leader.book.synced == set()
+    for now in (5.0, 5.5):  # QUERY_LEADER counts as the member's synchronization
+        for agent in (member, leader):
+            route(agents, agent.tick(now), now)
+    assert leader.book.synced == {"R1"}
+    assert leader.state(0) is S.SELF_INEXEC and member.state(0) is S.SELF_INEXEC
+
+
+def test_cheaper_free_robot_joins_and_the_costliest_is_released() -> None:
+    agents = team({"R1": {0: 3}, "R2": {0: 1}, "R3": {0: 6}, "R4": {0: 2}}, {0: 2})
+    newcomer = agents.pop("R4")
+    auction(agents, "R3", 0)
+    close(agents, "R3", 2.0)
+    for now in (3.0, 5.0, 5.5):
+        for name in ("R1", "R2"):
+            route(agents, agents[name].tick(now), now)
+    agents["R4"] = newcomer
+    leader_info = Message(
+        MsgType.LEADER_INFO,
+        "R2",
+        "R4",
+        0,
+        frozenset({"R1"}),
+        1.0,
+        (("R1", 3.0),),
+        5.5,
+        frozenset({"A"}),
+    )
+    route(agents, newcomer.receive(5.5, leader_info), 5.5)
+    assert agents["R2"].coal == {"R2", "R4"}
+    assert agents["R1"].state(0) is S.OTHERS_INEXEC  # RELEASE
+    assert newcomer.state(0) is S.AWARDED and newcomer.owner(0) == "R2"
+
+
+def test_direct_execution_when_the_only_capable_robot_alive() -> None:
+    agents = team({"R1": {0: 1}, "R2": {0: 2}}, {0: 1})
+    agents["R1"].suspect("R2")
+    out = agents["R1"].tick(0.0)
+    assert agents["R1"].state(0) is S.SELF_INEXEC
+    assert {m.type for m in out} == {MsgType.EXECUTING}
+
+
+def test_precaution_warning_for_an_achieved_task() -> None:
+    agents = team({"R1": {0: 1}, "R2": {0: 2}}, {0: 1})
+    agents["R1"].suspect("R2")
+    agents["R1"].tick(0.0)
+    agents["R1"].tick(1.0, Perception(achieved=frozenset({0})))
+    assert agents["R1"].state(0) is S.ACHIEVED
+    auction(agents, "R2", 0, now=1.0)  # Table 4.4 row 3: WARNING, the auctioneer learns it
+    assert agents["R2"].state(0) is S.ACHIEVED
+
+
+def test_precaution_only_the_cheaper_executor_continues() -> None:
+    agents = team({"R1": {0: 1}, "R2": {0: 2}}, {0: 1})
+    agents["R1"].suspect("R2")
+    agents["R2"].suspect("R1")
+    out = agents["R1"].tick(0.0) + agents["R2"].tick(0.0)
+    route(agents, out, 0.0)  # Table 4.4 row 4
+    assert agents["R1"].state(0) is S.SELF_INEXEC
+    assert agents["R2"].state(0) is S.OTHERS_INEXEC
+
+
+def test_precaution_holder_timeout_and_silence() -> None:
+    agents = team({"R1": {0: 1}, "R2": {0: 2}}, {0: 1})
+    auction(agents, "R2", 0)
+    r1 = agents["R1"]
+    r1.quiet_until = math.inf
+    r1.tick(9.0)
+    assert r1.state(0) is S.OTHERS_AUCTIONED
+    r1.tick(10.5)  # Table 4.5 row 3
+    assert r1.state(0) is S.UNCERTAIN
+    r1.tick(30.0)  # Table 4.5 row 1
+    assert r1.robots["R2"].state is RobotState.FAILED
+
+
+def test_unknown_robot_and_task_are_learnt() -> None:
+    agents = team({"R1": {0: 1}}, {0: 1})
+    r1 = agents["R1"]
+    online = Task(7, "T", frozenset({"A"}))
+    msg = Message(
+        MsgType.EXECUTING, "R9", "R1", 7, cost=2.0, sent_at=0.0, caps=frozenset({"A"}), info=online
+    )
+    r1.receive(0.0, msg)  # Table 4.4 rows 1-2
+    assert r1.robots["R9"].state is RobotState.EXECUTING
+    assert r1.state(7) is S.OTHERS_INEXEC and r1.owner(7) == "R9"
+
+
+def test_malformed_and_stale_messages_are_ignored() -> None:
+    agents = team({"R1": {0: 1}, "R2": {0: 2}}, {0: 1})
+    r1 = agents["R1"]
+    bad = [
+        "garbage",
+        Message(MsgType.AUCTION, "R2", "R2", 0),
+        Message(MsgType.AUCTION, "R2", "R1", 0, cost=math.nan),
+        Message(MsgType.AWARD_COAL_MEMBER, "R2", "R1", 0),
+        Message(MsgType.AUCTION, "R2", "R1", 0, sent_at=5.0),
+    ]
+    for msg in bad:
+        assert r1.receive(1.0, msg) == []
+    assert len(r1.counters.rejected) == len(bad)
+    assert r1.state(0) is S.AVAILABLE
+    assert problem(Message(MsgType.BID, "R2", "R1", 0, sent_at=0.0), 10.0, max_age=5.0)
