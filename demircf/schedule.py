@@ -23,7 +23,6 @@ from demircf.invariants import Monitor, agree, believed_achieved
 from demircf.messages import Message
 from demircf.mission import Dependency, DepKind, Mission, Robot, Task
 from demircf.standin import StandIn
-from generated.messages import MsgType
 from generated.task_fsm import TaskState
 
 FUZZ_TIMING = Timing(
@@ -36,15 +35,6 @@ FUZZ_TIMING = Timing(
     retry=6.0,
 )
 """Timer lengths for schedules: short, so that healing settles in few rounds."""
-
-KNOWN_SPEC_DEFECTS = ("SyncBeforeJointExecution after SwapMember",)
-"""Violations of the spec itself that `Sandbox(waive_known=True)` does not report.
-
-A leader executing a coalition task that accepts a cheaper joiner (JoinerCheaper,
-SwapMember) keeps executing with a partner it has not heard SYNCHRONIZATION from, until
-the joiner's synchronization arrives: `SyncBeforeJointExecution` is false in between,
-in the spec as in the runtime (tests/corpus/join_swap_unsynced.json).
-"""
 
 PARALLEL_BOUND = 4
 """Healing rounds two robots may execute one single-robot task before it is a violation."""
@@ -154,11 +144,8 @@ class Sandbox:
         scenario: Scenario,
         timing: Timing = FUZZ_TIMING,
         agent: AgentFactory = RobotAgent,
-        waive_known: bool = False,
     ) -> None:
         self.scenario = scenario
-        self.waive_known = waive_known
-        self.accepted: dict[tuple[str, int], set[str]] = {}
         mission = scenario.mission()
         self.agents: dict[str, RobotAgent] = {}
         for robot in mission.robots:
@@ -185,22 +172,10 @@ class Sandbox:
         return self.check()
 
     def check(self) -> list[str]:
-        """The monitor's violations, without the known spec defects when they are waived."""
-        return [v for v in self.monitor.check() if not self._waived(v)]
-
-    def _waived(self, violation: str) -> bool:
-        """A SyncBeforeJointExecution whose unsynced partners all joined by JOIN_ACCEPT."""
-        if not self.waive_known or not violation.startswith("SyncBeforeJointExecution"):
-            return False
-        words = violation.split(" ", 4)
-        leader, task = words[1], int(words[3])
-        unsynced = set(json.loads(words[4].removeprefix("unsynced ").replace("'", '"')))
-        return unsynced <= self.accepted.get((leader, task), set())
+        """The spec's safety invariants that the agents violate now."""
+        return self.monitor.check()
 
     def _send(self, out: list[Message]) -> None:
-        for msg in out:
-            if msg.type is MsgType.JOIN_ACCEPT:
-                self.accepted.setdefault((msg.src, msg.task), set()).add(msg.dst)
         self.inflight.extend(out)
 
     def _robot(self, index: int) -> str:
@@ -342,10 +317,9 @@ def run(
     schedule: Schedule,
     agent: AgentFactory = RobotAgent,
     heal_rounds: int = 300,
-    waive_known: bool = False,
 ) -> Outcome:
     """Run the steps, checking safety after each, then heal and check liveness."""
-    box = Sandbox(schedule.scenario, agent=agent, waive_known=waive_known)
+    box = Sandbox(schedule.scenario, agent=agent)
     for index, each in enumerate(schedule.steps):
         found = box.apply(each)
         if found:

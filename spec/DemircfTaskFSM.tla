@@ -291,7 +291,8 @@ TaskTransitions == {
     R("uncertain", "RecvLeaderInfo", "ShouldNotJoin", "others_inexec", "sender", {}, {}),
     R("others_inexec", "RecvLeaderInfo", "ShouldJoin", "others_inexec", "keep", {<<"JOIN_REQUEST", "sender">>}, {}),
     R("achieved", "RecvLeaderInfo", "Always", "achieved", "keep", {<<"WARNING", "sender">>}, {}),
-    R("self_inexec", "RecvJoinRequest", "JoinerCheaper", "self_inexec", "keep",
+    \* A swap changes the coalition: the leader waits for the joiner's synchronization again.
+    R("self_inexec", "RecvJoinRequest", "JoinerCheaper", "self_inexec_wait_sync", "keep",
       {<<"JOIN_ACCEPT", "sender">>, <<"RELEASE", "costliest">>}, {"SwapMember"}),
     R("achieved", "RecvJoinRequest", "Always", "achieved", "keep", {<<"WARNING", "sender">>}, {}),
     R("available", "RecvJoinAccept", "Free", "awarded", "sender", {}, {"AdoptJoin"}),

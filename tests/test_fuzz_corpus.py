@@ -1,8 +1,9 @@
 """Regression schedules of tests/corpus/ (JSON, as `demircf replay` reads them).
 
-Each must pass on the real agents with the known spec defects waived; the join-swap
-schedule must also still show the spec defect it documents (KNOWN_SPEC_DEFECTS), so this
-test flips when the spec is fixed.
+Each must pass on the real agents.  join_swap_unsynced.json is the schedule with which
+the fuzzer found a defect of the spec itself: a leader that swapped in a cheaper joiner
+kept executing before the joiner's SYNCHRONIZATION (SyncBeforeJointExecution).  The spec
+now sends the leader back to waiting for synchronization after the swap.
 """
 
 from __future__ import annotations
@@ -12,24 +13,42 @@ from pathlib import Path
 import pytest
 
 from demircf.cli import main
-from demircf.schedule import Schedule, run
+from demircf.messages import Message
+from demircf.schedule import Sandbox, Schedule, run
+from generated.messages import MsgType
+from generated.task_fsm import TaskState
 
-CORPUS = sorted((Path(__file__).parent / "corpus").glob("*.json"))
+CORPUS_DIR = Path(__file__).parent / "corpus"
+CORPUS = sorted(CORPUS_DIR.glob("*.json"))
 
 
 @pytest.mark.parametrize("path", CORPUS, ids=[p.stem for p in CORPUS])
 def test_corpus_schedule_passes(path: Path) -> None:
-    outcome = run(Schedule.load(path), waive_known=True)
+    outcome = run(Schedule.load(path))
     assert outcome.ok, outcome.violations
 
 
-def test_join_swap_shows_the_spec_defect() -> None:
-    outcome = run(Schedule.load(Path(__file__).parent / "corpus" / "join_swap_unsynced.json"))
-    assert outcome.violations == ["SyncBeforeJointExecution: R1 executes 2 unsynced ['R2']"]
+class SwapWatch(Sandbox):
+    """A sandbox that records the leader's task state whenever it accepts a joiner."""
+
+    swaps: list[TaskState]
+
+    def _send(self, out: list[Message]) -> None:
+        for msg in out:
+            if msg.type is MsgType.JOIN_ACCEPT:
+                self.swaps.append(self.agents[msg.src].tasks[msg.task].state)
+        super()._send(out)
+
+
+def test_join_swap_resynchronizes_before_joint_execution() -> None:
+    box = SwapWatch(Schedule.load(CORPUS_DIR / "join_swap_unsynced.json").scenario)
+    box.swaps = []
+    assert box.heal() == []
+    assert box.swaps and all(s is TaskState.SELF_INEXEC_WAIT_SYNC for s in box.swaps)
 
 
 def test_replay_command(capsys: pytest.CaptureFixture[str]) -> None:
-    path = str(Path(__file__).parent / "corpus" / "join_swap_unsynced.json")
-    assert main(["replay", path]) == 1
-    assert "SyncBeforeJointExecution" in capsys.readouterr().out
-    assert main(["replay", "--waive-known", path]) == 0
+    path = str(CORPUS_DIR / "join_swap_unsynced.json")
+    assert main(["replay", path]) == 0
+    assert "no violation" in capsys.readouterr().out
+    assert main(["replay", str(CORPUS_DIR / "missing.json")]) == 2

@@ -79,7 +79,7 @@ def schedules(draw: st.DrawFn, scenario: st.SearchStrategy[Scenario] | None = No
 
 def check(schedule: Schedule) -> None:
     """Run `schedule`; on a violation save it to `FAILURE` and fail."""
-    outcome = run(schedule, waive_known=True)
+    outcome = run(schedule)
     if PROGRESS is not None:
         PROGRESS.update()
     if not outcome.ok:

@@ -54,8 +54,8 @@ PAIR = Scenario(
 
 def fails_with_bug(schedule: Schedule) -> bool:
     """The bug shows: the schedule fails with the bug and passes without it."""
-    buggy = run(schedule, agent=CostBlindAgent, waive_known=True)
-    return not buggy.ok and run(schedule, waive_known=True).ok
+    buggy = run(schedule, agent=CostBlindAgent)
+    return not buggy.ok and run(schedule).ok
 
 
 def test_fuzzer_finds_the_seeded_bug(tmp_path) -> None:  # type: ignore[no-untyped-def]
@@ -66,9 +66,9 @@ def test_fuzzer_finds_the_seeded_bug(tmp_path) -> None:  # type: ignore[no-untyp
             max_examples=2000, deadline=None, suppress_health_check=list(HealthCheck)
         ),
     )
-    outcome = run(found, agent=CostBlindAgent, waive_known=True)
+    outcome = run(found, agent=CostBlindAgent)
     assert any("ParallelExecutionTransient" in v for v in outcome.violations), outcome.violations
-    assert run(found, waive_known=True).ok, "the schedule must pass without the bug"
+    assert run(found).ok, "the schedule must pass without the bug"
     saved = tmp_path / "bug.json"
     found.save(saved)
     assert Schedule.load(saved) == found

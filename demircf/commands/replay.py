@@ -22,11 +22,6 @@ def register(sub: Any) -> None:
         ),
     )
     parser.add_argument("file", type=Path, help="schedule JSON file")
-    parser.add_argument(
-        "--waive-known",
-        action="store_true",
-        help="do not report the known defects of the spec (demircf.schedule.KNOWN_SPEC_DEFECTS)",
-    )
     parser.add_argument("--rounds", type=int, default=300, help="healing rounds (300)")
     parser.add_argument("--json", action="store_true", help="print the outcome as JSON")
     parser.set_defaults(run=run)
@@ -42,7 +37,7 @@ def run(args: argparse.Namespace) -> int:
     except (OSError, ValueError, KeyError, TypeError) as error:
         print(f"demircf replay: {args.file}: {error}", file=sys.stderr)
         return 2
-    outcome = run_schedule(schedule, heal_rounds=args.rounds, waive_known=args.waive_known)
+    outcome = run_schedule(schedule, heal_rounds=args.rounds)
     box = outcome.sandbox
     report = {
         "file": str(args.file),
