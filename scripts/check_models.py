@@ -61,8 +61,16 @@ def load_jobs(manifest: dict, only: set[str] | None) -> list[Job]:
     """Turn spec/manifest.json into the list of checker runs."""
     jobs: list[Job] = []
     for m in manifest["models"]:
-        exhaustive = m.get("exhaustive", False)
-        jobs.append(Job("model", m["name"], m["cfg"], m["max_states"], exhaustive=exhaustive))
+        jobs.append(
+            Job(
+                "model",
+                m["name"],
+                m["cfg"],
+                m["max_states"],
+                constraint=m.get("constraint"),
+                exhaustive=m.get("exhaustive", False),
+            )
+        )
     for r in manifest.get("reachability", []):
         jobs.append(
             Job(

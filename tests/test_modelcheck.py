@@ -49,6 +49,7 @@ def test_every_model_holds_all_safety_properties_within_its_bound(tmp_path: Path
         "a_two_robots_loss",
         "b_coalition_crash",
         "c_heterogeneous",
+        "b_guided_join",
         "d_one_task_exhaustive",
     }
     assert all(r["ok"] and r["violated"] is None and r["states"] > 1000 for r in results)
