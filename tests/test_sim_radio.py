@@ -1,0 +1,104 @@
+"""The simulated radio (sim.radio): loss rate, range limit, partitions, bandwidth, buffers."""
+
+from __future__ import annotations
+
+import math
+import random
+from collections.abc import Sequence
+
+import pytest
+
+from demircf.network import Partition
+from sim.radio import Blackout, LossWindow, Radio, RadioConfig
+
+SPOTS = {"A": (0.0, 0.0), "B": (1.0, 0.0), "C": (5.0, 0.0)}
+
+
+def radio(
+    config: RadioConfig,
+    seed: int = 1,
+    partitions: Sequence[Partition] = (),
+    blackouts: Sequence[Blackout] = (),
+    losses: Sequence[LossWindow] = (),
+) -> Radio[str]:
+    air = Radio[str](config, SPOTS.__getitem__, random.Random(seed), partitions, blackouts, losses)
+    for robot in SPOTS:
+        air.attach(robot)
+    return air
+
+
+def delivered(air: Radio[str], robot: str) -> list[str]:
+    return [envelope.payload for envelope in air.attach(robot).receive()]
+
+
+def test_measured_loss_matches_the_rate() -> None:
+    air = radio(RadioConfig(loss=0.3, baud=math.inf, buffer_bytes=10**9))
+    sent = 20000
+    for index in range(sent):
+        air.transmit("A", [("B", str(index))])
+    air.advance(1.0)
+    received = len(delivered(air, "B"))
+    assert abs(1 - received / sent - 0.3) < 0.015
+
+
+def test_range_limit_holds() -> None:
+    air = radio(RadioConfig(range_m=2.0))
+    air.attach("A").broadcast("hello")
+    air.advance(1.0)
+    assert delivered(air, "B") == ["hello"]
+    assert delivered(air, "C") == []
+    assert [e.reason for e in air.trace if e.kind == "drop"] == ["range"]
+
+
+def test_partition_and_blackout_block_delivery() -> None:
+    cut = Partition([{"A"}, {"B", "C"}], 0.0, 10.0)
+    air = radio(RadioConfig(), partitions=[cut], blackouts=[Blackout(10.0, 20.0, frozenset("C"))])
+    air.attach("A").broadcast("cut")
+    air.advance(10.0)
+    air.attach("A").broadcast("dark")
+    air.advance(20.0)
+    air.attach("A").broadcast("open")
+    air.advance(30.0)
+    assert delivered(air, "B") == ["dark", "open"]
+    assert delivered(air, "C") == ["open"]
+
+
+def test_loss_window_overrides_the_base_rate() -> None:
+    air = radio(RadioConfig(), losses=[LossWindow(0.0, 5.0, 1.0)])
+    air.transmit("A", [("B", "lost")])
+    air.advance(5.0)
+    air.transmit("A", [("B", "kept")])
+    air.advance(6.0)
+    assert delivered(air, "B") == ["kept"]
+
+
+def test_bandwidth_spaces_frames_and_the_send_buffer_overflows() -> None:
+    config = RadioConfig(baud=9600, frame_bytes=32, buffer_bytes=1024, latency=0.0)
+    air = radio(config)
+    for index in range(40):
+        air.transmit("A", [("B", str(index))])
+    kept = 1024 // 32
+    assert sum(e.reason == "send-buffer" for e in air.trace) == 40 - kept
+    air.advance(config.air_time * kept - 1e-9)
+    assert len(delivered(air, "B")) == kept - 1
+    air.advance(config.air_time * kept)
+    assert delivered(air, "B") == [str(kept - 1)]
+
+
+def test_same_seed_same_fates() -> None:
+    def fates(seed: int) -> list[tuple[str, str]]:
+        air = radio(RadioConfig(loss=0.5), seed)
+        for index in range(200):
+            air.attach("A").broadcast(str(index))
+            air.advance(index * 0.1)
+        return [(e.kind, e.dst) for e in air.trace]
+
+    assert fates(3) == fates(3)
+    assert fates(3) != fates(4)
+
+
+def test_bad_configs_are_refused() -> None:
+    with pytest.raises(ValueError):
+        RadioConfig(loss=1.5)
+    with pytest.raises(ValueError):
+        RadioConfig(frame_bytes=2048)
