@@ -26,7 +26,7 @@ from demircf.coalition import Bookkeeping, costliest
 from demircf.guards import Guards
 from demircf.messages import Message, is_geometry, problem
 from demircf.mission import DepKind, Mission, Robot, Task
-from demircf.selection import Selector, cheapest_candidate
+from demircf.selection import DptssSelector, Selector
 from generated import robot_fsm
 from generated.messages import MsgType, Recipient
 from generated.robot_fsm import MSG_ROBOT_EVENT, RobotEvent, RobotState
@@ -153,7 +153,7 @@ class RobotAgent:
             of the tasks and learns online tasks later.
         cost: the robot's cost for a task (lower is better), e.g. from `demircf.costs`.
         timing: timer lengths and periods.
-        selector: the task selection rule (the DPTSS decision).
+        selector: the task selection rule; DPTSS with the ECT rule by default.
         seed: seeds the jitter of auction retries.
     """
 
@@ -163,12 +163,12 @@ class RobotAgent:
         mission: Mission,
         cost: CostModel,
         timing: Timing | None = None,
-        selector: Selector = cheapest_candidate,
+        selector: Selector | None = None,
         seed: int = 0,
     ) -> None:
         self.robot = robot
         self.timing = timing or Timing()
-        self.selector = selector
+        self.selector: Selector = selector or DptssSelector()
         self._own_cost = cost
         self._rng = random.Random(f"{seed}:{robot.id}")
         self.specs: dict[int, Task] = {}
@@ -182,6 +182,8 @@ class RobotAgent:
         }
         self.book = Bookkeeping()
         self.known_costs: dict[tuple[str, int], float] = {}
+        self.leader_costs: dict[int, float] = {}
+        self.consumed = 0.0
         self.heard_about: dict[tuple[str, int], float] = {}
         self._coal_since = 0.0
         self.now = 0.0
@@ -190,7 +192,7 @@ class RobotAgent:
         self.counters = Counters()
         self._out: list[Message] = []
 
-    # ---- the View of demircf.guards and the Candidates of demircf.selection ----
+    # ---- the Views of demircf.guards and demircf.selection ----
 
     @property
     def me(self) -> str:
@@ -270,15 +272,24 @@ class RobotAgent:
             if belief.state in _OPEN and self.capable(task) and self.deps_believed_achieved(task)
         ]
 
-    def executable(self, task: int) -> bool:
-        """Whether reqno capable robots, this one included, are believed alive (§4.4)."""
-        reqcap = self.specs[task].reqcap
-        alive = sum(
-            1
-            for belief in self.robots.values()
-            if reqcap <= belief.caps and belief.state is not RobotState.FAILED
-        )
-        return self.reqno(task) <= 1 + alive
+    def peers(self) -> dict[str, frozenset[str]]:
+        """The other robots this robot knows, with their capabilities (Table 4.4 row 1)."""
+        return {other: belief.caps for other, belief in self.robots.items()}
+
+    def failed(self) -> frozenset[str]:
+        """Robots believed failed (robot-model state `failed`, Table 4.5 row 1)."""
+        return frozenset(r for r, b in self.robots.items() if b.state is RobotState.FAILED)
+
+    def current(self) -> int | None:
+        """The task in an exclusive state (at most one, spec `OneExclusiveRole`), if any."""
+        return next((t for t, b in self.tasks.items() if b.state in EXCLUSIVE_TASK_STATES), None)
+
+    def capacity_left(self) -> float | None:
+        """curcs_j of Algorithm 1: the robot's capacity less the reqcs of the tasks it
+        executed to achievement; None when its capacity is not limited."""
+        if self.robot.capacity is None:
+            return None
+        return max(0.0, self.robot.capacity - self.consumed)
 
     # ---- inputs ----
 
@@ -422,7 +433,7 @@ class RobotAgent:
                 self._local(task, LocalTaskEvent.SYNCED)
 
     def _select(self) -> None:
-        """DPTSS decision "auction" (spec `RobotSelectTask`, `RobotDirectExecute`)."""
+        """The selector's decision "auction" (spec `RobotSelectTask`, `RobotDirectExecute`)."""
         choice = self.selector(self)
         if choice is None or choice not in self.candidates():
             return
@@ -487,6 +498,8 @@ class RobotAgent:
         )
         if self.book.coal != before:
             self._coal_since = self.now
+        if belief.state is TaskState.SELF_INEXEC and result.state is TaskState.ACHIEVED:
+            self.consumed += self.specs[task].relinfo.reqcs or 0.0
         belief.state = result.state
         belief.owner = new_owner
         self._arm(belief, result.timers)
@@ -587,6 +600,13 @@ class RobotAgent:
         for robot, value in msg.costs:
             if robot != self.me:
                 self.known_costs[robot, msg.task] = value
+        if msg.type is MsgType.LEADER_INFO:
+            # §4.7: the leader announces its coalition's maximum member cost.
+            holder = msg.holder()
+            if holder is None:
+                self.leader_costs.pop(msg.task, None)
+            else:
+                self.leader_costs[msg.task] = msg.arg_cost(holder)
 
     # ---- output ----
 

@@ -21,6 +21,8 @@ from demircf.invariants import agree, believed_achieved
 from demircf.messages import Message
 from demircf.mission import Mission, Robot, Task
 from demircf.network import Fault, LinkModel, Network
+from demircf.priority import DEFAULT_RULE, Rule
+from demircf.selection import DptssSelector
 from demircf.standin import StandIn
 
 
@@ -73,15 +75,17 @@ def run_team(
     tick: float = 1.0,
     max_time: float = 1000.0,
     untraversable: Set[int] = frozenset(),
+    rule: Rule = DEFAULT_RULE,
 ) -> Summary:
     """Run the mission to the end (every task achieved and agreed on) or to `max_time`.
 
-    `crashes` maps a robot to the time it fails (fail-stop).
+    `crashes` maps a robot to the time it fails (fail-stop); `rule` is the DPTSS priority
+    rule of every robot (§4.5.1.2).
     """
     timing = timing or Timing(beacon=5.0)
     robots = {robot.id: robot for robot in mission.robots}
     agents = {
-        name: RobotAgent(robot, mission, _own_cost(robot), timing, seed=seed)
+        name: RobotAgent(robot, mission, _own_cost(robot), timing, DptssSelector(rule), seed)
         for name, robot in robots.items()
     }
     network: Network[Message] = Network(robots, random.Random(seed), link, faults)

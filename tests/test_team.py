@@ -4,8 +4,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pytest
+
 from demircf.mission_io import load_mission
 from demircf.network import LinkModel
+from demircf.priority import RULES, Rule
 from demircf.team import run_team
 
 MISSIONS = Path(__file__).parent.parent / "examples" / "missions"
@@ -33,3 +36,10 @@ def test_a_crashed_robot_s_tasks_are_taken_over() -> None:
     summary = run_team(mission, seed=2, crashes={victim: 10.0})
     assert summary.achieved == {task.id for task in mission.tasks}
     assert summary.agreed
+
+
+@pytest.mark.parametrize("rule", RULES)
+def test_every_priority_rule_achieves_the_box_mission(rule: Rule) -> None:
+    mission = load_mission(MISSIONS / "box_mailing.yaml")
+    summary = run_team(mission, seed=1, rule=rule)
+    assert summary.achieved == {task.id for task in mission.tasks} and summary.agreed
