@@ -364,7 +364,9 @@ class RobotAgent:
         coalition partner (leader or member) silent past it about the coalition's task:
         Table 4.6 registers the latest communication "both with the robot and for the
         task", and a partner that never synchronizes would otherwise hold its coalition
-        forever.
+        forever. This is also §4.7's "below the required number for a period of time, the
+        coalition leader cancels the coalition": the spec has no separate understaffing
+        timer, and its leader rows on `MemberFailed` send TERMINATE_COAL and CANCEL_EXEC.
         """
         for other, belief in sorted(self.robots.items()):
             if belief.state is RobotState.FAILED:

@@ -146,6 +146,37 @@ def test_cheaper_free_robot_joins_and_the_costliest_is_released() -> None:
     assert newcomer.state(0) is S.AWARDED and newcomer.owner(0) == "R2"
 
 
+def test_leader_cancels_a_coalition_understaffed_for_the_silence_period() -> None:
+    """§4.7: below reqno for a period, the leader cancels (spec `MemberFailed`, raised by
+    Table 4.5 row 1 when a partner has been silent for `silence`)."""
+    agents = coalition()
+    leader = agents["R2"]  # R1, its member, crashed: it never ticks again
+    leader.tick(3.0)
+    assert leader.state(0) is S.SELF_INEXEC_WAIT_SYNC
+    leader.tick(TIMING.silence - 1.0)
+    assert leader.state(0) is S.SELF_INEXEC_WAIT_SYNC and leader.coal == {"R1", "R2"}
+    out = leader.tick(TIMING.silence + 1.0)
+    assert leader.state(0) is S.UNCERTAIN and leader.coal == frozenset()
+    assert leader.robots["R1"].state is RobotState.FAILED
+    sent = {(m.type, m.dst) for m in out}
+    assert (MsgType.TERMINATE_COAL, "R1") in sent
+    assert {(MsgType.CANCEL_EXEC, "R1"), (MsgType.CANCEL_EXEC, "R3")} <= sent
+
+
+def test_a_partner_silent_about_the_coalition_task_counts_as_failed() -> None:
+    """A member that talks, but never about its coalition's task, leaves it understaffed."""
+    agents = team({"R1": {0: 3, 1: 9}, "R2": {0: 1, 1: 9}, "R3": {0: 6, 1: 9}}, {0: 2, 1: 1})
+    auction(agents, "R3", 0)
+    close(agents, "R3", 2.0)
+    leader = agents["R2"]
+    leader.tick(3.0)
+    for now in range(4, int(TIMING.silence) + 5):
+        beacon = Message(MsgType.MY_LOCATION, "R1", "R2", 1, sent_at=now, caps=frozenset({"A"}))
+        leader.receive(float(now), beacon)
+        leader.tick(float(now))
+    assert leader.state(0) is S.UNCERTAIN and leader.coal == frozenset()
+
+
 def test_direct_execution_when_the_only_capable_robot_alive() -> None:
     agents = team({"R1": {0: 1}, "R2": {0: 2}}, {0: 1})
     agents["R1"].suspect("R2")
