@@ -4,6 +4,10 @@ Each must pass on the real agents.  join_swap_unsynced.json is the schedule with
 the fuzzer found a defect of the spec itself: a leader that swapped in a cheaper joiner
 kept executing before the joiner's SYNCHRONIZATION (SyncBeforeJointExecution).  The spec
 now sends the leader back to waiting for synchronization after the swap.
+mutual_suspicion_idle.json is the schedule with which it found that DPTSS selection,
+plugged in as is, lost liveness: two robots of a reqno-2 task silent past the threshold
+suspect each other, find the task not executable and idle for good
+(`demircf.selection.DptssSelector.decide` now retakes such an IDLE decision).
 """
 
 from __future__ import annotations
