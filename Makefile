@@ -40,8 +40,9 @@ N ?= 2000
 fuzz: setup ## fuzz message orderings and faults with N examples (make fuzz N=2000)
 	FUZZ_EXAMPLES=$(N) FUZZ_PROGRESS=1 $(VPY) -m pytest -q -s tests/test_fuzz_protocol.py
 
-demo: setup ## run the reference mission (the simulator is not built yet)
-	$(VPY) -m demircf demo
+demo: setup ## run the reference scenario (MTRP 3x10, R3 fails) in the simulator
+	$(VPY) -m demircf run scenarios/reference.yaml --seed 1 --out out/demo
+	@echo "make demo wrote out/demo/summary.json, out/demo/trace.jsonl and out/demo/paths.png"
 
 clean: ## remove the virtualenv and caches
 	rm -rf $(VENV) .pytest_cache .ruff_cache .hypothesis

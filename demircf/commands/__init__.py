@@ -5,10 +5,11 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
-from demircf.commands import demo, generate, mission, replay, tsp
+from demircf.commands import generate, mission, replay, run, sweep, tsp
 
 COMMANDS: list[Callable[[Any], None]] = [
-    demo.register,
+    run.register,
+    sweep.register,
     tsp.register,
     mission.register,
     generate.register,

@@ -1,0 +1,67 @@
+"""Load a scenario with command-line overrides, run it and write its output folder."""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any
+
+from sim.faults import FaultSchedule, parse_fault
+from sim.runner import Result, run_scenario
+from sim.scenario import Scenario, load_scenario
+from sim.tracing import write_jsonl
+
+
+@dataclass(frozen=True)
+class Overrides:
+    """What the command line changes in a scenario."""
+
+    robots: int | None = None
+    loss: float | None = None
+    faults: Sequence[str] = ()
+    time_limit: float | None = None
+
+
+def prepare(path: str | Path, overrides: Overrides) -> Scenario:
+    """Load `path` and apply `overrides`; raises `ScenarioError`, `MissionError` or
+    `FaultError` (a `ValueError`) on bad input."""
+    scenario = load_scenario(path)
+    if overrides.robots is not None:
+        scenario = scenario.with_robots(overrides.robots)
+    if overrides.loss is not None:
+        scenario = scenario.with_loss(overrides.loss)
+    if overrides.time_limit is not None:
+        scenario = replace(scenario, time_limit=overrides.time_limit)
+    if overrides.faults:
+        scenario = scenario.with_faults(
+            FaultSchedule(tuple(parse_fault(spec) for spec in overrides.faults))
+        )
+    return scenario
+
+
+def run_to(
+    scenario: Scenario,
+    seed: int,
+    out: Path | None,
+    render: bool = True,
+    gif: bool = False,
+    progress: bool = False,
+) -> Result:
+    """Run and write `summary.json`, `trace.jsonl` and the pictures into `out`."""
+    result = run_scenario(scenario, seed, progress=progress, frame_every=5 if gif else 0)
+    if out is None:
+        return result
+    out.mkdir(parents=True, exist_ok=True)
+    summary: dict[str, Any] = result.summary
+    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
+    write_jsonl(out / "trace.jsonl", result.trace)
+    if render or gif:
+        from sim.render import record_gif, render_paths
+
+        if render:
+            render_paths(result, out / "paths.png")
+        if gif:
+            record_gif(result, out / "run.gif")
+    return result

@@ -1,0 +1,68 @@
+"""Runs: determinism, outputs of `demircf run`, command-line faults, trace replay."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+from sim.outputs import Overrides, prepare, run_to
+from sim.tracing import replay_problems
+
+SCENARIOS = Path(__file__).parent.parent / "scenarios"
+
+
+def test_same_scenario_and_seed_give_identical_traces(tmp_path: Path) -> None:
+    scenario = prepare(SCENARIOS / "reference.yaml", Overrides(loss=0.2))
+    run_to(scenario, 3, tmp_path / "a", render=False)
+    run_to(scenario, 3, tmp_path / "b", render=False)
+    first = (tmp_path / "a" / "trace.jsonl").read_bytes()
+    assert first == (tmp_path / "b" / "trace.jsonl").read_bytes()
+    assert b'"reason":"loss"' in first
+
+
+def test_every_belief_change_is_a_row_of_the_generated_tables(tmp_path: Path) -> None:
+    scenario = prepare(SCENARIOS / "reference.yaml", Overrides(loss=0.3))
+    result = run_to(scenario, 2, None)
+    kinds = {record["ev"] for record in result.trace}
+    assert {"task", "robot", "send", "deliver", "drop", "fault", "controller"} <= kinds
+    assert replay_problems(result.trace) == []
+    forged = [dict(r, to="achieved") if r["ev"] == "task" else r for r in result.trace]
+    assert replay_problems(forged)
+
+
+def test_run_writes_summary_trace_and_picture(tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    command = [sys.executable, "-m", "demircf", "run", str(SCENARIOS / "realrobot_s1.yaml")]
+    faults = ["--fault", "crash:R2@5", "--fault", "loss:0.5@0-10", "--robots", "4"]
+    done = subprocess.run(
+        [*command, "--seed", "2", "--out", str(out), *faults], capture_output=True, text=True
+    )
+    assert done.returncode == 0, done.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    keys = {"scenario", "seed", "completed", "tasks_total", "tasks_achieved", "sim_time_s"}
+    assert keys | {"wall_time_s", "total_path_m", "messages", "faults"} <= set(summary)
+    assert summary["seed"] == 2 and len(summary["path_m"]) == 4
+    assert [m["robot"] for m in summary["faults"]["applied"]] == ["R2"]
+    assert (out / "paths.png").read_bytes()[:4] == b"\x89PNG"
+    assert (out / "trace.jsonl").stat().st_size > 0
+
+
+def test_late_robot_and_online_task(tmp_path: Path) -> None:
+    faults = ("arrive:R3@10", "task:VISIT@15:1.8,1.8")
+    scenario = prepare(SCENARIOS / "realrobot_s1.yaml", Overrides(faults=faults))
+    summary = run_to(scenario, 1, None).summary
+    assert summary["completed"] and summary["tasks_total"] == 7
+    assert summary["path_m"]["R3"] > 0
+
+
+def test_sweep_writes_one_row_per_run(tmp_path: Path) -> None:
+    command = [sys.executable, "-m", "demircf", "sweep", str(SCENARIOS / "realrobot_s1.yaml")]
+    done = subprocess.run(
+        [*command, "--seeds", "1..3", "--jobs", "2", "--out", str(tmp_path)],
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == 0, done.stderr
+    assert len((tmp_path / "sweep.csv").read_text().splitlines()) == 4
