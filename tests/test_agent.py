@@ -7,7 +7,7 @@ import math
 
 from demircf.agent import Perception, RobotAgent, Timing
 from demircf.messages import Message, problem
-from demircf.mission import Mission, Robot, Task
+from demircf.mission import Dependency, DepKind, Mission, Robot, Task
 from generated.messages import MsgType
 from generated.robot_fsm import RobotState
 from generated.task_fsm import LocalTaskEvent, TaskState
@@ -245,3 +245,28 @@ def test_malformed_and_stale_messages_are_ignored() -> None:
     assert len(r1.counters.rejected) == len(bad)
     assert r1.state(0) is S.AVAILABLE
     assert problem(Message(MsgType.BID, "R2", "R1", 0, sent_at=0.0), 10.0, max_age=5.0)
+
+
+def test_precaution_periodic_achieved_rebroadcast_and_executing_heartbeat() -> None:
+    """§4.8.2: known-achieved tasks are re-broadcast, executed ones announced, each period."""
+    agents = team({"R1": {0: 1, 1: 1}, "R2": {0: 2, 1: 2}}, {0: 1, 1: 1})
+    r1 = agents["R1"]
+    r1.suspect("R2")
+    r1.tick(0.0)  # DirectExecute of task 0
+    r1.tick(1.0, Perception(achieved=frozenset({0})))  # ... achieved; DirectExecute of task 1
+    assert r1.state(0) is S.ACHIEVED and r1.state(1) is S.SELF_INEXEC
+    kinds = {(m.type, m.task) for m in r1.tick(TIMING.rebroadcast + 1.0)}
+    assert {(MsgType.ACHIEVED, 0), (MsgType.EXECUTING, 1)} <= kinds
+    assert r1.tick(TIMING.rebroadcast + 1.5) == []  # not due yet
+
+
+def test_online_tasks_are_learnt_from_perception_when_their_deps_are_known() -> None:
+    agents = team({"R1": {0: 1}}, {0: 1})
+    r1 = agents["R1"]
+    orphan = Task(9, "T", frozenset({"A"}), (Dependency(8, DepKind.HARD),))
+    online = Task(8, "T", frozenset({"A"}), (Dependency(0, DepKind.SOFT),))
+    assert not r1.add_task(orphan)
+    r1.quiet_until = math.inf
+    r1.tick(0.0, Perception(new_tasks=(online, orphan)))
+    assert 8 in r1.specs and 9 in r1.specs  # in order: 9's predecessor 8 came first
+    assert not r1.add_task(online)  # already known
