@@ -79,6 +79,9 @@ class GridPlanner:
         for (cx, cy), radius in world.static_discs():
             blocked |= np.hypot(gx - cx, gy - cy) < radius + margin
         self.free: list[bool] = (~blocked).ravel().tolist()
+        self.adjacent = [
+            self._neighbours(index) if free else [] for index, free in enumerate(self.free)
+        ]
         self.component = self._components()
 
     def plan(self, start: Point, goal: Point) -> list[Point] | None:
@@ -86,6 +89,8 @@ class GridPlanner:
         begin, end = self._nearest_free(start), self._nearest_free(goal)
         if begin is None or end is None or self.component[begin] != self.component[end]:
             return None
+        if self._is_free(start) and self._is_free(goal) and self.visible(start, goal):
+            return [goal]
         cells = self._astar(begin, end)
         points = [self.center(index) for index in cells]
         if self._is_free(start):
@@ -159,32 +164,38 @@ class GridPlanner:
             label[seed] = seed
             stack = [seed]
             while stack:
-                for other, _ in self._neighbours(stack.pop()):
+                for other, _ in self.adjacent[stack.pop()]:
                     if label[other] < 0:
                         label[other] = seed
                         stack.append(other)
         return label
 
     def _astar(self, begin: int, end: int) -> list[int]:
-        goal_row, goal_col = divmod(end, self.nx)
-
-        def h(index: int) -> float:
-            row, col = divmod(index, self.nx)
-            dr, dc = abs(row - goal_row), abs(col - goal_col)
-            return max(dr, dc) + (math.sqrt(2) - 1) * min(dr, dc)
-
+        """Cells of a shortest 8-connected path (octile-distance heuristic)."""
+        nx = self.nx
+        goal_row, goal_col = divmod(end, nx)
+        diagonal = math.sqrt(2) - 1
+        adjacent = self.adjacent
         cost = {begin: 0.0}
         parent = {begin: begin}
-        frontier = [(h(begin), begin)]
+        frontier = [(0.0, begin)]
+        done = set()
         while frontier:
             _, index = heapq.heappop(frontier)
             if index == end:
                 break
-            for other, step in self._neighbours(index):
-                new = cost[index] + step
+            if index in done:
+                continue
+            done.add(index)
+            here = cost[index]
+            for other, step in adjacent[index]:
+                new = here + step
                 if new < cost.get(other, math.inf):
                     cost[other], parent[other] = new, index
-                    heapq.heappush(frontier, (new + h(other), other))
+                    row, col = divmod(other, nx)
+                    dr, dc = abs(row - goal_row), abs(col - goal_col)
+                    estimate = dr + dc + (diagonal - 1) * min(dr, dc)
+                    heapq.heappush(frontier, (new + estimate, other))
         cells = [end]
         while cells[-1] != begin:
             cells.append(parent[cells[-1]])
