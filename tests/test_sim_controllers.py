@@ -3,10 +3,13 @@ one or two robots (§7.3), pick-up and delivery, coverage, and the spiral search
 
 from __future__ import annotations
 
+import json
 import math
+from pathlib import Path
 
 import pytest
 
+from bench import sim_speed
 from sim.bodies import GRAVITY, GROUND_FRICTION
 from sim.controllers import (
     DONE,
@@ -170,3 +173,16 @@ def test_the_spiral_stops_when_the_object_is_found() -> None:
     search = SpiralSearch("r", (5.0, 5.0), a=0.2, b=0.1, deadline=100.0, found=found)
     assert run(world, {"r": search}, 100.0) == {"r": DONE}
     assert world.time < 100.0
+
+
+def test_the_speed_benchmark_prints_its_table_and_writes_json(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "speed.json"
+    assert sim_speed.main(["--robots", "3", "--seconds", "2", "--json", str(out)]) == 0
+    assert "real time" in capsys.readouterr().out
+    (row,) = json.loads(out.read_text())["rows"]
+    assert row["robots"] == 3
+    assert row["steps"] == 40
+    assert row["speedup"] > 0
+    assert sim_speed.main(["--robots", "0"]) == 2

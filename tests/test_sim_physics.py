@@ -1,5 +1,5 @@
 """The Box2D world: determinism, ground friction that makes a heavy box need two robots,
-carried items, crashes and traps (DESIGN.md §6)."""
+carried items, crashes, traps and perception (DESIGN.md §6, §6.3)."""
 
 from __future__ import annotations
 
@@ -8,6 +8,7 @@ import math
 import pytest
 
 from sim.bodies import GRAVITY, GROUND_FRICTION
+from sim.perception import CONTACT, DIVER, Perception
 from sim.world import World
 
 MAX_FORCE = 2.0
@@ -155,3 +156,41 @@ def test_markers_have_poses_and_ids_are_unique() -> None:
     assert world.markers["m1"].kind.value == "mine_like"
     with pytest.raises(ValueError, match="duplicate"):
         world.add_waypoint("t1", (0.0, 0.0))
+
+
+def test_sonar_detects_contacts_and_the_camera_identifies_them() -> None:
+    world = World(seed=0, size=(200.0, 200.0))
+    world.add_robot("uuv", (10.0, 10.0), frozenset({"SIDE_SCAN_SONAR"}), 1.0, 2.0, 50.0)
+    world.add_robot("crawler", (10.0, 10.0), frozenset({"CAMERA"}), 1.0, 1.0, 50.0)
+    world.add_mine("near", (35.0, 10.0))
+    world.add_mine("clutter", (10.0, 25.0), "mine_like")
+    world.add_mine("far", (100.0, 100.0))
+    world.add_diver("diver", [(10.0, 20.0)], speed=0.0)
+    sensing = Perception(world)
+    assert [(d.id, d.kind) for d in sensing.sense("uuv")] == [
+        ("near", CONTACT),
+        ("clutter", CONTACT),
+    ]
+    assert [(d.id, d.kind) for d in sensing.sense("crawler")] == [
+        ("clutter", "mine_like"),
+        ("diver", DIVER),
+    ]
+    world.robot_crash("uuv")
+    assert sensing.sense("uuv") == []
+
+
+def test_noise_is_gaussian_and_seeded() -> None:
+    def noisy(seed: int) -> list[tuple[float, float, float]]:
+        world = World(seed=seed, size=(10.0, 10.0))
+        world.add_robot("r", (5.0, 5.0), frozenset({"CAMERA"}), 0.1, 1.0, 5.0)
+        sensing = Perception(world, sensor_noise=0.1, odometry_noise=0.05)
+        return [sensing.odometry("r") for _ in range(500)]
+
+    poses = noisy(3)
+    assert poses == noisy(3)
+    xs = [x for x, _, _ in poses]
+    mean = sum(xs) / len(xs)
+    spread = math.sqrt(sum((x - mean) ** 2 for x in xs) / len(xs))
+    assert mean == pytest.approx(5.0, abs=0.01)
+    assert spread == pytest.approx(0.05, rel=0.15)
+    assert Perception(World(seed=0, size=(1.0, 1.0))).sensors["CAMERA"].range == 20.0
