@@ -145,10 +145,29 @@ def make_robot(
 
 
 def make_obstacle(world: Box2D.b2World, vertices: Sequence[Point]) -> Obstacle:
-    """A static convex polygon (at most 8 vertices, Box2D's limit)."""
+    """A static convex polygon of at most `b2_maxPolygonVertices` corners.
+
+    Box2D would silently take the convex hull of anything else, and the planner would
+    then disagree with the physics; split a concave obstacle into convex ones.
+    """
     corners = tuple((float(x), float(y)) for x, y in vertices)
+    if not 3 <= len(corners) <= Box2D.b2_maxPolygonVertices or not convex(corners):
+        raise ValueError(f"an obstacle must be a convex polygon, not {corners}")
     body = world.CreateStaticBody(shapes=Box2D.b2PolygonShape(vertices=list(corners)))
     return Obstacle(corners, body)
+
+
+def convex(corners: Sequence[Point]) -> bool:
+    """Whether the polygon is strictly convex, in either orientation."""
+    turns = set()
+    for index, (ax, ay) in enumerate(corners):
+        bx, by = corners[(index + 1) % len(corners)]
+        cx, cy = corners[(index + 2) % len(corners)]
+        cross = (bx - ax) * (cy - by) - (by - ay) * (cx - bx)
+        if cross == 0.0:
+            return False
+        turns.add(cross > 0.0)
+    return len(turns) == 1
 
 
 def make_box(

@@ -194,3 +194,13 @@ def test_noise_is_gaussian_and_seeded() -> None:
     assert mean == pytest.approx(5.0, abs=0.01)
     assert spread == pytest.approx(0.05, rel=0.15)
     assert Perception(World(seed=0, size=(1.0, 1.0))).sensors["CAMERA"].range == 20.0
+
+
+def test_obstacles_must_be_convex_polygons() -> None:
+    world = World(seed=0, size=(10.0, 10.0))
+    world.add_obstacle([(1.0, 1.0), (2.0, 1.0), (1.5, 2.0)])
+    for bad in ([(1.0, 1.0), (2.0, 2.0), (3.0, 3.0)], [(0, 0), (4, 0), (2, 1), (4, 4), (0, 4)]):
+        with pytest.raises(ValueError, match="convex"):
+            world.add_obstacle(bad)
+    with pytest.raises(ValueError, match="either"):
+        world.add_obstacle()
