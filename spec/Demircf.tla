@@ -470,6 +470,21 @@ RobotBroadcastExecuting(r, t) ==
          /\ msgs' = msgs \cup {Msg("EXECUTING", r, q, t, {})}
     /\ UNCHANGED <<worldVars, beliefVars, ownVars, faults>>
 
+\* ACTION: the coalition leader's periodic LEADER_INFO (§4.7: the leader announces the
+\* highest member cost in each execution step), to a robot whose belief it would change:
+\* one that believes the task free, or one that would ask to join.
+RobotBroadcastLeaderInfo(r, t) ==
+    /\ alive[r] /\ tstate[r][t] = "self_inexec" /\ owner[r][t] = r /\ ReqNo[t] > 1
+    /\ Partners(r) # {}
+    /\ \E q \in Others(r) \ coal[r] :
+         /\ alive[q]
+         /\ \/ tstate[q][t] \in {"available", "uncertain"}
+            \/ tstate[q][t] = "others_inexec" /\ Free(q) /\ Capable(q, t)
+               /\ Cost[q][t] < Cost[Costliest(Partners(r), t)][t]
+         /\ Msg("LEADER_INFO", r, q, t, {Costliest(Partners(r), t)}) \notin msgs
+         /\ msgs' = msgs \cup {Msg("LEADER_INFO", r, q, t, {Costliest(Partners(r), t)})}
+    /\ UNCHANGED <<worldVars, beliefVars, ownVars, faults>>
+
 \* ACTION: a waiting coalition member asks its leader (QUERY_LEADER, Table 4.3);
 \* the leader counts it as the member's synchronization and answers once started.
 RobotQueryLeader(r, t) ==
@@ -520,7 +535,8 @@ RobotTaskActs(r, t) ==
     \/ tstate[r][t] = "self_inexec_wait_sync" /\
          (RobotSynchronizeCoalition(r, t) \/ RobotQueryLeader(r, t) \/ RobotBroadcastExecuting(r, t))
     \/ tstate[r][t] = "self_inexec" /\
-         (RobotAchieveTask(r, t) \/ RobotFindUnachievable(r, t) \/ RobotBroadcastExecuting(r, t))
+         (RobotAchieveTask(r, t) \/ RobotFindUnachievable(r, t) \/ RobotBroadcastExecuting(r, t)
+          \/ RobotBroadcastLeaderInfo(r, t))
     \/ tstate[r][t] \in {"others_auctioned", "others_inexec"} /\ RobotTimeoutTask(r, t)
     \/ tstate[r][t] = "achieved" /\ RobotRebroadcastAchieved(r, t)
 
@@ -539,9 +555,12 @@ Next ==
     \/ Environment
 
 \* Fair-lossy, bounded-fault environment: every robot action that stays enabled is
-\* eventually taken, every copy from s to r about t is eventually delivered (drops are
-\* bounded), and a crash is eventually suspected.  Faults themselves are never forced.
-RobotReceiveFrom(r, s, t) == \E m \in msgs : m.src = s /\ m.task = t /\ RobotReceive(r, m)
+\* eventually taken, every copy of type ty from s to r about t is eventually delivered
+\* (drops are bounded), and a crash is eventually suspected.  Faults are never forced.
+\* Fairness per (receiver, sender, task, type): with one condition per (r, s, t) only,
+\* a fair run could deliver r a stream of AUCTIONs while an AWARD to r starved.
+RobotReceiveCopy(r, s, t, ty) ==
+    \E m \in msgs : m.src = s /\ m.task = t /\ m.type = ty /\ RobotReceive(r, m)
 RobotTimeoutStaleTask(r, t) == HolderGone(r, t) /\ RobotTimeoutTask(r, t)
 RobotSuspectCrashed(r, q) == ~alive[q] /\ RobotSuspectRobot(r, q)
 
@@ -552,8 +571,8 @@ Fairness ==
          /\ WF_vars(RobotSynchronizeCoalition(r, t)) /\ WF_vars(RobotAchieveTask(r, t))
          /\ WF_vars(RobotFindUnachievable(r, t)) /\ WF_vars(RobotTimeoutStaleTask(r, t))
          /\ WF_vars(RobotRebroadcastAchieved(r, t)) /\ WF_vars(RobotBroadcastExecuting(r, t))
-         /\ WF_vars(RobotQueryLeader(r, t))
-    /\ \A r, s \in Robots, t \in Tasks : WF_vars(RobotReceiveFrom(r, s, t))
+         /\ WF_vars(RobotQueryLeader(r, t)) /\ WF_vars(RobotBroadcastLeaderInfo(r, t))
+    /\ \A r, s \in Robots, t \in Tasks, ty \in ModelledMsgTypes : WF_vars(RobotReceiveCopy(r, s, t, ty))
     /\ \A r, q \in Robots : WF_vars(RobotSuspectCrashed(r, q))
 
 -----------------------------------------------------------------------------
