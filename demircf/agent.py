@@ -10,8 +10,10 @@ The runtime implements what the spec leaves to it, exactly as `spec/Demircf.tla`
 defines it: the guards (`demircf.guards`), the recipients (`RecipientsOf`), the args
 (`ArgOf`), the owner updates (`NewOwner`), the bookkeeping (`NewBids`, `NewCoal`,
 `NewSynced`), the auction outcome (`AuctionOutcome`), direct execution (`SoleCandidate`),
-the timers of Table 4.5 and the periodic messages of §4.8.2. Emitted copies are computed
-from the beliefs before the step, as the spec's `Emitted` reads unprimed variables.
+the timers of Table 4.5 and the periodic messages of §4.8.2 and §4.7
+(`RobotBroadcastExecuting`, `RobotRebroadcastAchieved`, `RobotQueryLeader`,
+`RobotBroadcastLeaderInfo`). Emitted copies are computed from the beliefs before the
+step, as the spec's `Emitted` reads unprimed variables.
 """
 
 from __future__ import annotations
@@ -445,13 +447,16 @@ class RobotAgent:
             self._local(choice, LocalTaskEvent.SELECT)
 
     def _periodic(self) -> None:
-        """§4.8.2 periodic messages: EXECUTING, ACHIEVED, QUERY_LEADER and beacons."""
+        """§4.8.2 periodic messages: EXECUTING, ACHIEVED, QUERY_LEADER and beacons, and
+        §4.7's LEADER_INFO of a coalition leader, sent with the EXECUTING heartbeat."""
         timing = self.timing
         if self.now >= self._due.heartbeat:
             self._due.heartbeat = self.now + timing.heartbeat
             for task, belief in self.tasks.items():
                 if belief.state in _EXECUTING:
                     self._broadcast(MsgType.EXECUTING, task)
+                if self._leads_joint_execution(task):
+                    self._broadcast_leader_info(task)
         if self.now >= self._due.rebroadcast:
             self._due.rebroadcast = self.now + timing.rebroadcast
             for task, belief in self.tasks.items():
@@ -470,6 +475,26 @@ class RobotAgent:
             about = next(iter(self.specs), None)
             if about is not None:
                 self._broadcast(MsgType.MY_LOCATION, about)
+
+    def _leads_joint_execution(self, task: int) -> bool:
+        """Spec `RobotBroadcastLeaderInfo`'s condition on the leader: it executes a
+        multi-robot task it owns, with partners."""
+        belief = self.tasks[task]
+        return (
+            belief.state is TaskState.SELF_INEXEC
+            and belief.owner == self.me
+            and self.reqno(task) > 1
+            and bool(self.partners())
+        )
+
+    def _broadcast_leader_info(self, task: int) -> None:
+        """Spec `RobotBroadcastLeaderInfo`: LEADER_INFO naming the costliest member (as
+        `ArgOf` does) to every robot outside the coalition. The spec sends it only to
+        those whose belief it would change, which is a state-space abstraction
+        (spec/README.md, "Periodic messages"); the receivers' FSMs ignore the rest."""
+        arg = self._arg(MsgType.LEADER_INFO, task)
+        for dst in sorted(set(self.robots) - self.book.coal):
+            self._out.append(self._copy(MsgType.LEADER_INFO, dst, task, arg))
 
     # ---- stepping the FSMs ----
 

@@ -270,3 +270,67 @@ def test_online_tasks_are_learnt_from_perception_when_their_deps_are_known() -> 
     r1.tick(0.0, Perception(new_tasks=(online, orphan)))
     assert 8 in r1.specs and 9 in r1.specs  # in order: 9's predecessor 8 came first
     assert not r1.add_task(online)  # already known
+
+
+def test_periodic_leader_info_lets_a_cheaper_robot_join_once_it_is_free() -> None:
+    """Spec `RobotBroadcastLeaderInfo` (§4.7): R4, cheaper than the costliest member, is
+    busy when the Synced LEADER_INFO goes out; the periodic one, sent once it is free,
+    makes it ask to join, and the leader swaps it in and waits for its synchronization."""
+    costs = {
+        "R1": {0: 3, 1: 9},
+        "R2": {0: 1, 1: 9},
+        "R3": {0: 6, 1: 9},
+        "R4": {0: 2, 1: 1},
+    }
+    agents = team(costs, {0: 2, 1: 1})
+    r4 = agents["R4"]
+    r4.quiet_until = math.inf
+    r4._local(1, LocalTaskEvent.DIRECT_EXECUTE)  # R4 is busy with task 1
+    route(agents, r4._flush(), 0.0)
+    auction(agents, "R3", 0)
+    close(agents, "R3", 2.0)
+    leader, member = agents["R2"], agents["R1"]
+    assert leader.coal == {"R1", "R2"}
+    for now in (3.0, 5.0, 5.5):
+        for name in ("R1", "R2"):
+            route(agents, agents[name].tick(now), now)
+    assert leader.state(0) is S.SELF_INEXEC  # Synced: its LEADER_INFO found R4 busy
+    assert r4.state(0) is S.OTHERS_INEXEC and r4.state(1) is S.SELF_INEXEC
+    route(agents, r4.tick(6.0, Perception(achieved=frozenset({1}))), 6.0)
+    assert r4.free() and r4.state(0) is S.OTHERS_INEXEC
+
+    out = leader.tick(TIMING.heartbeat + 6.0)
+    infos = [m for m in out if m.type is MsgType.LEADER_INFO]
+    assert {m.dst for m in infos} == {"R3", "R4"}  # outside the coalition only
+    assert all(m.arg == {"R1"} and m.costs == (("R1", 3.0),) for m in infos)
+    now = TIMING.heartbeat + 6.0
+    sent: list[Message] = []
+    queue = list(out)
+    while queue:  # route, recording what is sent
+        msg = queue.pop(0)
+        sent.append(msg)
+        queue += agents[msg.dst].receive(now, msg)
+    kinds = {(m.type, m.src, m.dst) for m in sent}
+    assert (MsgType.JOIN_REQUEST, "R4", "R2") in kinds
+    assert {(MsgType.JOIN_ACCEPT, "R2", "R4"), (MsgType.RELEASE, "R2", "R1")} <= kinds
+    assert leader.coal == {"R2", "R4"} and member.state(0) is S.OTHERS_INEXEC
+    assert leader.state(0) is S.SELF_INEXEC_WAIT_SYNC  # JoinerCheaper: re-synchronize
+    assert r4.state(0) is S.AWARDED and r4.owner(0) == "R2"
+    route(agents, leader.tick(now + 0.5), now + 0.5)
+    assert leader.state(0) is S.SELF_INEXEC_WAIT_SYNC  # not before R4's SYNCHRONIZATION
+    route(agents, r4.tick(now + 1.0), now + 1.0)  # StartExec: SYNCHRONIZATION
+    assert leader.book.synced == {"R4"}
+    route(agents, leader.tick(now + 1.5), now + 1.5)
+    assert leader.state(0) is S.SELF_INEXEC and r4.state(0) is S.SELF_INEXEC
+
+
+def test_no_periodic_leader_info_from_a_member_or_a_single_robot_task() -> None:
+    agents = coalition()
+    for now in (3.0, 5.0, 5.5):
+        for name in ("R1", "R2"):
+            route(agents, agents[name].tick(now), now)
+    member_out = agents["R1"].tick(20.0)
+    assert not [m for m in member_out if m.type is MsgType.LEADER_INFO]
+    solo = team({"R1": {0: 1}, "R2": {0: 2}}, {0: 1})
+    solo["R1"].suspect("R2")
+    assert {m.type for m in solo["R1"].tick(0.0)} == {MsgType.EXECUTING}
