@@ -18,6 +18,7 @@ step, as the spec's `Emitted` reads unprimed variables.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import random
 from collections.abc import Callable, Iterable, Sequence, Set
@@ -27,7 +28,16 @@ from demircf import auction
 from demircf.coalition import Bookkeeping, costliest
 from demircf.guards import Guards
 from demircf.messages import Message, is_geometry, problem
-from demircf.mission import DepKind, Mission, Robot, Task
+from demircf.mission import (
+    DepKind,
+    Mission,
+    MissionError,
+    PrecInfo,
+    Problem,
+    RelInfo,
+    Robot,
+    Task,
+)
 from demircf.selection import DptssSelector, Selector
 from generated import robot_fsm
 from generated.messages import MsgType, Recipient
@@ -173,7 +183,16 @@ class RobotAgent:
         self.selector: Selector = selector or DptssSelector()
         self._own_cost = cost
         self._rng = random.Random(f"{seed}:{robot.id}")
+        self.mission = Mission(
+            mission.tasks,
+            mission.robots,
+            mission.capabilities,
+            name=mission.name,
+            description=mission.description,
+            world=mission.world,
+        )
         self.specs: dict[int, Task] = {}
+        self.revisions: dict[int, int] = {}
         self.tasks: dict[int, TaskBelief] = {}
         for task_id in mission.topological_order():
             self._learn(mission.task(task_id))
@@ -301,8 +320,47 @@ class RobotAgent:
             return False
         if any(dep.task not in self.specs for dep in task.deplist):
             return False
+        with contextlib.suppress(KeyError, MissionError):
+            self.mission.add_task(task)  # else learnt all the same, checked less on update
         self._learn(task)
         return True
+
+    def update_task(
+        self,
+        now: float,
+        task_id: int,
+        *,
+        reqno: int | None = None,
+        relinfo: RelInfo | None = None,
+        precinfo: PrecInfo | None = None,
+    ) -> list[Message]:
+        """An operator's run-time change of a task's reqno, relinfo or precinfo (§4.2).
+
+        The agent adopts it as the next revision of the task and returns a MY_LOCATION
+        copy to every robot it knows carrying the new description: a geometry type, so
+        it raises no task event (spec `GeometryMsgTypes`). From then on every copy it
+        sends about the task carries the new description, and each robot that adopts it
+        relays it once the same way.
+
+        Raises:
+            KeyError: the task is unknown.
+            MissionError: the new values make the mission invalid (e.g. reqno beyond
+                the robots with the capability); nothing changes then.
+        """
+        self.now = max(self.now, now)
+        old = self.specs[task_id]
+        new = Task(
+            old.id,
+            old.type,
+            old.reqcap,
+            old.deplist,
+            old.reqno if reqno is None else reqno,
+            old.relinfo if relinfo is None else relinfo,
+            old.precinfo if precinfo is None else precinfo,
+        )
+        self._adopt(new, self.revisions.get(task_id, 0) + 1)
+        self._broadcast(MsgType.MY_LOCATION, task_id)
+        return self._flush()
 
     def receive(self, now: float, msg: object) -> list[Message]:
         """Handle one copy (Tables 4.4, 4.6) and return the copies to send."""
@@ -315,12 +373,16 @@ class RobotAgent:
             return []
         self.counters.received += 1
         self._hear(msg)
+        if msg.info is not None and msg.task in self.specs:
+            self._revise(msg, msg.info)
         event = msg.event()
         if event is None or is_geometry(msg):
             return self._flush()
-        if msg.task not in self.specs and (msg.info is None or not self.add_task(msg.info)):
-            self.counters.rejected.append(f"unknown task {msg.task}")
-            return self._flush()
+        if msg.task not in self.specs:
+            if msg.info is None or not self.add_task(msg.info):
+                self.counters.rejected.append(f"unknown task {msg.task}")
+                return self._flush()
+            self.revisions[msg.task] = msg.revision
         self._step(msg.task, event, msg.src, msg)
         belief = self.tasks[msg.task]
         if (
@@ -345,6 +407,53 @@ class RobotAgent:
         self._select()
         self._periodic()
         return self._flush()
+
+    # ---- run-time task changes (§4.2) ----
+
+    def _revise(self, msg: Message, info: Task) -> None:
+        """Adopt the description `msg` carries when it is newer than the agent's own;
+        tell a sender with an older one the agent's (MY_LOCATION, no task event).
+
+        Revisions order the descriptions; two different descriptions of one revision
+        (operator updates given to two robots at once) are ordered by their text, so
+        that every robot ends up with the same one. A description that changes more
+        than reqno, relinfo and precinfo, or makes the mission invalid, is ignored.
+        """
+        task = msg.task
+        mine, known = self.specs[task], self.revisions.get(task, 0)
+        if info == mine:
+            if msg.revision > known:
+                self.revisions[task] = msg.revision
+            elif msg.revision < known:
+                self._out.append(self._copy(MsgType.MY_LOCATION, msg.src, task))
+            return
+        if msg.revision < known or (msg.revision == known and repr(info) > repr(mine)):
+            self._out.append(self._copy(MsgType.MY_LOCATION, msg.src, task))
+            return
+        if (info.type, info.reqcap, info.deplist) != (mine.type, mine.reqcap, mine.deplist):
+            self.counters.rejected.append(f"task {task}: only reqno, relinfo, precinfo change")
+            return
+        try:
+            self._adopt(info, msg.revision)
+        except (MissionError, TypeError, ValueError, AttributeError) as error:
+            self.counters.rejected.append(f"task {task}: {error}")  # malformed: as if lost
+            return
+        for dst in sorted(set(self.robots) - {msg.src}):
+            self._out.append(self._copy(MsgType.MY_LOCATION, dst, task))
+
+    def _adopt(self, task: Task, revision: int) -> None:
+        """Make `task` the agent's description of its id, checked on its mission copy."""
+        try:
+            self.mission.task(task.id)
+        except KeyError:
+            if isinstance(task.reqno, bool) or not isinstance(task.reqno, int) or task.reqno < 1:
+                raise MissionError([Problem(("reqno",), "must be an int >= 1")]) from None
+        else:
+            self.mission.update_task(
+                task.id, reqno=task.reqno, relinfo=task.relinfo, precinfo=task.precinfo
+            )
+        self.specs[task.id] = task
+        self.revisions[task.id] = revision
 
     # ---- local events ----
 
@@ -651,6 +760,7 @@ class RobotAgent:
             sent_at=self.now,
             caps=self.robot.capabilities,
             info=self.specs[task],
+            revision=self.revisions.get(task, 0),
         )
 
     def _broadcast(self, msg_type: MsgType, task: int) -> None:

@@ -3,9 +3,10 @@
 A copy is the spec's record ``[type, src, dst, task, arg]`` plus the payload the runtime
 needs where the spec abstracts: the sender's cost for the task (the spec's fixed `Cost`
 table), the costs of the robots named in `arg`, the send time, the sender's capabilities
-(to model a robot first heard of, Table 4.4 row 1) and the task description (to learn a
-task first heard of, Table 4.4 row 2). `problem` says why a copy is malformed; agents
-ignore such copies, as they would a lost one.
+(to model a robot first heard of, Table 4.4 row 1) and the task description with its
+revision (to learn a task first heard of, Table 4.4 row 2, and the run-time changes of
+a known one, §4.2). `problem` says why a copy is malformed; agents ignore such copies,
+as they would a lost one.
 """
 
 from __future__ import annotations
@@ -39,6 +40,8 @@ class Message:
         sent_at: the sender's clock when it sent the copy.
         caps: the sender's capabilities.
         info: the task's septuple, so that a receiver may learn an unknown task.
+        revision: how many run-time updates of the task's reqno, relinfo or precinfo
+            (§4.2) `info` includes; a receiver adopts a description newer than its own.
     """
 
     type: MsgType
@@ -51,6 +54,7 @@ class Message:
     sent_at: float = 0.0
     caps: frozenset[str] = frozenset()
     info: Task | None = None
+    revision: int = 0
 
     def event(self) -> MessageTaskEvent | None:
         """The task event the copy raises (spec `MsgEvent`); None for geometry types."""
@@ -106,6 +110,8 @@ def problem(msg: object, now: float, max_age: float = math.inf) -> str | None:
         return f"stale: sent at {msg.sent_at}, older than {max_age}"
     if msg.info is not None and (not isinstance(msg.info, Task) or msg.info.id != msg.task):
         return "info must describe the message's task"
+    if not isinstance(msg.revision, int) or isinstance(msg.revision, bool) or msg.revision < 0:
+        return f"revision must be an int >= 0, got {msg.revision!r}"
     return None
 
 

@@ -334,3 +334,68 @@ def test_no_periodic_leader_info_from_a_member_or_a_single_robot_task() -> None:
     solo = team({"R1": {0: 1}, "R2": {0: 2}}, {0: 1})
     solo["R1"].suspect("R2")
     assert {m.type for m in solo["R1"].tick(0.0)} == {MsgType.EXECUTING}
+
+
+def test_operator_update_of_reqno_reaches_every_agent_and_a_coalition_executes() -> None:
+    """§4.2: reqno changes at run time. R1's operator makes task 0 need two robots; the
+    copy to R3 is lost, but R2 relays it; the next auction forms a coalition."""
+    agents = team({"R1": {0: 3}, "R2": {0: 1}, "R3": {0: 6}}, {0: 1})
+    out = agents["R1"].update_task(0.0, 0, reqno=2)
+    assert {(m.type, m.dst, m.revision) for m in out} == {
+        (MsgType.MY_LOCATION, "R2", 1),
+        (MsgType.MY_LOCATION, "R3", 1),
+    }
+    route(agents, [m for m in out if m.dst != "R3"], 0.0)
+    for agent in agents.values():
+        assert agent.reqno(0) == 2 and agent.revisions[0] == 1
+        assert agent.mission.task(0).reqno == 2
+        assert agent.state(0) is S.AVAILABLE  # no task event
+    auction(agents, "R3", 0)
+    close(agents, "R3", 2.0)
+    leader, member = agents["R2"], agents["R1"]
+    assert leader.coal == {"R1", "R2"} and leader.owner(0) == "R2"
+    for now in (3.0, 5.0, 5.5):
+        for agent in (member, leader):
+            route(agents, agent.tick(now), now)
+    assert leader.state(0) is S.SELF_INEXEC and member.state(0) is S.SELF_INEXEC
+
+
+def test_a_stale_or_malformed_task_description_is_ignored() -> None:
+    agents = team({"R1": {0: 1}, "R2": {0: 2}}, {0: 1})
+    r1, r2 = agents["R1"], agents["R2"]
+    route(agents, r1.update_task(0.0, 0, reqno=2), 0.0)
+    route(agents, r1.update_task(0.0, 0, reqno=1), 0.0)
+    assert r2.reqno(0) == 1 and r2.revisions[0] == 2
+    stale = Message(  # a late copy of revision 1
+        MsgType.MY_LOCATION,
+        "R1",
+        "R2",
+        0,
+        sent_at=0.0,
+        info=Task(0, "T", frozenset({"A"}), (), 2),
+        revision=1,
+    )
+    reply = r2.receive(1.0, stale)
+    assert r2.reqno(0) == 1 and r2.revisions[0] == 2
+    assert [(m.type, m.dst, m.revision, m.info) for m in reply] == [
+        (MsgType.MY_LOCATION, "R1", 2, r2.specs[0])  # the sender is told the newer one
+    ]
+    bad = [
+        # more than reqno, relinfo and precinfo changed
+        Message(MsgType.AUCTION, "R1", "R2", 0, info=Task(0, "T", frozenset({"B"})), revision=3),
+        # reqno beyond the robots with the capability
+        Message(MsgType.BID, "R1", "R2", 0, info=Task(0, "T", frozenset({"A"}), (), 5), revision=3),
+    ]
+    for msg in bad:
+        r2.receive(1.0, msg)
+        assert r2.reqno(0) == 1 and r2.specs[0].reqcap == {"A"} and r2.revisions[0] == 2
+    assert problem(Message(MsgType.BID, "R1", "R2", 0, revision=-1), 1.0)
+    assert problem(Message(MsgType.BID, "R1", "R2", 0, revision=True), 1.0)  # type: ignore[arg-type]
+
+
+def test_two_updates_of_one_revision_end_with_every_robot_on_the_same() -> None:
+    agents = team({"R1": {0: 1}, "R2": {0: 2}, "R3": {0: 3}}, {0: 1})
+    out = agents["R1"].update_task(0.0, 0, reqno=2) + agents["R3"].update_task(0.0, 0, reqno=3)
+    route(agents, out, 0.0)
+    assert len({agent.specs[0] for agent in agents.values()}) == 1
+    assert {agent.revisions[0] for agent in agents.values()} == {1}
