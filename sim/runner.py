@@ -5,9 +5,12 @@ Time moves in agent ticks of `scenario.tick` seconds, each made of physics steps
 and every live robot handles its copies and ticks with what its controller came to since
 the last tick (achieved, or unachievable when its goal cannot be reached). Its output
 goes on the air as frames: copies that differ only by addressee are one broadcast
-frame. Then each robot executing a task (task state self_inexec) runs the controller of
-that task for the tick's physics steps. The run ends when every task is achieved and
-every live robot believes so (or believes it unachievable), or at the time limit.
+frame. With `discover` rules, what a robot senses becomes online tasks, which it spreads
+as `Discovery` frames (`sim.sensing`); a hostile diver with a weapon range damages the
+robots that come within it, each of which then needs a REPAIR task (§6.4). Then each
+robot executing a task (task state self_inexec) runs the controller of that task for
+the tick's physics steps. The run ends when every task is achieved and every live robot
+believes so (or believes it unachievable), or at the time limit.
 """
 
 from __future__ import annotations
@@ -23,9 +26,9 @@ from typing import Any
 from tqdm import tqdm
 
 from demircf.agent import Perception
-from demircf.costs import closest_cost
+from demircf.costs import closest_cost, intercept_expected_time
 from demircf.messages import Message
-from demircf.mission import Mission, Robot, Task
+from demircf.mission import Mission, RelInfo, Robot, Task
 from demircf.network import Partition
 from generated.task_fsm import TaskState
 from sim.controllers import Controller, Outcome
@@ -33,11 +36,16 @@ from sim.faults import Arrive, Blackout, Crash, Loss, OnlineTask, Split, Trap
 from sim.radio import Blackout as RadioBlackout
 from sim.radio import LossWindow, Radio
 from sim.scenario import Scenario
+from sim.sensing import Discovery, Sensing
 from sim.tasks import controller_for
 from sim.tracing import Record, TracedAgent
 from sim.world import World
 
 _SETTLED = frozenset({TaskState.ACHIEVED, TaskState.UNACHIEVABLE})
+_REPAIR_PENALTY = 1e6
+"""Added to the cost of a REPAIR task for any robot but the damaged one."""
+
+Payload = Message | Discovery
 
 
 @dataclass
@@ -72,7 +80,7 @@ class Run:
         self.trace: list[Record] = []
         self.world = self._build_world()
         faults = scenario.faults
-        self.radio: Radio[Message] = Radio(
+        self.radio: Radio[Payload] = Radio(
             scenario.radio,
             self.world.position,
             random.Random(f"{seed}:radio"),
@@ -93,6 +101,9 @@ class Run:
         self.released = {t.id for t in scenario.mission.tasks} - scenario.withheld()
         self.specs: dict[int, Task] = {t.id: t for t in scenario.mission.tasks}
         self.pending: dict[str, list[Task]] = {}
+        self.heard: dict[str, set[int]] = {}
+        self.damaged: set[str] = set()
+        self.sensing = Sensing(scenario, self.world, self._new_id) if scenario.discover else None
         self.now = 0.0
         late = scenario.late()
         for robot in scenario.mission.robots:
@@ -143,6 +154,7 @@ class Run:
         self.alive.add(robot.id)
         self.radio.attach(robot.id)
         self.pending[robot.id] = []
+        self.heard[robot.id] = set(self.released)
 
     def _cost(self, robot: str) -> Callable[[Task], float]:
         """Closest Cost (Eq. 5.3) from where the robot is now; pushing adds the box's way."""
@@ -150,7 +162,13 @@ class Run:
         def cost(task: Task) -> float:
             here = self.world.position(robot)
             info = task.relinfo
+            if task.type == "REPAIR" and info.object != robot:
+                return _REPAIR_PENALTY
+            if info.object in self.world.divers:
+                return self._intercept_time(robot, info.object)
             points = [p for p in (info.location, info.destination) if p is not None]
+            if info.object in self.world.items:
+                points = [self.world.position(info.object), *points[-1:]]
             if info.area:
                 points = [info.area[0]]
             if not points:
@@ -159,6 +177,13 @@ class Run:
             return way + (math.dist(points[0], points[1]) if len(points) == 2 else 0.0)
 
         return cost
+
+    def _intercept_time(self, robot: str, diver: str) -> float:
+        """Table 6.2: expected distance over expected closing speed; large if never."""
+        speed = self.world.divers[diver].speed
+        here, there = self.world.position(robot), self.world.position(diver)
+        time = intercept_expected_time(here, there, self.world.robots[robot].max_speed, speed)
+        return min(time, _REPAIR_PENALTY)
 
     # ---- stepping ----
 
@@ -173,6 +198,7 @@ class Run:
         for index in range(ticks + 1):
             self.now = round(index * scenario.tick, 9)
             self._faults()
+            self._threats()
             self.radio.advance(self.now)
             self._agents()
             if self._complete():
@@ -212,13 +238,41 @@ class Run:
         if fault.task is not None:
             task = self.specs[fault.task]
         else:
-            task = Task(max(self.specs) + 1, fault.type)
-            task = replace(task, relinfo=replace(task.relinfo, location=fault.location))
+            task = Task(self._new_id(), fault.type, relinfo=RelInfo(location=fault.location))
             self.specs[task.id] = task
         self.released.add(task.id)
         for robot in self.alive:
-            self.pending[robot].append(task)
+            self._tell(robot, task)
         self._log({"ev": "fault", "kind": "task", "task": task.id, "type": task.type})
+
+    def _new_id(self) -> int:
+        """A task id no mission, operator or discovered task has."""
+        return max(self.specs) + 1
+
+    def _tell(self, robot: str, task: Task) -> bool:
+        """Hand `task` to `robot`'s next tick as an online task, once; True if new to it."""
+        self.specs.setdefault(task.id, task)
+        self.released.add(task.id)
+        if task.id in self.heard[robot]:
+            return False
+        self.heard[robot].add(task.id)
+        self.pending[robot].append(task)
+        return True
+
+    def _threats(self) -> None:
+        """A diver's weapon damages the robots within its range; each needs repair (§6.4)."""
+        gone = self.sensing.gone if self.sensing else set()
+        for diver in self.scenario.divers:
+            if diver.weapon_range is None or diver.id in gone:
+                continue
+            there = self.world.position(diver.id)
+            for robot in sorted(self.alive - self.damaged):
+                if math.dist(self.world.position(robot), there) <= diver.weapon_range:
+                    self.damaged.add(robot)
+                    home = self.scenario.mission.robot(robot).start
+                    info = RelInfo(location=home, object=robot)
+                    self._tell(robot, Task(self._new_id(), "REPAIR", relinfo=info))
+                    self._mark("damage", robot, by=diver.id)
 
     def _crash(self, robot: str, why: str) -> None:
         self.world.robot_crash(robot)
@@ -242,7 +296,11 @@ class Run:
             agent = self.agents[name]
             out: list[Message] = []
             for envelope in self.radio.take_inbox(name):
-                out += agent.receive(self.now, envelope.payload)
+                if isinstance(envelope.payload, Discovery):
+                    self._tell(name, envelope.payload.task)
+                else:
+                    out += agent.receive(self.now, envelope.payload)
+            news = self._sense(name)
             job = self.jobs.get(name)
             done = job is not None and job.outcome is Outcome.DONE
             lost = job is not None and job.reason == "unreachable"
@@ -255,10 +313,38 @@ class Run:
             before = {t for t, b in agent.tasks.items() if b.state is TaskState.ACHIEVED}
             out += agent.tick(self.now, seen)
             self._send(name, out)
+            self._announce(name, news)
             if done and job and job.task in agent.tasks:
                 newly = {t for t, b in agent.tasks.items() if b.state is TaskState.ACHIEVED}
                 if job.task in newly - before:
                     self._count_achieved(name, job.task)
+
+    def _sense(self, name: str) -> list[Task]:
+        """The online tasks `name` senses that are new to it (§6.2.2-6.2.3)."""
+        if self.sensing is None:
+            return []
+        news = [task for task in self.sensing.sense(name) if self._tell(name, task)]
+        for task in news:
+            found = {"robot": name, "task": task.id, "object": task.relinfo.object}
+            self._log({"ev": "discover", **found})
+        return news
+
+    def _announce(self, name: str, news: list[Task]) -> None:
+        """Broadcast new discoveries now and every unsettled one every `rebroadcast` s."""
+        if self.sensing is None:
+            return
+        agent = self.agents[name]
+        if _due_every(self.now, self.scenario.timing.rebroadcast, self.scenario.tick):
+            discovered = {task.id for task in self.sensing.tasks.values()}
+            news = [
+                self.specs[t]
+                for t in sorted(self.heard[name] & discovered)
+                if t not in agent.tasks or agent.tasks[t].state not in _SETTLED
+            ]
+        others = [robot for robot in self.radio.robots if robot != name]
+        for task in news:
+            self.messages["DISCOVERY"] += 1
+            self.radio.transmit(name, [(dst, Discovery(task)) for dst in others])
 
     def _count_achieved(self, robot: str, task: int) -> None:
         self.achieved_by[robot] += 1
@@ -304,9 +390,22 @@ class Run:
         team = sorted(agent.coal | {name}) if agent.reqno(task) > 1 else [name]
         rank = team.index(name)
         spec = agent.specs[task]
+        self._hand_over(name, spec)
         controller = controller_for(self.scenario, self.world, name, spec, rank, len(team))
         self.jobs[name] = Job(task, controller)
         self._log({"ev": "controller", "robot": name, "task": task, "status": "start"})
+
+    def _hand_over(self, name: str, task: Task) -> None:
+        """Whoever holds the item `task` is about and is not carrying it somewhere now puts
+        it down where it is, for `name` to pick up (a PICKUP by one robot, its DELIVER by
+        another)."""
+        item = self.world.items.get(task.relinfo.object or "")
+        if item is None or item.carrier in (None, name):
+            return
+        job = self.jobs.get(item.carrier)
+        carrying = job is not None and job.outcome is Outcome.RUNNING
+        if not (carrying and job and self.specs[job.task].relinfo.object == item.id):
+            self.world.detach(item.carrier)
 
     def _settle(self, name: str, job: Job) -> None:
         self._log(
@@ -322,6 +421,10 @@ class Run:
             self.truth.add(job.task)
             team = self.agents[name].coal | {name}
             self.achievers[job.task] = sorted(team & set(self.jobs))
+            caught = self.specs[job.task].relinfo.object
+            if self.sensing is not None and caught in self.world.divers:
+                self.sensing.neutralize(caught)
+                self.world.divers[caught].speed = 0.0
         if job.reason == "unreachable":
             self.unreachable.add(job.task)
 
@@ -339,14 +442,14 @@ class Run:
     def _radio_trace(self) -> None:
         for event in self.radio.trace:
             payload = event.payload
-            assert isinstance(payload, Message)
+            task = payload.task.id if isinstance(payload, Discovery) else payload.task
             record: Record = {
                 "t": round(event.time, 6),
                 "ev": event.kind,
                 "src": event.src,
                 "dst": event.dst,
                 "type": str(payload.type),
-                "task": payload.task,
+                "task": task,
             }
             if event.reason:
                 record["reason"] = event.reason
@@ -380,6 +483,11 @@ class Run:
 
 def _at(fault: object) -> float | None:
     return getattr(fault, "at", None)
+
+
+def _due_every(now: float, period: float, tick: float) -> bool:
+    """Whether a period of `period` s started within the tick ending at `now`."""
+    return now > 0 and math.floor(now / period) != math.floor((now - tick) / period)
 
 
 def _due(fault: object, now: float, tick: float) -> bool:

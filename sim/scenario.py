@@ -31,7 +31,7 @@ CONTROLLERS: Mapping[str, str] = {
     "VISIT": "goto",
     "GOTO": "goto",
     "IDENTIFY": "goto",
-    "INTERCEPT": "goto",
+    "INTERCEPT": "intercept",
     "REPAIR": "goto",
     "DROP": "goto",
     "MOVE": "push",
@@ -81,11 +81,22 @@ class Thing:
 
 @dataclass(frozen=True)
 class DiverSpec:
-    """A hostile diver looping along `path` at `speed`."""
+    """A hostile diver looping along `path` at `speed`; it damages robots within
+    `weapon_range`, who then need a repair (§6.4)."""
 
     id: str
     path: tuple[Point, ...]
     speed: float
+    weapon_range: float | None = None
+
+
+@dataclass(frozen=True)
+class DiscoveryRule:
+    """Sensing an object reported as `sensed` creates an online task of `type` (§4.2)."""
+
+    sensed: str
+    type: str
+    reqcap: frozenset[str] = frozenset()
 
 
 @dataclass(frozen=True)
@@ -105,6 +116,10 @@ class Scenario:
     radio: RadioConfig = field(default_factory=RadioConfig)
     timing: Timing = field(default_factory=Timing)
     controllers: Mapping[str, str] = field(default_factory=lambda: dict(CONTROLLERS))
+    reach: Mapping[str, float] = field(default_factory=dict)
+    search_deadline: float | None = None
+    sensors: Mapping[str, float] = field(default_factory=dict)
+    discover: tuple[DiscoveryRule, ...] = ()
     faults: FaultSchedule = field(default_factory=FaultSchedule)
     time_limit: float = 600.0
     tick: float = 0.1
@@ -232,13 +247,20 @@ def _scenario(data: Any, source: str, folder: Path) -> Scenario:
             Thing(m["id"], _pt(m["at"]), m.get("kind", "mine")) for m in world.get("mines", [])
         ),
         divers=tuple(
-            DiverSpec(d["id"], tuple(_pt(p) for p in d["path"]), d["speed"])
+            DiverSpec(d["id"], tuple(_pt(p) for p in d["path"]), d["speed"], d.get("weapon_range"))
             for d in world.get("divers", [])
         ),
         bodies=bodies,
         radio=_radio(data.get("radio", {})),
         timing=Timing(**data.get("timing", {})),
         controllers={**CONTROLLERS, **data.get("controllers", {})},
+        reach=data.get("reach", {}),
+        search_deadline=data.get("search_deadline"),
+        sensors=data.get("sensors", {}),
+        discover=tuple(
+            DiscoveryRule(r["sensed"], r["type"], frozenset(r.get("reqcap", ())))
+            for r in data.get("discover", [])
+        ),
         faults=FaultSchedule(tuple(faults)),
         time_limit=data.get("time_limit", 600.0),
         tick=data.get("tick", 0.1),

@@ -1,8 +1,8 @@
 """From an agent's executing task to a controller of `sim.controllers`, by task type.
 
-The scenario maps each task type to one of ``goto``, ``push``, ``carry``, ``cover`` and
-``spiral``. Members of a coalition pushing one box take lateral offsets by their rank in
-the coalition, so that two robots push side by side (§7.3).
+The scenario maps each task type to one of ``goto``, ``push``, ``carry``, ``cover``,
+``spiral`` and ``intercept``. Members of a coalition pushing one box take lateral offsets
+by their rank in the coalition, so that two robots push side by side (§7.3).
 """
 
 from __future__ import annotations
@@ -14,6 +14,7 @@ from demircf.mission import Task
 from sim.controllers import (
     DONE,
     FAILED,
+    RUNNING,
     Carry,
     Controller,
     CoverRegion,
@@ -24,9 +25,10 @@ from sim.controllers import (
     PushBox,
     SpiralSearch,
     Status,
+    head_for,
 )
 from sim.scenario import Scenario
-from sim.world import World
+from sim.world import World, distance
 
 
 class Chain:
@@ -54,6 +56,35 @@ class Unplannable:
         return FAILED(self.reason)
 
 
+class Searched:
+    """A search that runs to its deadline has searched its area: done (§5.4)."""
+
+    def __init__(self, search: SpiralSearch) -> None:
+        self.search = search
+
+    def step(self, world: World) -> Status:
+        status = self.search.step(world)
+        return DONE if status.reason == "deadline" else status
+
+
+class Intercept:
+    """Chase moving `target` at full speed until within `reach` of it (§6.4, Table 6.2)."""
+
+    def __init__(self, robot: str, target: str, reach: float) -> None:
+        self.robot = robot
+        self.target = target
+        self.reach = reach
+
+    def step(self, world: World) -> Status:
+        if world.robots[self.robot].crashed:
+            return FAILED("crashed")
+        there = world.position(self.target)
+        if distance(world.position(self.robot), there) <= self.reach:
+            return DONE
+        head_for(world, self.robot, there, world.robots[self.robot].max_speed)
+        return RUNNING
+
+
 class Idle:
     """Stand still: a task whose work is only being there (no location to reach)."""
 
@@ -76,10 +107,7 @@ def controller_for(
         offset = 0.0 if team == 1 else width * (rank / (team - 1) - 0.5) * 0.8
         return PushBox(robot, info.object, goal, offset=offset)
     if kind == "carry":
-        goal = info.destination or info.location
-        if info.object not in world.items or goal is None:
-            return Unplannable("no item or goal")
-        return Chain([PickUp(robot, info.object), Carry(robot, goal), Drop(robot)])
+        return _carry(world, robot, task)
     if kind == "cover":
         if not info.area:
             return Unplannable("no area")
@@ -89,12 +117,37 @@ def controller_for(
         if info.location is None:
             return Unplannable("no location")
         sensor = scenario.body(robot).sensor_range
-        deadline = world.time + 60.0 * max(1.0, sensor)
-        return SpiralSearch(robot, info.location, 0.0, sensor / math.pi, deadline)
-    return _goto(world, robot, task, radius, rank)
+        deadline = world.time + (scenario.search_deadline or 60.0 * max(1.0, sensor))
+        return Searched(SpiralSearch(robot, info.location, 0.0, sensor / math.pi, deadline))
+    if kind == "intercept":
+        if info.object not in world.divers:
+            return Unplannable("no diver")
+        size = world.divers[info.object].body.fixtures[0].shape.radius
+        return Intercept(robot, info.object, 2.0 * (radius + size))
+    reach = scenario.reach.get(task.type, radius)
+    return _goto(world, robot, task, reach, radius, rank)
 
 
-def _goto(world: World, robot: str, task: Task, radius: float, rank: int) -> Controller:
+def _carry(world: World, robot: str, task: Task) -> Controller:
+    """PICKUP picks the item up and keeps it; DELIVER (a destination) also carries it
+    there and drops it. A robot holding another item puts it down first."""
+    info = task.relinfo
+    if info.object not in world.items:
+        return Unplannable("no item")
+    held = world.robots[robot].carrying
+    steps: list[Controller] = []
+    if held not in (None, info.object):
+        steps.append(Drop(robot))
+    if held != info.object:
+        steps.append(PickUp(robot, info.object))
+    if info.destination is not None:
+        steps += [Carry(robot, info.destination), Drop(robot)]
+    return Chain(steps)
+
+
+def _goto(
+    world: World, robot: str, task: Task, reach: float, radius: float, rank: int
+) -> Controller:
     info = task.relinfo
     if info.object in world.boxes:
         box = world.boxes[info.object]
@@ -102,4 +155,4 @@ def _goto(world: World, robot: str, task: Task, radius: float, rank: int) -> Con
         return GoTo(robot, spot, tolerance=box.half_diagonal + (2 + 2 * rank) * radius)
     if info.location is None:
         return Idle()
-    return GoTo(robot, info.location, tolerance=(1 + 2 * rank) * radius)
+    return GoTo(robot, info.location, tolerance=reach + 2 * rank * radius)
