@@ -1,7 +1,8 @@
-"""The Naval MCM scenario (§6.2-6.3), CI-sized."""
+"""The Naval MCM (§6.2-6.3) and pick-up/delivery scenarios, CI-sized."""
 
 from __future__ import annotations
 
+import math
 from collections import Counter
 from dataclasses import replace
 from pathlib import Path
@@ -67,3 +68,15 @@ def test_mcm_without_communication_every_uuv_covers_everything_and_the_mission_f
     assert 0 < len(identified) < len(result.world.markers)
     assert all(any(robot.startswith("CR") for robot in found[t]) for t in identified)  # §6.2.3
     assert summary["copies"]["delivered"] == 0
+
+
+def test_pickup_delivery_brings_every_parcel_to_its_destination() -> None:
+    result = _run("pickup_delivery")
+    summary = result.summary
+    assert summary["completed"] and summary["tasks_achieved"] == summary["tasks_total"] == 20
+    for task in result.scenario.mission.tasks:
+        if task.type == "DELIVER":
+            assert task.relinfo.object is not None and task.relinfo.destination is not None
+            here = result.world.position(task.relinfo.object)
+            assert math.dist(here, task.relinfo.destination) < 0.1
+            assert result.world.items[task.relinfo.object].carrier is None
