@@ -1,4 +1,5 @@
-"""The Naval MCM (§6.2-6.3) and pick-up/delivery scenarios, CI-sized."""
+"""The Naval MCM (§6.2-6.3), homeland security (§6.4) and pick-up/delivery scenarios,
+CI-sized."""
 
 from __future__ import annotations
 
@@ -80,3 +81,18 @@ def test_pickup_delivery_brings_every_parcel_to_its_destination() -> None:
             here = result.world.position(task.relinfo.object)
             assert math.dist(here, task.relinfo.destination) < 0.1
             assert result.world.items[task.relinfo.object].carrier is None
+
+
+def test_homeland_security_intercepts_the_diver_and_repairs_the_damaged() -> None:
+    result = _run("homeland_security")
+    summary = result.summary
+    specs = {r["task"]: r for r in result.trace if r["ev"] == "discover"}
+    assert summary["completed"] and summary["tasks_achieved"] == summary["tasks_total"]
+    (intercept,) = specs
+    assert specs[intercept]["object"] == "diver1" and str(intercept) in summary["achievers"]
+    assert result.world.divers["diver1"].speed == 0.0
+    damaged = [m["robot"] for m in summary["faults"]["applied"] if m["kind"] == "damage"]
+    assert damaged
+    repairs = sorted(set(summary["achievers"]) - {str(t) for t in range(4)} - {str(intercept)})
+    assert sorted(summary["achievers"][t][0] for t in repairs) == sorted(damaged)
+    assert "3" in summary["achievers"]  # the spiral search ran to its deadline (§5.4)
