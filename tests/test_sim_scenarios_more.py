@@ -1,5 +1,5 @@
 """The Naval MCM (§6.2-6.3), homeland security (§6.4) and pick-up/delivery scenarios,
-CI-sized."""
+CI-sized, and the box-mailing mission's known PushBox problem."""
 
 from __future__ import annotations
 
@@ -7,6 +7,8 @@ import math
 from collections import Counter
 from dataclasses import replace
 from pathlib import Path
+
+import pytest
 
 from sim.runner import Result, run_scenario
 from sim.scenario import load_scenario
@@ -96,3 +98,12 @@ def test_homeland_security_intercepts_the_diver_and_repairs_the_damaged() -> Non
     repairs = sorted(set(summary["achievers"]) - {str(t) for t in range(4)} - {str(intercept)})
     assert sorted(summary["achievers"][t][0] for t in repairs) == sorted(damaged)
     assert "3" in summary["achievers"]  # the spiral search ran to its deadline (§5.4)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="PushBox drops its pushing state on contact when the push is not along a box axis "
+    "(docs/scenario-format.md, Known problems)",
+)
+def test_box_mailing_completes() -> None:
+    assert _run("box_mailing").summary["completed"]
