@@ -374,6 +374,16 @@ RobotCloseAuction(r, t) ==
     /\ RobotLocalStep(r, t, AuctionOutcome(r, t))
     /\ UNCHANGED <<worldVars, rstate, faults>>
 
+\* ACTION: conflicting auctions of different tasks (§7.2.3, GRR): an auctioneer that has
+\* an AUCTION in flight to it for a task it can do with a greater reqno than its own
+\* withdraws its own auction, so that it is free to bid on the other.
+RobotYieldAuction(r, t) ==
+    /\ alive[r] /\ tstate[r][t] = "self_auctioned"
+    /\ \E m \in msgs : m.dst = r /\ m.type = "AUCTION" /\ m.task # t
+                      /\ ReqNo[m.task] > ReqNo[t] /\ Capable(r, m.task)
+    /\ RobotLocalStep(r, t, "Preempted")
+    /\ UNCHANGED <<worldVars, rstate, faults>>
+
 \* ACTION: an awarded robot starts once it believes the hard predecessors achieved.
 RobotStartTask(r, t) ==
     /\ alive[r] /\ tstate[r][t] = "awarded" /\ DepsBelievedAchieved(r, t)
@@ -530,7 +540,7 @@ Init ==
 \* tla-checker pays for an action's body at every call, enabled or not.
 RobotTaskActs(r, t) ==
     \/ tstate[r][t] \in {"available", "uncertain"} /\ (RobotSelectTask(r, t) \/ RobotDirectExecute(r, t))
-    \/ tstate[r][t] = "self_auctioned" /\ RobotCloseAuction(r, t)
+    \/ tstate[r][t] = "self_auctioned" /\ (RobotCloseAuction(r, t) \/ RobotYieldAuction(r, t))
     \/ tstate[r][t] = "awarded" /\ RobotStartTask(r, t)
     \/ tstate[r][t] = "self_inexec_wait_sync" /\
          (RobotSynchronizeCoalition(r, t) \/ RobotQueryLeader(r, t) \/ RobotBroadcastExecuting(r, t))
@@ -567,7 +577,8 @@ RobotSuspectCrashed(r, q) == ~alive[q] /\ RobotSuspectRobot(r, q)
 Fairness ==
     /\ \A r \in Robots, t \in Tasks :
          /\ WF_vars(RobotSelectTask(r, t)) /\ WF_vars(RobotDirectExecute(r, t))
-         /\ WF_vars(RobotCloseAuction(r, t)) /\ WF_vars(RobotStartTask(r, t))
+         /\ WF_vars(RobotCloseAuction(r, t)) /\ WF_vars(RobotYieldAuction(r, t))
+         /\ WF_vars(RobotStartTask(r, t))
          /\ WF_vars(RobotSynchronizeCoalition(r, t)) /\ WF_vars(RobotAchieveTask(r, t))
          /\ WF_vars(RobotFindUnachievable(r, t)) /\ WF_vars(RobotTimeoutStaleTask(r, t))
          /\ WF_vars(RobotRebroadcastAchieved(r, t)) /\ WF_vars(RobotBroadcastExecuting(r, t))

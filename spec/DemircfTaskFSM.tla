@@ -40,7 +40,7 @@ ExecutionTaskStates == {"awarded", "self_inexec_wait_sync", "self_inexec"}
 \* Local events: decisions and timers of the robot itself.
 LocalTaskEvents == {
     "Select", "DirectExecute", "AuctionWon", "AuctionJoined", "AuctionDelegated",
-    "AuctionFailed", "StartExec", "Synced", "Achieve", "FindUnachievable",
+    "AuctionFailed", "Preempted", "StartExec", "Synced", "Achieve", "FindUnachievable",
     "Timeout", "OwnerFailed", "MemberFailed"}
 
 \* Message events: one per modelled message type; WARNING splits in two.
@@ -129,6 +129,9 @@ TaskTransitions == {
     R("self_auctioned", "AuctionDelegated", "Always", "others_auctioned", "leader",
       {<<"AWARD_COAL_LEADER", "leader">>, <<"AWARD_COAL_MEMBER", "members">>}, {"CloseAuction"}),
     R("self_auctioned", "AuctionFailed", "Always", "available", "none",
+      {<<"CANCEL_AUCTION", "all">>}, {"CloseAuction"}),
+    \* GRR (§7.2.3): an auction of another task with a greater reqno preempts this one.
+    R("self_auctioned", "Preempted", "Always", "available", "none",
       {<<"CANCEL_AUCTION", "all">>}, {"CloseAuction"}),
     R("awarded", "StartExec", "SingleRobot", "self_inexec", "keep", {<<"EXECUTING", "all">>}, {}),
     R("awarded", "StartExec", "MultiRobot", "self_inexec_wait_sync", "keep",
