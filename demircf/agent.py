@@ -279,7 +279,8 @@ class RobotAgent:
         A robot waiting for the outcome of an auction it may have bid in (a task it is
         capable of in others_auctioned) announces nothing, so that an award does not
         find it busy with an auction of its own; nor does it during the pause after a
-        failed auction of its own.
+        failed auction of its own, or after one preempted by an auction of a task with a
+        greater reqno (§7.2.3), which lasts at least until that auction closes.
         """
         if not self.free() or self.now < self.quiet_until:
             return ()
@@ -383,6 +384,8 @@ class RobotAgent:
                 self.counters.rejected.append(f"unknown task {msg.task}")
                 return self._flush()
             self.revisions[msg.task] = msg.revision
+        if msg.type is MsgType.AUCTION:
+            self._yield_auction(msg)
         self._step(msg.task, event, msg.src, msg)
         belief = self.tasks[msg.task]
         if (
@@ -530,9 +533,39 @@ class RobotAgent:
             )
             self._local(task, event)
             if event is LocalTaskEvent.AUCTION_FAILED:
-                self.quiet_until = self.now + self._rng.uniform(0.0, self.timing.retry)
+                self.quiet_until = self._back_off(self.now)
         elif belief.timer is TaskTimer.HOLDER_TIMEOUT:
             self._local(task, LocalTaskEvent.TIMEOUT)
+
+    def _yield_auction(self, msg: Message) -> None:
+        """Spec `RobotYieldAuction` (§7.2.3, GRR for conflicting auctions of different
+        tasks): an auctioneer that receives an AUCTION for another task it is capable of,
+        with a greater reqno than its own task's, withdraws its own auction first.
+
+        The `Preempted` row sends CANCEL_AUCTION to all and closes the auction (spec
+        `CloseAuction`: its bids are cleared); the task is available again. The AUCTION is
+        then handled as the spec's `RobotReceive` of the copy still in flight: the robot is
+        free, so `CanBid` holds and it bids. Its selection pauses as after a failed
+        auction, from the end of the other auction on, so that it does not announce the
+        preempted task again while that auction is open.
+        """
+        other = msg.task
+        if not self.capable(other):
+            return
+        for task, belief in list(self.tasks.items()):
+            if (
+                task != other
+                and belief.state is TaskState.SELF_AUCTIONED
+                and self.reqno(other) > self.reqno(task)
+            ):
+                self._local(task, LocalTaskEvent.PREEMPTED)
+                until = self._back_off(max(self.now, msg.sent_at + self.timing.auction_deadline))
+                self.quiet_until = max(self.quiet_until, until)
+
+    def _back_off(self, start: float) -> float:
+        """The end of a selection pause from `start`: a jitter drawn from [0, retry), so
+        that robots whose auctions keep colliding drift apart."""
+        return start + self._rng.uniform(0.0, self.timing.retry)
 
     def _advance_tasks(self) -> None:
         for task, belief in list(self.tasks.items()):

@@ -18,6 +18,12 @@ beliefs and maps the decision of `demircf.dptss.decide` onto the spec's local ev
   suspects its only partner of a reqno-2 task idles forever, and so does the partner
   (the fuzzer finds it). An auction nobody can win fails at its deadline and is retried
   after the agent's jitter.
+
+A selector announces only among `View.candidates()`, and the agent offers none during
+its selection pause: after a failed auction of its own, and after it withdrew an auction
+for an AUCTION of a task with a greater reqno (§7.2.3, spec `RobotYieldAuction`) until
+that auction has closed, plus the same jitter. DPTSS therefore does not announce the
+preempted task again while the greater-reqno auction is open.
 """
 
 from __future__ import annotations
