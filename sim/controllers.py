@@ -29,6 +29,17 @@ MAX_CELLS = 160
 REPLAN_PERIOD = 1.0
 """Seconds between checks that the next waypoint is still in sight."""
 
+STALL_WINDOW = 5.0
+"""Seconds without progress after which `GoTo` re-plans, and then gives up as stalled."""
+
+STALL_PROGRESS = 0.5
+"""Progress, in robot radii of remaining path, that counts as getting closer."""
+
+PUSH_CONE = math.radians(15.0)
+"""How far off the normal of the face it touches a robot pushes: inside the cone that
+robot-box friction (0.3, about 17°) holds, so it neither slides off the face nor wastes
+its force on sideways drift."""
+
 
 class Outcome(StrEnum):
     """Whether a controller is still at work, has finished or has given up."""
@@ -65,7 +76,9 @@ class Controller(Protocol):
 class GridPlanner:
     """Free cells of the world for a robot of `clearance`, over the static geometry."""
 
-    def __init__(self, world: World, clearance: float) -> None:
+    def __init__(
+        self, world: World, clearance: float, extra: Sequence[Sequence[Point]] = ()
+    ) -> None:
         width, height = world.size
         self.cell = max(clearance, max(width, height) / MAX_CELLS)
         self.nx, self.ny = math.ceil(width / self.cell), math.ceil(height / self.cell)
@@ -74,8 +87,8 @@ class GridPlanner:
         gx, gy = np.meshgrid(xs, ys)
         margin = clearance + 0.5 * self.cell
         blocked = (gx < margin) | (gy < margin) | (gx > width - margin) | (gy > height - margin)
-        for obstacle in world.obstacles:
-            blocked |= polygon_distance(gx, gy, obstacle.vertices) < margin
+        for vertices in [*(obstacle.vertices for obstacle in world.obstacles), *extra]:
+            blocked |= polygon_distance(gx, gy, vertices) < margin
         for (cx, cy), radius in world.static_discs():
             blocked |= np.hypot(gx - cx, gy - cy) < radius + margin
         self.free: list[bool] = (~blocked).ravel().tolist()
@@ -278,6 +291,9 @@ class GoTo:
         self.waypoints: list[Point] | None = None
         self._started = 0.0
         self._checked = 0.0
+        self._mark = math.inf
+        self._since = 0.0
+        self._replanned = False
 
     def step(self, world: World) -> Status:
         if (dead := _alive(world, self.robot)) is not None:
@@ -286,7 +302,7 @@ class GoTo:
         here = world.position(self.robot)
         tolerance = robot.radius if self.tolerance is None else self.tolerance
         if self.waypoints is None:
-            self._started = self._checked = world.time
+            self._started = self._checked = self._since = world.time
             self.waypoints = self._plan(world, here)
             if self.waypoints is None:
                 return FAILED("unreachable")
@@ -296,6 +312,21 @@ class GoTo:
             return FAILED("timeout")
         while len(self.waypoints) > 1 and distance(here, self.waypoints[0]) <= robot.radius:
             self.waypoints.pop(0)
+        # Stalled: the path left to drive has not shrunk by a little for a while (a goal
+        # the robot cannot get within `tolerance` of, something in the way). Re-plan
+        # once, then give up.
+        remaining = self._remaining(here)
+        if remaining < self._mark - STALL_PROGRESS * robot.radius:
+            self._mark, self._since = remaining, world.time
+        elif world.time - self._since >= STALL_WINDOW:
+            if self._replanned:
+                return FAILED("stalled")
+            self._replanned = True
+            self.waypoints = self._plan(world, here, around_boxes=True)
+            if self.waypoints is None:
+                return FAILED("unreachable")
+            self._mark, self._since = self._remaining(here), world.time
+            self._checked = world.time
         if world.time - self._checked >= REPLAN_PERIOD:
             self._checked = world.time
             grid = planner(world, _clearance(robot.radius))
@@ -310,9 +341,35 @@ class GoTo:
         head_for(world, self.robot, target, speed)
         return RUNNING
 
-    def _plan(self, world: World, here: Point) -> list[Point] | None:
-        radius = world.robots[self.robot].radius
-        return planner(world, _clearance(radius)).plan(here, self.point)
+    def _remaining(self, here: Point) -> float:
+        """Length of the path left: to the next waypoint, then along the rest."""
+        assert self.waypoints is not None
+        legs = itertools.pairwise([here, *self.waypoints])
+        return sum(distance(a, b) for a, b in legs)
+
+    def _plan(self, world: World, here: Point, around_boxes: bool = False) -> list[Point] | None:
+        """A path over the static geometry; `around_boxes` also keeps clear of the boxes
+        where they lie now (a re-plan after a stall, often against a box)."""
+        clearance = _clearance(world.robots[self.robot].radius)
+        if not around_boxes or not world.boxes:
+            return planner(world, clearance).plan(here, self.point)
+        return GridPlanner(world, clearance, box_outlines(world)).plan(here, self.point)
+
+
+def box_outlines(world: World) -> list[list[Point]]:
+    """The corners of every box, where it lies now."""
+    outlines = []
+    for box in world.boxes.values():
+        x, y, angle = world.pose(box.id)
+        cos, sin = math.cos(angle), math.sin(angle)
+        hx, hy = 0.5 * box.size[0], 0.5 * box.size[1]
+        outlines.append(
+            [
+                (x + u * cos - v * sin, y + u * sin + v * cos)
+                for u, v in ((-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy))
+            ]
+        )
+    return outlines
 
 
 def _clearance(radius: float) -> float:
@@ -338,6 +395,21 @@ class PushBox:
         self.approach: GoTo | None = None
         self.pushing = False
 
+    def _against_occupant(self, world: World) -> bool:
+        """Whether the box touches another box that already lies at the goal: the spot
+        is taken, and the box is as close to it as it gets (two boxes bound for the same
+        place, as in the box-mailing mission)."""
+        box = world.boxes[self.box]
+        for edge in box.body.contacts:
+            if not edge.contact.touching:
+                continue
+            for other in world.boxes.values():
+                if other is not box and edge.other is other.body:
+                    reach = other.half_diagonal
+                    if distance(world.position(other.id), self.goal) <= reach:
+                        return True
+        return False
+
     def step(self, world: World) -> Status:
         if (dead := _alive(world, self.robot)) is not None:
             return dead
@@ -348,29 +420,35 @@ class PushBox:
             max(robot.radius, 0.05 * max(box.size)) if self.tolerance is None else (self.tolerance)
         )
         gap = distance((bx, by), self.goal)
-        if gap <= tolerance:
+        if gap <= tolerance or self._against_occupant(world):
             return DONE
         dx, dy = (self.goal[0] - bx) / gap, (self.goal[1] - by) / gap
         px, py = -dy, dx
-        # Half the box's extent along the push direction, for any box angle.
+        # Half the box's extent along the push direction (its farthest back corner), and
+        # the depth of its back on this robot's own line of push: on a push off the box's
+        # axes the back is a corner, and a robot off the centre line meets it nearer the
+        # centre than the farthest corner. Both from the box's pose now (it turns).
         cos, sin = math.cos(angle), math.sin(angle)
         extent = 0.5 * (
             box.size[0] * abs(dx * cos + dy * sin) + box.size[1] * abs(-dx * sin + dy * cos)
         )
+        depth = box_depth(box.size, angle, (dx, dy), self.offset)
         rx, ry = world.position(self.robot)
         behind = (bx - rx) * dx + (by - ry) * dy
         lateral = (rx - bx) * px + (ry - by) * py - self.offset
         in_place = (
-            extent + 0.5 * robot.radius <= behind <= extent + 2.0 * robot.radius
+            depth + 0.5 * robot.radius <= behind <= extent + 2.0 * robot.radius
             and abs(lateral) <= robot.radius
         )
-        if self.pushing and not (behind >= extent and abs(lateral) <= 2.0 * robot.radius):
+        if self.pushing and not (behind >= depth and abs(lateral) <= 2.0 * robot.radius):
             self.pushing = False
         if not self.pushing and in_place:
             self.pushing, self.approach = True, None
         if self.pushing:
             steer = -lateral / max(robot.radius, 1e-9)
-            world.push(self.robot, (dx + steer * px, dy + steer * py))
+            _, normal = back_face(box.size, angle, (dx, dy), lateral + self.offset)
+            push = within((dx + steer * px, dy + steer * py), normal, PUSH_CONE)
+            world.push(self.robot, push)
             return RUNNING
         spot = (
             bx - dx * (extent + 1.2 * robot.radius) + px * self.offset,
@@ -384,9 +462,57 @@ class PushBox:
         if self.approach is None or distance(self.approach.point, spot) > 0.5 * robot.radius:
             self.approach = GoTo(self.robot, spot, tolerance=0.3 * robot.radius)
         status = self.approach.step(world)
-        if status.outcome is Outcome.FAILED:
+        if status.reason == "stalled":
+            # Held up (by a partner, or by the box as it turns): start the approach afresh.
+            self.approach = None
+        elif status.outcome is Outcome.FAILED:
             return status
         return RUNNING
+
+
+def box_depth(size: tuple[float, float], angle: float, direction: Point, offset: float) -> float:
+    """How far behind the centre of a `size` box turned by `angle` its boundary meets the
+    line along the unit `direction` at `offset` sideways (to the left) of the centre;
+    a line that misses the box is moved in to graze its outermost corner."""
+    return back_face(size, angle, direction, offset)[0]
+
+
+def back_face(
+    size: tuple[float, float], angle: float, direction: Point, offset: float
+) -> tuple[float, Point]:
+    """`box_depth`, and the inward normal of the face the line enters the box by."""
+    cos, sin = math.cos(angle), math.sin(angle)
+    dx, dy = direction
+    # The direction and the sideways unit vector in the box's frame.
+    d = (dx * cos + dy * sin, -dx * sin + dy * cos)
+    p = (-d[1], d[0])
+    half = (0.5 * size[0], 0.5 * size[1])
+    reach = half[0] * abs(p[0]) + half[1] * abs(p[1])
+    offset = max(-reach, min(reach, offset))
+    # Slabs: the line o·p + s·d is inside the box for s in [low, high]; it enters
+    # through the face of the slab whose near end is the latest.
+    low, entry = -math.inf, 0
+    for axis in (0, 1):
+        if abs(d[axis]) > 1e-12:
+            ends = (
+                (-half[axis] - offset * p[axis]) / d[axis],
+                (half[axis] - offset * p[axis]) / d[axis],
+            )
+            if min(ends) > low:
+                low, entry = min(ends), axis
+    sign = 1.0 if d[entry] > 0 else -1.0
+    axes = ((cos, sin), (-sin, cos))
+    return -low, (sign * axes[entry][0], sign * axes[entry][1])
+
+
+def within(vector: Point, axis: Point, limit: float) -> Point:
+    """`vector` (any length) turned toward the unit `axis` until at most `limit` radians
+    off it; a unit vector."""
+    heading = math.atan2(vector[1], vector[0])
+    base = math.atan2(axis[1], axis[0])
+    off = (heading - base + math.pi) % (2.0 * math.pi) - math.pi
+    turned = base + max(-limit, min(limit, off))
+    return (math.cos(turned), math.sin(turned))
 
 
 class PickUp:

@@ -24,6 +24,7 @@ from sim.controllers import (
     PushBox,
     SpiralSearch,
     Status,
+    box_depth,
     lawnmower,
 )
 from sim.world import World
@@ -186,3 +187,46 @@ def test_the_speed_benchmark_prints_its_table_and_writes_json(
     assert row["steps"] == 40
     assert row["speedup"] > 0
     assert sim_speed.main(["--robots", "0"]) == 2
+
+
+def test_two_robots_push_a_heavy_box_diagonally_to_its_goal() -> None:
+    # 34° off the box's axes: the back of the box is a corner, and each robot meets the
+    # box nearer its centre than that corner (regression: they dropped out of pushing).
+    world = World(seed=0, size=(5.0, 5.0))
+    heavy = 1.5 * MAX_FORCE / (GROUND_FRICTION * GRAVITY)
+    world.add_box("box", (1.5, 1.0), (0.4, 0.4), mass=heavy)
+    goal = (3.7, 2.5)
+    controllers: dict[str, Controller] = {}
+    for index, offset in enumerate([-0.16, 0.16]):
+        robot(world, f"r{index}", (0.5, 1.5 + index))
+        controllers[f"r{index}"] = PushBox(f"r{index}", "box", goal, offset=offset)
+    assert run(world, controllers, 120.0) == {"r0": DONE, "r1": DONE}
+    assert math.dist(world.position("box"), goal) < 0.1
+
+
+def test_the_box_depth_is_taken_on_the_robots_own_line_of_push() -> None:
+    assert box_depth((0.2, 0.2), 0.0, (1.0, 0.0), 0.05) == pytest.approx(0.1)
+    # Turned 45°: the back corner on the centre line, nearer on a line beside it.
+    diagonal = math.sqrt(2) * 0.1
+    assert box_depth((0.2, 0.2), math.pi / 4, (1.0, 0.0), 0.0) == pytest.approx(diagonal)
+    assert box_depth((0.2, 0.2), math.pi / 4, (1.0, 0.0), 0.05) == pytest.approx(diagonal - 0.05)
+    # A line that misses the box grazes its outermost corner.
+    assert box_depth((0.2, 0.2), math.pi / 4, (1.0, 0.0), 0.5) == pytest.approx(0.0, abs=1e-9)
+
+
+def test_goto_gives_up_on_a_goal_it_cannot_get_near_as_stalled() -> None:
+    world = World(seed=0, size=(5.0, 5.0))
+    robot(world, "r", (4.0, 2.5))
+    go = GoTo("r", (5.0, 2.5), tolerance=0.01)
+    assert run(world, {"r": go}, 60.0) == {"r": FAILED("stalled")}
+    assert go._replanned
+    assert world.time < 30.0
+
+
+def test_coverage_skips_sweep_points_it_stalls_short_of() -> None:
+    world = World(seed=0, size=(5.0, 5.0))
+    robot(world, "r", (4.0, 1.0))
+    # The region runs over the edge of the world: its far sweep points lie beyond it.
+    cover = CoverRegion("r", [(3.5, 0.5), (5.2, 0.5), (5.2, 1.5), (3.5, 1.5)], 0.5)
+    assert run(world, {"r": cover}, 120.0) == {"r": DONE}
+    assert cover.skipped and all(x == 5.2 for x, _ in cover.skipped)
