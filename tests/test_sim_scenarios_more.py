@@ -8,8 +8,6 @@ from collections import Counter
 from dataclasses import replace
 from pathlib import Path
 
-import pytest
-
 from sim.runner import Result, run_scenario
 from sim.scenario import load_scenario
 
@@ -100,10 +98,7 @@ def test_homeland_security_intercepts_the_diver_and_repairs_the_damaged() -> Non
     assert "3" in summary["achievers"]  # the spiral search ran to its deadline (§5.4)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="PushBox drops its pushing state on contact when the push is not along a box axis "
-    "(docs/scenario-format.md, Known problems)",
-)
 def test_box_mailing_completes() -> None:
-    assert _run("box_mailing").summary["completed"]
+    summary = _run("box_mailing").summary
+    assert summary["completed"]
+    assert summary["tasks_achieved"] == summary["tasks_total"] == 5
