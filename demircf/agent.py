@@ -529,7 +529,7 @@ class RobotAgent:
         belief = self.tasks[task]
         if belief.timer is TaskTimer.AUCTION_DEADLINE:
             event = auction.outcome(
-                self.me, self.book.bids, self.reqno(task), lambda r: self.cost(r, task)
+                self.me, self._live_bids(), self.reqno(task), lambda r: self.cost(r, task)
             )
             self._local(task, event)
             if event is LocalTaskEvent.AUCTION_FAILED:
@@ -687,11 +687,16 @@ class RobotAgent:
         else:
             belief.expires = math.inf
 
+    def _live_bids(self) -> frozenset[str]:
+        """Spec `LiveBids`: the recorded bids but those of robots believed failed."""
+        failed = self.failed()
+        return frozenset(r for r in self.book.bids if r == self.me or r not in failed)
+
     def _team(self, task: int) -> frozenset[str]:
-        return auction.team(self.book.bids, self.reqno(task), lambda r: self.cost(r, task))
+        return auction.team(self._live_bids(), self.reqno(task), lambda r: self.cost(r, task))
 
     def _leader(self, task: int) -> str | None:
-        return auction.leader(self.book.bids, self.reqno(task), lambda r: self.cost(r, task))
+        return auction.leader(self._live_bids(), self.reqno(task), lambda r: self.cost(r, task))
 
     def _new_owner(
         self, update: OwnerUpdate, task: int, sender: str, msg: Message | None

@@ -1,6 +1,7 @@
 """Clearing a single-item CNP auction (§4.6.1; spec `Team`, `AuctionLeader`, `AuctionOutcome`).
 
-The auctioneer ranks the bids it recorded, its own included, by `(cost, robot id)`:
+The auctioneer ranks the live bids it recorded (spec `LiveBids`: not from robots it
+believes failed), its own included, by `(cost, robot id)`:
 the `reqno` cheapest bidders form the coalition and the cheapest of them leads it.
 With fewer than `reqno` bids by the deadline the auction is cancelled.
 """

@@ -163,11 +163,16 @@ Costliest(S, t) == CHOOSE x \in S : \A y \in S : Cost[x][t] >= Cost[y][t]
 Partners(r) == coal[r] \ {r}
 Holder(m) == CHOOSE x \in m.arg : TRUE
 
-\* The reqno cheapest bidders of r's auction and their leader (§4.6.1).
+\* The bids of r's auction from robots r does not believe failed (its own included): a
+\* bidder suspected after it bid must not be awarded, for nothing would ever again tell
+\* the leader that its coalition waits on a failed robot (found by the runtime fuzzer).
+LiveBids(r) == {x \in bids[r] : x = r \/ rstate[r][x] # "failed"}
+
+\* The reqno cheapest live bidders of r's auction and their leader (§4.6.1).
 Team(r, t) ==
-    CHOOSE S \in SUBSET bids[r] :
+    CHOOSE S \in SUBSET LiveBids(r) :
         /\ Cardinality(S) = ReqNo[t]
-        /\ \A x \in S, y \in bids[r] \ S : Cost[x][t] < Cost[y][t]
+        /\ \A x \in S, y \in LiveBids(r) \ S : Cost[x][t] < Cost[y][t]
 AuctionLeader(r, t) == Cheapest(Team(r, t), t)
 
 \* r believes no other capable robot is alive: a one-step, direct execution (§6.4).
@@ -362,7 +367,7 @@ AuctionDeadlinePassed(r, t) ==
                                    \/ m.type = "BID" /\ m.dst = r
 
 AuctionOutcome(r, t) ==
-    IF Cardinality(bids[r]) < ReqNo[t] THEN "AuctionFailed"
+    IF Cardinality(LiveBids(r)) < ReqNo[t] THEN "AuctionFailed"
     ELSE IF AuctionLeader(r, t) = r THEN "AuctionWon"
     ELSE IF r \in Team(r, t) THEN "AuctionJoined"
     ELSE "AuctionDelegated"
