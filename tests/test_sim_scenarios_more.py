@@ -1,5 +1,5 @@
 """The Naval MCM (§6.2-6.3), homeland security (§6.4) and pick-up/delivery scenarios,
-CI-sized, and the box-mailing mission's known PushBox problem."""
+CI-sized, and the box-mailing mission with its diagonal two-robot push."""
 
 from __future__ import annotations
 
