@@ -5,7 +5,7 @@ VPY       := $(VENV)/bin/python
 STAMP     := $(VENV)/.installed
 TLA_STAMP := $(VENV)/.tla-path
 
-.PHONY: help setup check generate test lint fuzz demo clean
+.PHONY: help setup check check-liveness generate test lint fuzz demo clean
 
 help: ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  %-10s %s\n", $$1, $$2}'
@@ -23,6 +23,9 @@ setup: $(STAMP) $(TLA_STAMP) ## virtualenv, Python packages and the pinned model
 
 check: setup ## model-check every spec model in spec/manifest.json (TLC too when TLA2TOOLS_JAR is set)
 	$(VPY) scripts/check_models.py --tla "$$(cat $(TLA_STAMP))"
+
+check-liveness: setup ## the liveness checks of spec/manifest.json (slow: see spec/README.md)
+	$(VPY) scripts/check_models.py --tla "$$(cat $(TLA_STAMP))" --only live
 
 generate: setup ## regenerate generated/ from spec/
 	$(VPY) -m demircf generate

@@ -41,6 +41,7 @@ class Job:
     mutation: dict | None = None
     constraint: str | None = None
     exhaustive: bool = False
+    properties: tuple[str, ...] = ()
 
 
 @dataclass
@@ -58,7 +59,7 @@ class Outcome:
 
 
 def load_jobs(manifest: dict, only: set[str] | None) -> list[Job]:
-    """Turn spec/manifest.json into the list of checker runs."""
+    """Turn spec/manifest.json into the list of checker runs (liveness only when asked)."""
     jobs: list[Job] = []
     for m in manifest["models"]:
         jobs.append(
@@ -96,9 +97,20 @@ def load_jobs(manifest: dict, only: set[str] | None) -> list[Job]:
                 mu.get("constraint"),
             )
         )
-    if only:
-        jobs = [j for j in jobs if j.kind in only]
-    return jobs
+    for lv in manifest.get("liveness", []):
+        jobs.append(
+            Job(
+                "live",
+                lv["name"],
+                cfg_of(manifest, lv["model"]),
+                lv["max_states"],
+                expect_violation=lv.get("violates"),
+                mutation=lv if "edits" in lv else None,
+                exhaustive=True,
+                properties=tuple(lv["properties"]),
+            )
+        )
+    return [j for j in jobs if j.kind in only] if only else [j for j in jobs if j.kind != "live"]
 
 
 def cfg_of(manifest: dict, model: str) -> str:
@@ -124,6 +136,14 @@ def prepare(job: Job, workdir: Path) -> Path:
         cfg_text = re.sub(r"PROPERTY \w+\n", "", cfg_text)
     if job.constraint:
         cfg_text = cfg_text.replace("INVARIANTS\n", f"CONSTRAINT {job.constraint}\nINVARIANTS\n", 1)
+    if job.properties:
+        cfg_text = cfg_text.replace("VIEW ModelView\n", "")
+        cfg_text = cfg_text.replace("INIT Init\nNEXT Next\n", "SPECIFICATION LivenessSpec\n")
+        cfg_text = re.sub(
+            r"PROPERTY \w+\n",
+            "PROPERTIES\n" + "".join(f"    {p}\n" for p in job.properties),
+            cfg_text,
+        )
     for edit in job.mutation["edits"] if job.mutation else []:
         target = workdir / edit["file"]
         text = target.read_text()
@@ -154,6 +174,7 @@ def run_job(job: Job, tla: str) -> Outcome:
             "--max-depth",
             "10000",
             "--json",
+            *(["--check-liveness"] if job.properties else []),
         ]
         start = time.monotonic()
         proc = subprocess.run(cmd, cwd=work, capture_output=True, text=True)
@@ -251,8 +272,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--only",
         action="append",
-        choices=["model", "reach", "mutant"],
-        help="run only this kind of job (repeatable)",
+        choices=["model", "reach", "mutant", "live"],
+        help="run only this kind of job (repeatable); liveness jobs (live) run only when named",
     )
     parser.add_argument("--jobs", type=int, default=2, help="checker runs at once (default 2)")
     parser.add_argument("--json", type=Path, help="also write the results to this JSON file")

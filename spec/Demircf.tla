@@ -572,6 +572,8 @@ Next ==
 \* Fair-lossy, bounded-fault environment: every robot action that stays enabled is
 \* eventually taken, every copy of type ty from s to r about t is eventually delivered
 \* (drops are bounded), and a crash is eventually suspected.  Faults are never forced.
+\* RobotYieldAuction (GRR) and RobotBroadcastLeaderInfo (joins) only improve a schedule;
+\* progress does not rest on them, so they get no fairness: liveness holds without it.
 \* Fairness per (receiver, sender, task, type): with one condition per (r, s, t) only,
 \* a fair run could deliver r a stream of AUCTIONs while an AWARD to r starved.
 RobotReceiveCopy(r, s, t, ty) ==
@@ -582,12 +584,11 @@ RobotSuspectCrashed(r, q) == ~alive[q] /\ RobotSuspectRobot(r, q)
 Fairness ==
     /\ \A r \in Robots, t \in Tasks :
          /\ WF_vars(RobotSelectTask(r, t)) /\ WF_vars(RobotDirectExecute(r, t))
-         /\ WF_vars(RobotCloseAuction(r, t)) /\ WF_vars(RobotYieldAuction(r, t))
-         /\ WF_vars(RobotStartTask(r, t))
+         /\ WF_vars(RobotCloseAuction(r, t)) /\ WF_vars(RobotStartTask(r, t))
          /\ WF_vars(RobotSynchronizeCoalition(r, t)) /\ WF_vars(RobotAchieveTask(r, t))
          /\ WF_vars(RobotFindUnachievable(r, t)) /\ WF_vars(RobotTimeoutStaleTask(r, t))
          /\ WF_vars(RobotRebroadcastAchieved(r, t)) /\ WF_vars(RobotBroadcastExecuting(r, t))
-         /\ WF_vars(RobotQueryLeader(r, t)) /\ WF_vars(RobotBroadcastLeaderInfo(r, t))
+         /\ WF_vars(RobotQueryLeader(r, t))
     /\ \A r, s \in Robots, t \in Tasks, ty \in ModelledMsgTypes : WF_vars(RobotReceiveCopy(r, s, t, ty))
     /\ \A r, q \in Robots : WF_vars(RobotSuspectCrashed(r, q))
 

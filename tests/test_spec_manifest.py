@@ -25,7 +25,8 @@ def manifest() -> dict:
 
 
 def test_every_mutant_edit_matches_the_spec_exactly_once() -> None:
-    for mutant in manifest()["mutants"]:
+    m = manifest()
+    for mutant in m["mutants"] + [lv for lv in m["liveness"] if "edits" in lv]:
         for edit in mutant["edits"]:
             text = (SPEC / edit["file"]).read_text()
             assert text.count(edit["find"]) == 1, (mutant["name"], edit["find"])
@@ -119,3 +120,15 @@ def test_judge_wants_the_named_violation() -> None:
     assert check_models.judge(reach, "invariant_violated", "NeverAchieved")[0]
     assert not check_models.judge(reach, "invariant_violated", "TypeOK")[0]
     assert not check_models.judge(reach, "ok", None)[0]
+
+
+def test_liveness_jobs_check_the_liveness_spec(tmp_path: Path) -> None:
+    job = next(j for j in check_models.load_jobs(manifest(), {"live"}) if j.mutation is None)
+    cfg = check_models.prepare(job, tmp_path).read_text()
+    assert "SPECIFICATION LivenessSpec\n" in cfg and "VIEW" not in cfg
+    assert "PROPERTIES\n    AchievableTasksAchieved\n" in cfg
+
+
+def test_liveness_jobs_run_only_when_asked_for() -> None:
+    assert all(j.kind != "live" for j in check_models.load_jobs(manifest(), None))
+    assert {j.kind for j in check_models.load_jobs(manifest(), {"live"})} == {"live"}
