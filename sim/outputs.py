@@ -46,22 +46,24 @@ def run_to(
     seed: int,
     out: Path | None,
     render: bool = True,
-    gif: bool = False,
+    recording: str | None = None,
     progress: bool = False,
 ) -> Result:
-    """Run and write `summary.json`, `trace.jsonl` and the pictures into `out`."""
-    result = run_scenario(scenario, seed, progress=progress, frame_every=5 if gif else 0)
+    """Run and write `summary.json`, `trace.jsonl`, the pictures and `run.<recording>`
+    (``gif`` or ``mp4``) into `out`."""
+    frame_every = 5 if recording else 0
+    result = run_scenario(scenario, seed, progress=progress, frame_every=frame_every)
     if out is None:
         return result
     out.mkdir(parents=True, exist_ok=True)
     summary: dict[str, Any] = result.summary
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
     write_jsonl(out / "trace.jsonl", result.trace)
-    if render or gif:
-        from sim.render import record_gif, render_paths
+    if render or recording:
+        from sim.render import record, render_paths
 
         if render:
             render_paths(result, out / "paths.png")
-        if gif:
-            record_gif(result, out / "run.gif")
+        if recording:
+            record(result, out / f"run.{recording}")
     return result

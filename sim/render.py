@@ -6,6 +6,7 @@ from pathlib import Path
 
 import imageio.v2 as imageio
 import numpy as np
+import numpy.typing as npt
 from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
@@ -65,12 +66,12 @@ def render_paths(result: Result, path: Path) -> None:
     fig.savefig(path, bbox_inches="tight")
 
 
-def record_gif(result: Result, path: Path, fps: int = 10) -> None:
-    """Write the recorded robot positions as an animated GIF to `path`."""
+def record(result: Result, path: Path, fps: int = 10) -> None:
+    """Write the recorded robot positions as an animation: GIF or MP4 by `path`'s suffix."""
     fig = Figure(figsize=(4, 4), dpi=80)
     canvas = FigureCanvasAgg(fig)
     ax = fig.add_subplot()
-    images = []
+    images: list[npt.ArrayLike] = []
     trail: dict[str, list[tuple[float, float]]] = {}
     for frame in result.frames:
         ax.clear()
@@ -82,5 +83,9 @@ def record_gif(result: Result, path: Path, fps: int = 10) -> None:
             ax.plot(*where, "o", ms=4)
         canvas.draw()
         images.append(np.asarray(canvas.buffer_rgba())[..., :3].copy())
-    if images:
+    if not images:
+        return
+    if path.suffix == ".mp4":
+        imageio.mimsave(path, images, fps=fps, macro_block_size=1)
+    else:
         imageio.mimsave(path, images, duration=1.0 / fps, loop=0)

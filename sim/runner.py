@@ -442,6 +442,7 @@ class Run:
     def _radio_trace(self) -> None:
         for event in self.radio.trace:
             payload = event.payload
+            assert isinstance(payload, Message | Discovery)
             task = payload.task.id if isinstance(payload, Discovery) else payload.task
             record: Record = {
                 "t": round(event.time, 6),

@@ -49,6 +49,14 @@ def test_run_writes_summary_trace_and_picture(tmp_path: Path) -> None:
     assert (out / "trace.jsonl").stat().st_size > 0
 
 
+def test_recordings_are_gif_and_mp4(tmp_path: Path) -> None:
+    scenario = prepare(SCENARIOS / "heavy_box.yaml", Overrides())
+    run_to(scenario, 1, tmp_path / "g", render=False, recording="gif")
+    run_to(scenario, 1, tmp_path / "m", render=False, recording="mp4")
+    assert (tmp_path / "g" / "run.gif").read_bytes()[:3] == b"GIF"
+    assert (tmp_path / "m" / "run.mp4").read_bytes()[4:8] == b"ftyp"
+
+
 def test_late_robot_and_online_task(tmp_path: Path) -> None:
     faults = ("arrive:R3@10", "task:VISIT@15:1.8,1.8")
     scenario = prepare(SCENARIOS / "realrobot_s1.yaml", Overrides(faults=faults))

@@ -37,7 +37,9 @@ def register(sub: Any) -> None:
     add_scenario_options(parser)
     parser.add_argument("--seed", type=int, default=1, help="the run's seed (1)")
     parser.add_argument("--out", type=Path, default=Path("out/run"), help="output folder")
-    parser.add_argument("--record", choices=["gif"], help="also write DIR/run.gif")
+    parser.add_argument(
+        "--record", choices=["gif", "mp4"], help="also write the animation DIR/run.gif or run.mp4"
+    )
     parser.add_argument("--no-render", action="store_true", help="write no picture")
     parser.set_defaults(run=run)
 
@@ -78,7 +80,7 @@ def run(args: argparse.Namespace) -> int:
         args.seed,
         args.out,
         render=not args.no_render,
-        gif=args.record == "gif",
+        recording=args.record,
         progress=sys.stderr.isatty(),
     )
     s = result.summary
