@@ -56,3 +56,10 @@ def test_replay_command(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["replay", path]) == 0
     assert "no violation" in capsys.readouterr().out
     assert main(["replay", str(CORPUS_DIR / "missing.json")]) == 2
+
+
+def test_replay_names_a_missing_field(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"steps": []}')
+    assert main(["replay", str(bad)]) == 2
+    assert "missing field 'robots'" in capsys.readouterr().err

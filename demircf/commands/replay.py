@@ -34,7 +34,10 @@ def run(args: argparse.Namespace) -> int:
 
     try:
         schedule = Schedule.load(args.file)
-    except (OSError, ValueError, KeyError, TypeError) as error:
+    except KeyError as error:
+        print(f"demircf replay: {args.file}: missing field {error}", file=sys.stderr)
+        return 2
+    except (OSError, ValueError, TypeError) as error:
         print(f"demircf replay: {args.file}: {error}", file=sys.stderr)
         return 2
     outcome = run_schedule(schedule, heal_rounds=args.rounds)
