@@ -91,10 +91,9 @@ def load_jobs(manifest: dict, only: set[str] | None) -> list[Job]:
                 mu["name"],
                 cfg_of(manifest, mu["model"]),
                 mu["max_states"],
-                (),
-                mu["violates"],
-                mu,
-                mu.get("constraint"),
+                expect_violation=mu["violates"],
+                mutation=mu,
+                constraint=mu.get("constraint"),
             )
         )
     for lv in manifest.get("liveness", []):

@@ -41,26 +41,24 @@ ModelView ==
 (* witness trace.  Each names the robots and tasks of model b.             *)
 (***************************************************************************)
 
-\* r1 alone announces t1; t2 waits; no faults.
-GuideCoalition ==
-    /\ faults.losses = 0 /\ faults.crashes = 0
+\* r1 alone announces t1; t2 waits.
+GuideOneAuctioneer ==
     /\ \A r \in Robots : tstate[r]["t2"] = "available"
     /\ \A r \in Robots \ {"r1"} : tstate[r]["t1"] # "self_auctioned"
 
-\* As GuideCoalition, but the radio may lose a copy (so r2 may miss the award).
-GuideJoin ==
-    /\ faults.crashes = 0
-    /\ \A r \in Robots : tstate[r]["t2"] = "available"
-    /\ \A r \in Robots \ {"r1"} : tstate[r]["t1"] # "self_auctioned"
+\* GuideOneAuctioneer, with no faults.
+GuideCoalition == faults.losses = 0 /\ faults.crashes = 0 /\ GuideOneAuctioneer
 
-\* As GuideCoalition, but r2 crashes once awarded t1, before t1 is achieved: the
+\* GuideOneAuctioneer, and the radio may lose a copy (so r2 may miss the award).
+GuideJoin == faults.crashes = 0 /\ GuideOneAuctioneer
+
+\* GuideOneAuctioneer, and r2 crashes once awarded t1, before t1 is achieved: the
 \* leader must notice, drop the coalition and re-form it with r3.
 GuideCrashRecovery ==
     /\ faults.losses = 0 /\ alive["r1"] /\ alive["r3"]
     /\ ~alive["r2"] => tstate["r2"]["t1"] = "awarded"
     /\ alive["r2"] => ~done["t1"]
-    /\ \A r \in Robots : tstate[r]["t2"] = "available"
-    /\ \A r \in Robots \ {"r1"} : tstate[r]["t1"] # "self_auctioned"
+    /\ GuideOneAuctioneer
 
 \* ---- model a: 2 robots, 3 single-robot tasks, t3 hard-depends on t1, t2 soft on t1; loss ----
 MC_a_Robots == {"r1", "r2"}
