@@ -28,8 +28,8 @@
 (*    not gate any protocol step, so SoftDeps only appears in TypeOK.      *)
 (*  - DPTSS's choice among eligible tasks: any eligible task may be picked.*)
 (* Fault budgets (MaxLosses, MaxDuplicates, MaxCrashes, MaxFalseSuspicions *)
-(* and MaxEarlyTimeouts) bound
-(* the faults in a run; after they are spent the network is reliable and   *)
+(* and MaxEarlyTimeouts) bound the faults in a run; after they are spent   *)
+(* the network is reliable and                                             *)
 (* timeouts fire only on stale beliefs.  Liveness is claimed under that    *)
 (* assumption and the fairness of Fairness.                                *)
 (***************************************************************************)
@@ -48,8 +48,7 @@ CONSTANTS
     Untraversable,      \* tasks that are in truth not achievable (§5.5.3)
     NoRobot,            \* a value that is not a robot
     MaxCrashes, MaxLosses, MaxDuplicates, MaxFalseSuspicions, MaxEarlyTimeouts,
-    TaskTable,          \* bind to TaskIndex: the task table, indexed by <<from, on>>
-    RobotTable          \* bind to RobotIndex: the robot table, indexed by <<from, on>>
+    MaxAbandons         \* how often robots may give a task up in a run (RobotAbandonTask)
 
 ASSUME RobotsAssumption == Robots # {} /\ NoRobot \notin Robots
 ASSUME CapsAssumption ==
@@ -64,7 +63,7 @@ ASSUME CostAssumption ==
     /\ \A t \in Tasks : \A r, q \in Robots : r # q => Cost[r][t] # Cost[q][t]
 ASSUME UntraversableAssumption == Untraversable \subseteq Tasks
 ASSUME BudgetAssumption ==
-    {MaxCrashes, MaxLosses, MaxDuplicates, MaxFalseSuspicions, MaxEarlyTimeouts} \subseteq Nat
+    {MaxCrashes, MaxLosses, MaxDuplicates, MaxFalseSuspicions, MaxEarlyTimeouts, MaxAbandons} \subseteq Nat
 
 \* The task table is well formed: rows sharing (from, on) use exclusive guards of one group.
 ASSUME TaskTableAssumption ==
@@ -84,36 +83,11 @@ ASSUME RobotTableAssumption ==
         /\ {x.from, x.to} \subseteq RobotStates /\ x.on \in RobotEvents
         /\ (x.from = y.from /\ x.on = y.on) => x = y
 
-\* The tables indexed by (state, event).  Models bind the constants TaskTable and
-\* RobotTable to these (`TaskTable <- TaskIndex`), so that a checker evaluates the
-\* index once; TableBindingAssumption pins them to the tables of the FSM modules.
-GuardOrder == <<"Always", "CanBid", "CannotBid", "SenderCheaper", "SelfCheaper", "SelfKeeps",
-                "SelfYields", "SenderKeeps", "SenderYields", "Teammate", "RivalCheaper",
-                "RivalCostlier", "HolderCheaper", "HolderCostlier", "Free", "Busy", "SingleRobot",
-                "MultiRobot", "SenderIsOwner", "SenderNotOwner", "FromLeader", "FromMember",
-                "FromOutsider", "ShouldJoin", "ShouldNotJoin", "JoinerCheaper", "JoinerNotCheaper">>
-GuardPos(g) == CHOOSE i \in 1..Len(GuardOrder) : GuardOrder[i] = g
-MsgOrder == <<"AUCTION", "BID", "AWARD_COAL_LEADER", "AWARD_COAL_MEMBER", "CONFIRM",
-              "CANCEL_AUCTION", "EXECUTING", "ACHIEVED", "CANCEL_EXEC", "UNACHIEVABLE", "WARNING",
-              "LEADER_INFO", "JOIN_REQUEST", "JOIN_ACCEPT", "RELEASE", "TERMINATE_COAL",
-              "SYNCHRONIZATION", "QUERY_LEADER">>
-MsgPos(ty) == CHOOSE i \in 1..Len(MsgOrder) : MsgOrder[i] = ty
-\* A finite set as a tuple, ordered by a rank function given as a set of <<rank, elem>> pairs.
-SortedBy(S, Rank(_)) ==
-    [i \in 1..Cardinality(S) |-> CHOOSE x \in S : Cardinality({y \in S : Rank(y) < Rank(x)}) = i - 1]
-EmitRank(p) == MsgPos(p[1]) * 10 + (CHOOSE i \in 1..6 :
-                  <<"all", "sender", "owner", "leader", "members", "costliest">>[i] = p[2])
-IndexedRow(x) ==
-    [from |-> x.from, on |-> x.on, guard |-> x.guard, to |-> x.to, owner |-> x.owner,
-     emit |-> SortedBy(x.emit, EmitRank), do |-> x.do]
-RowRank(x) == GuardPos(x.guard)
-TaskIndex == [k \in TaskStates \X TaskEvents |->
-                 SortedBy({IndexedRow(x) : x \in {y \in TaskTransitions : y.from = k[1] /\ y.on = k[2]}},
-                          RowRank)]
+\* The tables indexed by (state, event): constant-level, so TLC evaluates them once.
+TaskIndex == [k \in TaskStates \X TaskEvents |-> {x \in TaskTransitions : x.from = k[1] /\ x.on = k[2]}]
 RobotIndex == [k \in RobotStates \X RobotEvents |->
                  LET rows == {x \in RobotTransitions : x.from = k[1] /\ x.on = k[2]}
                  IN IF rows = {} THEN k[1] ELSE (CHOOSE x \in rows : TRUE).to]
-ASSUME TableBindingAssumption == TaskTable = TaskIndex /\ RobotTable = RobotIndex
 
 Messages == [type : ModelledMsgTypes, src : Robots, dst : Robots, task : Tasks, arg : SUBSET Robots]
 
@@ -128,7 +102,7 @@ VARIABLES
     coal,        \* own: [Robots -> SUBSET Robots], the robot's coalition (itself included)
     synced,      \* own: [Robots -> SUBSET Robots], partners it heard SYNCHRONIZATION from
     msgs,        \* network: SUBSET Messages, copies in flight
-    faults       \* aux: fault budget used, [crashes, losses, dups, suspicions, early]
+    faults       \* aux: budgets used, [crashes, losses, dups, suspicions, early, abandons]
 
 worldVars == <<alive, done, achievers>>
 beliefVars == <<tstate, owner, rstate>>
@@ -147,7 +121,8 @@ TypeOK ==
     /\ synced \in [Robots -> SUBSET Robots]
     /\ msgs \subseteq Messages
     /\ faults \in [crashes : 0..MaxCrashes, losses : 0..MaxLosses, dups : 0..MaxDuplicates,
-                   suspicions : 0..MaxFalseSuspicions, early : 0..MaxEarlyTimeouts]
+                   suspicions : 0..MaxFalseSuspicions, early : 0..MaxEarlyTimeouts,
+                   abandons : 0..MaxAbandons]
 
 -----------------------------------------------------------------------------
 (* Derived notions *)
@@ -262,46 +237,33 @@ NewSynced(d, r, t, s) ==
     ELSE IF "RecordSync" \in d THEN synced[r] \cup {s}
     ELSE synced[r]
 
-\* One step of r's task-model FSM for t on event e: the row whose guard holds, if any.
-\* (tla-checker re-evaluates LET definitions and action-level operator arguments at
-\* every use; actions therefore bind a step result once with \E res \in {...}.)
-\* The first row (at most three share a (state, event) key) whose guard holds, as a
-\* tuple of length 0 or 1.  No quantifier here: tla-checker substitutes a bound
-\* variable into the whole body at every binding, which is costly for guard bodies.
+\* The rows of r's task-model FSM for t that event e may take: those whose guard holds.
+\* Guards of one (state, event) key are exclusive (TaskTableAssumption): at most one.
 MatchingRows(r, t, e, s, m) ==
-    IF e \notin TaskEvents THEN <<>>
-    ELSE PickRow(r, t, s, m, TaskTable[<<tstate[r][t], e>>])
+    IF e \notin TaskEvents THEN {}
+    ELSE {x \in TaskIndex[<<tstate[r][t], e>>] : TaskGuardHolds(x.guard, r, t, s, m)}
 
-PickRow(r, t, s, m, rows) ==
-    IF Len(rows) >= 1 /\ TaskGuardHolds(rows[1].guard, r, t, s, m) THEN <<rows[1]>>
-    ELSE IF Len(rows) >= 2 /\ TaskGuardHolds(rows[2].guard, r, t, s, m) THEN <<rows[2]>>
-    ELSE IF Len(rows) >= 3 /\ TaskGuardHolds(rows[3].guard, r, t, s, m) THEN <<rows[3]>>
-    ELSE <<>>
-
-\* The copies one emit pair sends.
-EmitPair(p, e, r, t, s) == SendTo(p[1], r, t, RecipientsOf(p[2], e, r, t, s), ArgOf(p[1], r, t))
+\* The copies of type ty that r sends about t to the robots ds.
 SendTo(ty, r, t, ds, a) == {Msg(ty, r, d, t, a) : d \in ds}
 
+\* Every copy a row's emit set sends.
 Emitted(em, e, r, t, s) ==
-    (IF Len(em) >= 1 THEN EmitPair(em[1], e, r, t, s) ELSE {})
-    \cup (IF Len(em) >= 2 THEN EmitPair(em[2], e, r, t, s) ELSE {})
-    \cup (IF Len(em) >= 3 THEN EmitPair(em[3], e, r, t, s) ELSE {})
+    UNION {SendTo(p[1], r, t, RecipientsOf(p[2], e, r, t, s), ArgOf(p[1], r, t)) : p \in em}
 
-StepByRow(r, t, e, s, m, x) ==
-    [changed |-> TRUE, to |-> x.to, owner |-> NewOwner(x.owner, r, t, s, m),
-     bids |-> NewBids(x.do, r, s), coal |-> NewCoal(x.do, r, t, s, m),
-     synced |-> NewSynced(x.do, r, t, s), out |-> Emitted(x.emit, e, r, t, s)]
-
-StepByRows(r, t, e, s, m, rows) ==
-    IF rows = <<>>
+\* One step of r's task-model FSM for t on event e (from sender s, message m): the new
+\* state, owner and bookkeeping, the copies sent, and whether a row was taken at all.
+TaskStep(r, t, e, s, m) ==
+    LET rows == MatchingRows(r, t, e, s, m) IN
+    IF rows = {}
     THEN [changed |-> FALSE, to |-> tstate[r][t], owner |-> owner[r][t], bids |-> bids[r],
           coal |-> coal[r], synced |-> synced[r], out |-> {}]
-    ELSE StepByRow(r, t, e, s, m, rows[1])
-
-TaskStep(r, t, e, s, m) == StepByRows(r, t, e, s, m, MatchingRows(r, t, e, s, m))
+    ELSE LET x == CHOOSE y \in rows : TRUE IN
+         [changed |-> TRUE, to |-> x.to, owner |-> NewOwner(x.owner, r, t, s, m),
+          bids |-> NewBids(x.do, r, s), coal |-> NewCoal(x.do, r, t, s, m),
+          synced |-> NewSynced(x.do, r, t, s), out |-> Emitted(x.emit, e, r, t, s)]
 
 \* One step of r's robot-model FSM for q.
-RobotStep(st, e) == RobotTable[<<st, e>>]
+RobotStep(st, e) == RobotIndex[<<st, e>>]
 
 \* Apply a task step result of robot r for task t.
 ApplyTaskStep(r, t, res) ==
@@ -325,23 +287,20 @@ MsgEvent(m) ==
 \* kept in flight to be delivered again (duplication) while the budget lasts.
 RobotReceive(r, m) ==
     /\ m \in msgs /\ m.dst = r /\ alive[r]
-    /\ \E res \in {TaskStep(r, m.task, MsgEvent(m), m.src, m)} : ReceiveWithStep(r, m, res)
-
-ReceiveWithStep(r, m, res) ==
-    /\ ApplyTaskStep(r, m.task, res)
-    /\ rstate' = [rstate EXCEPT ![r][m.src] = RobotStep(@, MsgRobotEvent[m.type])]
-    /\ \E keep \in IF faults.dups < MaxDuplicates THEN BOOLEAN ELSE {FALSE} :
-          /\ msgs' = (IF keep THEN msgs ELSE msgs \ {m}) \cup res.out
-          /\ faults' = IF keep THEN [faults EXCEPT !.dups = @ + 1] ELSE faults
+    /\ LET res == TaskStep(r, m.task, MsgEvent(m), m.src, m) IN
+       /\ ApplyTaskStep(r, m.task, res)
+       /\ rstate' = [rstate EXCEPT ![r][m.src] = RobotStep(@, MsgRobotEvent[m.type])]
+       /\ \E keep \in IF faults.dups < MaxDuplicates THEN BOOLEAN ELSE {FALSE} :
+             /\ msgs' = (IF keep THEN msgs ELSE msgs \ {m}) \cup res.out
+             /\ faults' = IF keep THEN [faults EXCEPT !.dups = @ + 1] ELSE faults
     /\ UNCHANGED worldVars
 
 -----------------------------------------------------------------------------
 (* Robot actions: local decisions and timers *)
 
 \* A local event e of r's task-model FSM for t, sending what the row emits.
-RobotLocalStep(r, t, e) == \E res \in {TaskStep(r, t, e, r, NoMsg(r, t))} : LocalWithStep(r, t, res)
-
-LocalWithStep(r, t, res) ==
+RobotLocalStep(r, t, e) ==
+    LET res == TaskStep(r, t, e, r, NoMsg(r, t)) IN
     /\ res.changed
     /\ ApplyTaskStep(r, t, res)
     /\ msgs' = msgs \cup res.out
@@ -379,15 +338,20 @@ RobotCloseAuction(r, t) ==
     /\ RobotLocalStep(r, t, AuctionOutcome(r, t))
     /\ UNCHANGED <<worldVars, rstate, faults>>
 
-\* ACTION: conflicting auctions of different tasks (§7.2.3, GRR): an auctioneer that has
-\* an AUCTION in flight to it for a task it can do with a greater reqno than its own
-\* withdraws its own auction, so that it is free to bid on the other.
+\* ACTION: conflicting auctions of different tasks: an auctioneer that has an AUCTION in
+\* flight to it for another task it can do withdraws its own auction, so that it is free
+\* to bid on the other.  By GRR (§7.2.3) when the other task needs more robots; as the
+\* Algorithm 5/6 response (§5.2.1) when the other is cheaper for its announcer, a cost
+\* comparison across tasks the spec leaves open, so within the budget MaxAbandons.
 RobotYieldAuction(r, t) ==
     /\ alive[r] /\ tstate[r][t] = "self_auctioned"
-    /\ \E m \in msgs : m.dst = r /\ m.type = "AUCTION" /\ m.task # t
-                      /\ ReqNo[m.task] > ReqNo[t] /\ Capable(r, m.task)
+    /\ \E m \in msgs :
+         /\ m.dst = r /\ m.type = "AUCTION" /\ m.task # t /\ Capable(r, m.task)
+         /\ \/ ReqNo[m.task] > ReqNo[t] /\ UNCHANGED faults
+            \/ ~(ReqNo[m.task] > ReqNo[t]) /\ faults.abandons < MaxAbandons
+               /\ faults' = [faults EXCEPT !.abandons = @ + 1]
     /\ RobotLocalStep(r, t, "Preempted")
-    /\ UNCHANGED <<worldVars, rstate, faults>>
+    /\ UNCHANGED <<worldVars, rstate>>
 
 \* ACTION: an awarded robot starts once it believes the hard predecessors achieved.
 RobotStartTask(r, t) ==
@@ -421,9 +385,21 @@ RobotFindUnachievable(r, t) ==
     /\ RobotLocalStep(r, t, "FindUnachievable")
     /\ UNCHANGED <<worldVars, rstate, faults>>
 
+\* ACTION: a robot gives up a task it is committed to (Abandon): its motion stalled
+\* (§5.5.3: a trap, a body on the target), or as the Algorithm 5/6 response to a cheaper
+\* announced task.  It tells the others (CANCEL_EXEC) so that another robot takes the
+\* task over.  A decision, not a fault, but bounded by MaxAbandons: a robot that gives
+\* every task up for ever achieves nothing.
+RobotAbandonTask(r, t) ==
+    /\ alive[r] /\ tstate[r][t] \in ExecutionTaskStates /\ faults.abandons < MaxAbandons
+    /\ faults' = [faults EXCEPT !.abandons = @ + 1]
+    /\ RobotLocalStep(r, t, "Abandon")
+    /\ UNCHANGED <<worldVars, rstate>>
+
 \* The belief "o holds t" is stale: o crashed or no longer holds t.
 HolderGone(r, t) ==
-    LET o == owner[r][t] IN o = NoRobot \/ ~alive[o] \/ tstate[o][t] \notin ExclusiveTaskStates
+    LET o == owner[r][t] IN
+    IF o = NoRobot THEN TRUE ELSE ~alive[o] \/ tstate[o][t] \notin ExclusiveTaskStates
 
 \* ACTION: a task timer of Table 4.5 rows 2-3 fires; early (on a true belief) only
 \* while the budget of early timeouts lasts.
@@ -448,23 +424,21 @@ RobotSuspectRobot(r, q) ==
     /\ \/ ~alive[q] /\ UNCHANGED faults
        \/ alive[q] /\ faults.suspicions < MaxFalseSuspicions
           /\ faults' = [faults EXCEPT !.suspicions = @ + 1]
-    /\ \E res \in {[t \in Tasks |-> TaskStep(r, t, FailureEvent(r, q, t), q, NoMsg(r, t))]} :
-          SuspectWithSteps(r, q, res)
+    /\ LET res == [t \in Tasks |-> TaskStep(r, t, FailureEvent(r, q, t), q, NoMsg(r, t))]
+           \* At most one of r's tasks is exclusive; it alone touches r's own
+           \* auction and coalition bookkeeping.
+           held == {t \in Tasks : res[t].changed /\ tstate[r][t] \in ExecutionTaskStates}
+       IN /\ tstate' = [tstate EXCEPT ![r] = [t \in Tasks |-> res[t].to]]
+          /\ owner' = [owner EXCEPT ![r] = [t \in Tasks |-> res[t].owner]]
+          /\ IF held # {}
+             THEN LET t == CHOOSE u \in held : TRUE IN
+                  /\ bids' = [bids EXCEPT ![r] = res[t].bids]
+                  /\ coal' = [coal EXCEPT ![r] = res[t].coal]
+                  /\ synced' = [synced EXCEPT ![r] = res[t].synced]
+             ELSE UNCHANGED ownVars
+          /\ msgs' = msgs \cup UNION {res[t].out : t \in Tasks}
     /\ rstate' = [rstate EXCEPT ![r][q] = RobotStep(@, "Silence")]
     /\ UNCHANGED worldVars
-
-\* The failure steps of all of r's tasks at once; at most one is exclusive, and it
-\* alone touches r's own auction/coalition bookkeeping.
-SuspectWithSteps(r, q, res) ==
-    /\ tstate' = [tstate EXCEPT ![r] = [t \in Tasks |-> res[t].to]]
-    /\ owner' = [owner EXCEPT ![r] = [t \in Tasks |-> res[t].owner]]
-    /\ IF \E t \in Tasks : res[t].changed /\ tstate[r][t] \in ExecutionTaskStates
-       THEN \E t \in {u \in Tasks : res[u].changed /\ tstate[r][u] \in ExecutionTaskStates} :
-              /\ bids' = [bids EXCEPT ![r] = res[t].bids]
-              /\ coal' = [coal EXCEPT ![r] = res[t].coal]
-              /\ synced' = [synced EXCEPT ![r] = res[t].synced]
-       ELSE UNCHANGED ownVars
-    /\ msgs' = msgs \cup UNION {res[t].out : t \in Tasks}
 
 \* ACTION: bucket brigade (§4.8.2): re-broadcast a known-achieved task to a robot
 \* that does not know it yet.
@@ -539,14 +513,14 @@ Init ==
     /\ coal = [r \in Robots |-> {}]
     /\ synced = [r \in Robots |-> {}]
     /\ msgs = {}
-    /\ faults = [crashes |-> 0, losses |-> 0, dups |-> 0, suspicions |-> 0, early |-> 0]
+    /\ faults = [crashes |-> 0, losses |-> 0, dups |-> 0, suspicions |-> 0, early |-> 0, abandons |-> 0]
 
-\* The candidate actions of r for t, by r's state of t.  The state test comes first:
-\* tla-checker pays for an action's body at every call, enabled or not.
+\* The candidate actions of r for t, by r's state of t.
 RobotTaskActs(r, t) ==
     \/ tstate[r][t] \in {"available", "uncertain"} /\ (RobotSelectTask(r, t) \/ RobotDirectExecute(r, t))
     \/ tstate[r][t] = "self_auctioned" /\ (RobotCloseAuction(r, t) \/ RobotYieldAuction(r, t))
     \/ tstate[r][t] = "awarded" /\ RobotStartTask(r, t)
+    \/ tstate[r][t] \in ExecutionTaskStates /\ faults.abandons < MaxAbandons /\ RobotAbandonTask(r, t)
     \/ tstate[r][t] = "self_inexec_wait_sync" /\
          (RobotSynchronizeCoalition(r, t) \/ RobotQueryLeader(r, t) \/ RobotBroadcastExecuting(r, t))
     \/ tstate[r][t] = "self_inexec" /\

@@ -41,7 +41,7 @@ ExecutionTaskStates == {"awarded", "self_inexec_wait_sync", "self_inexec"}
 LocalTaskEvents == {
     "Select", "DirectExecute", "AuctionWon", "AuctionJoined", "AuctionDelegated",
     "AuctionFailed", "Preempted", "StartExec", "Synced", "Achieve", "FindUnachievable",
-    "Timeout", "OwnerFailed", "MemberFailed"}
+    "Timeout", "OwnerFailed", "MemberFailed", "Abandon"}
 
 \* Message events: one per modelled message type; WARNING splits in two.
 MessageTaskEvents == {
@@ -141,6 +141,14 @@ TaskTransitions == {
     R("self_inexec", "Achieve", "Always", "achieved", "none", {<<"ACHIEVED", "all">>}, {"ClearCoalition"}),
     R("self_inexec", "FindUnachievable", "Always", "unachievable", "none",
       {<<"UNACHIEVABLE", "all">>, <<"TERMINATE_COAL", "members">>}, {"ClearCoalition"}),
+    \* ---- giving a task up: a stalled motion (§5.5.3), or the Algorithm 5/6 response ----
+    \* ---- to a cheaper announced task (§5.2.1): the others may take it over        ----
+    R("awarded", "Abandon", "Always", "available", "none",
+      {<<"CANCEL_EXEC", "all">>, <<"TERMINATE_COAL", "members">>}, {"ClearCoalition"}),
+    R("self_inexec_wait_sync", "Abandon", "Always", "available", "none",
+      {<<"CANCEL_EXEC", "all">>, <<"TERMINATE_COAL", "members">>}, {"ClearCoalition"}),
+    R("self_inexec", "Abandon", "Always", "available", "none",
+      {<<"CANCEL_EXEC", "all">>, <<"TERMINATE_COAL", "members">>}, {"ClearCoalition"}),
     \* ---- timers (Table 4.5) ----
     R("others_auctioned", "Timeout", "Always", "uncertain", "none", {}, {}),
     R("others_inexec", "Timeout", "Always", "uncertain", "none", {}, {}),
