@@ -308,6 +308,7 @@ RobotLocalStep(r, t, e) ==
 \* ACTION: DPTSS decision "auction" (Alg. 2): a free, capable robot announces a task
 \* whose hard predecessors it believes achieved.
 RobotSelectTask(r, t) ==
+    /\ tstate[r][t] \in {"available", "uncertain"}
     /\ alive[r] /\ Free(r) /\ Capable(r, t) /\ DepsBelievedAchieved(r, t)
     /\ ~(ReqNo[t] = 1 /\ SoleCandidate(r, t))
     /\ RobotLocalStep(r, t, "Select")
@@ -315,6 +316,7 @@ RobotSelectTask(r, t) ==
 
 \* ACTION: one-step execution when r believes it is the only candidate (§6.4).
 RobotDirectExecute(r, t) ==
+    /\ tstate[r][t] \in {"available", "uncertain"}
     /\ alive[r] /\ Free(r) /\ Capable(r, t) /\ DepsBelievedAchieved(r, t)
     /\ ReqNo[t] = 1 /\ SoleCandidate(r, t)
     /\ RobotLocalStep(r, t, "DirectExecute")
@@ -515,33 +517,30 @@ Init ==
     /\ msgs = {}
     /\ faults = [crashes |-> 0, losses |-> 0, dups |-> 0, suspicions |-> 0, early |-> 0, abandons |-> 0]
 
-\* The candidate actions of r for t, by r's state of t.
-RobotTaskActs(r, t) ==
-    \/ tstate[r][t] \in {"available", "uncertain"} /\ (RobotSelectTask(r, t) \/ RobotDirectExecute(r, t))
-    \/ tstate[r][t] = "self_auctioned" /\ (RobotCloseAuction(r, t) \/ RobotYieldAuction(r, t))
-    \/ tstate[r][t] = "awarded" /\ RobotStartTask(r, t)
-    \/ tstate[r][t] \in ExecutionTaskStates /\ faults.abandons < MaxAbandons /\ RobotAbandonTask(r, t)
-    \/ tstate[r][t] = "self_inexec_wait_sync" /\
-         (RobotSynchronizeCoalition(r, t) \/ RobotQueryLeader(r, t) \/ RobotBroadcastExecuting(r, t))
-    \/ tstate[r][t] = "self_inexec" /\
-         (RobotAchieveTask(r, t) \/ RobotFindUnachievable(r, t) \/ RobotBroadcastExecuting(r, t)
-          \/ RobotBroadcastLeaderInfo(r, t))
-    \/ tstate[r][t] \in {"others_auctioned", "others_inexec"} /\ RobotTimeoutTask(r, t)
-    \/ tstate[r][t] = "achieved" /\ RobotRebroadcastAchieved(r, t)
-
-RobotActs(r) ==
-    alive[r] /\
-    \/ \E t \in Tasks : RobotTaskActs(r, t)
-    \/ \E q \in Others(r) : rstate[r][q] # "failed" /\ RobotSuspectRobot(r, q)
-
-Environment ==
-    \/ faults.losses < MaxLosses /\ \E m \in msgs : NetworkDropMessage(m)
-    \/ faults.crashes < MaxCrashes /\ \E r \in Robots : RobotCrash(r)
+\* Every action is its own disjunct, so that TLC names (and covers) each on its own.
+\* Each action tests its task state first, which keeps the disabled ones cheap.
+RobotTaskAction(r, t) ==
+    \/ RobotSelectTask(r, t)
+    \/ RobotDirectExecute(r, t)
+    \/ RobotCloseAuction(r, t)
+    \/ RobotYieldAuction(r, t)
+    \/ RobotStartTask(r, t)
+    \/ RobotSynchronizeCoalition(r, t)
+    \/ RobotQueryLeader(r, t)
+    \/ RobotAchieveTask(r, t)
+    \/ RobotFindUnachievable(r, t)
+    \/ RobotAbandonTask(r, t)
+    \/ RobotTimeoutTask(r, t)
+    \/ RobotBroadcastExecuting(r, t)
+    \/ RobotBroadcastLeaderInfo(r, t)
+    \/ RobotRebroadcastAchieved(r, t)
 
 Next ==
-    \/ \E m \in msgs : alive[m.dst] /\ RobotReceive(m.dst, m)
-    \/ \E r \in Robots : RobotActs(r)
-    \/ Environment
+    \/ \E m \in msgs : RobotReceive(m.dst, m)
+    \/ \E r \in Robots, t \in Tasks : RobotTaskAction(r, t)
+    \/ \E r \in Robots, q \in Robots : RobotSuspectRobot(r, q)
+    \/ \E m \in msgs : NetworkDropMessage(m)
+    \/ \E r \in Robots : RobotCrash(r)
 
 \* Fair-lossy, bounded-fault environment: every robot action that stays enabled is
 \* eventually taken, every copy of type ty from s to r about t is eventually delivered
