@@ -82,6 +82,11 @@ class Timing:
         auction_deadline: how long an auction stays open for bids (CNP deadline).
         holder_timeout: silence about a task held by another robot (others_auctioned,
             others_inexec) after which it becomes uncertain (Table 4.5 rows 2-3).
+        sync_timeout: how long a coalition robot waits for synchronization before it
+            gives the coalition up (§4.7; spec `SyncTimeout`).
+        coalition_timeout: silence of a coalition partner about the task (the leader,
+            for a member) after which a robot executing it gives it up (§4.7; spec
+            `CoalitionTimeout`).
         silence: silence of a robot after which it is believed failed (Table 4.5 row 1).
         heartbeat: period of EXECUTING messages for the tasks the robot executes.
         rebroadcast: period of ACHIEVED re-broadcasts of known-achieved tasks.
@@ -94,6 +99,8 @@ class Timing:
 
     auction_deadline: float = 3.0
     holder_timeout: float = 20.0
+    sync_timeout: float = 20.0
+    coalition_timeout: float = 20.0
     silence: float = 30.0
     heartbeat: float = 2.0
     rebroadcast: float = 5.0
@@ -206,7 +213,6 @@ class RobotAgent:
         self.leader_costs: dict[int, float] = {}
         self.consumed = 0.0
         self.heard_about: dict[tuple[str, int], float] = {}
-        self._coal_since = 0.0
         self.now = 0.0
         self.quiet_until = -math.inf
         self._due = _Periodic()
@@ -472,30 +478,14 @@ class RobotAgent:
                 self._local(task, event)
 
     def _check_silence(self) -> None:
-        """Table 4.5 row 1 (spec `RobotSuspectRobot`, `FailureEvent`).
-
-        A robot is suspected when it has been silent past the threshold, and so is a
-        coalition partner (leader or member) silent past it about the coalition's task:
-        Table 4.6 registers the latest communication "both with the robot and for the
-        task", and a partner that never synchronizes would otherwise hold its coalition
-        forever. This is also §4.7's "below the required number for a period of time, the
-        coalition leader cancels the coalition": the spec has no separate understaffing
-        timer, and its leader rows on `MemberFailed` send TERMINATE_COAL and CANCEL_EXEC.
-        """
+        """Table 4.5 row 1 (spec `RobotSuspectRobot`, `FailureEvent`): a robot silent
+        past the threshold is believed failed.  A partner that is alive but no longer
+        works on the coalition's task is §4.7's business, the CoalitionTimeout's."""
         for other, belief in sorted(self.robots.items()):
             if belief.state is RobotState.FAILED:
                 continue
-            if self.now - belief.heard > self.timing.silence or self._silent_partner(other):
+            if self.now - belief.heard > self.timing.silence:
                 self.suspect(other)
-
-    def _silent_partner(self, other: str) -> bool:
-        if other not in self.book.coal:
-            return False
-        for task, belief in self.tasks.items():
-            if belief.state in EXECUTION_TASK_STATES and self.reqno(task) > 1:
-                heard = max(self.heard_about.get((other, task), -math.inf), self._coal_since)
-                return self.now - heard > self.timing.silence
-        return False
 
     def suspect(self, other: str) -> None:
         """Believe `other` failed now; the tasks it held become uncertain."""
@@ -520,7 +510,7 @@ class RobotAgent:
 
     def _fire_timers(self) -> None:
         for task, belief in list(self.tasks.items()):
-            if belief.timer is None or self.now < belief.expires:
+            if belief.timer is None or self.now < self._timer_due(task, belief):
                 continue
             self.fire_timer(task)
 
@@ -534,7 +524,7 @@ class RobotAgent:
             self._local(task, event)
             if event is LocalTaskEvent.AUCTION_FAILED:
                 self.quiet_until = self._back_off(self.now)
-        elif belief.timer is TaskTimer.HOLDER_TIMEOUT:
+        elif belief.timer is not None:
             self._local(task, LocalTaskEvent.TIMEOUT)
 
     def _yield_auction(self, msg: Message) -> None:
@@ -665,27 +655,46 @@ class RobotAgent:
             lambda: self._team(task),
             lambda robot: self.cost(robot, task),
         )
-        if self.book.coal != before:
-            self._coal_since = self.now
         if belief.state is TaskState.SELF_INEXEC and result.state is TaskState.ACHIEVED:
             self.consumed += self.specs[task].relinfo.reqcs or 0.0
+        moved = (belief.state, belief.owner, before) != (result.state, new_owner, self.book.coal)
         belief.state = result.state
         belief.owner = new_owner
-        self._arm(belief, result.timers)
+        if moved:
+            # A row that keeps state, holder and coalition (a self-loop: a BID, a second
+            # AUCTION of the same holder) leaves the running timer alone, so that an
+            # auction's deadline is armed once, when it opens.
+            self._arm(task, belief, result.timers)
         return result
 
     def guards(self, task: int, sender: str, msg: Message | None) -> Guards:
         """The guard binding for (this robot, `task`, `sender`, `msg`)."""
         return Guards(self, task, sender, msg)
 
-    def _arm(self, belief: TaskBelief, timers: tuple[TaskTimer, ...]) -> None:
-        belief.timer = timers[0] if timers else None
-        if belief.timer is TaskTimer.AUCTION_DEADLINE:
-            belief.expires = self.now + self.timing.auction_deadline
-        elif belief.timer is TaskTimer.HOLDER_TIMEOUT:
-            belief.expires = self.now + self.timing.holder_timeout
-        else:
-            belief.expires = math.inf
+    def _arm(self, task: int, belief: TaskBelief, timers: tuple[TaskTimer, ...]) -> None:
+        """Arm the timer of the state just entered (spec `TaskTimers`); a
+        CoalitionTimeout only for a multi-robot task (spec `TimerArmed`)."""
+        timer = timers[0] if timers else None
+        if timer is TaskTimer.COALITION_TIMEOUT and self.reqno(task) == 1:
+            timer = None
+        lengths = {
+            TaskTimer.AUCTION_DEADLINE: self.timing.auction_deadline,
+            TaskTimer.HOLDER_TIMEOUT: self.timing.holder_timeout,
+            TaskTimer.SYNC_TIMEOUT: self.timing.sync_timeout,
+            TaskTimer.COALITION_TIMEOUT: self.timing.coalition_timeout,
+        }
+        belief.timer = timer
+        belief.expires = math.inf if timer is None else self.now + lengths[timer]
+
+    def _timer_due(self, task: int, belief: TaskBelief) -> float:
+        """When the armed timer of `task` fires: its deadline, and for a CoalitionTimeout
+        (§4.7) a coalition_timeout past the partner heard from last about the task."""
+        if belief.timer is not TaskTimer.COALITION_TIMEOUT:
+            return belief.expires
+        watched = self.partners() if belief.owner == self.me else {belief.owner}
+        heard = [self.heard_about.get((p, task), -math.inf) for p in watched if p is not None]
+        quiet_since = min(heard, default=-math.inf)
+        return max(belief.expires, quiet_since + self.timing.coalition_timeout)
 
     def _live_bids(self) -> frozenset[str]:
         """Spec `LiveBids`: the recorded bids but those of robots believed failed."""
@@ -758,6 +767,8 @@ class RobotAgent:
             case MsgType.LEADER_INFO:
                 partners = self.partners()
                 return frozenset({self.costliest(partners, task)}) if partners else frozenset()
+            case MsgType.EXECUTING:
+                return frozenset({belief.owner or self.me})
             case _:
                 return frozenset()
 
@@ -802,8 +813,9 @@ class RobotAgent:
         )
 
     def _broadcast(self, msg_type: MsgType, task: int) -> None:
+        arg = self._arg(msg_type, task)
         for dst in sorted(self.robots):
-            self._out.append(self._copy(msg_type, dst, task))
+            self._out.append(self._copy(msg_type, dst, task, arg))
 
     def _flush(self) -> list[Message]:
         out, self._out = self._out, []

@@ -11,6 +11,7 @@ from collections.abc import Set
 from typing import Protocol
 
 from demircf.messages import Message
+from generated.messages import MsgType
 
 
 class View(Protocol):
@@ -118,21 +119,35 @@ class Guards:
         return not self.sender_keeps()
 
     def teammate(self) -> bool:
-        """Teammate: s \\in coal[r]."""
-        return self.sender in self.view.coal
+        """Teammate: spec `Teammate`, s in coal[r], or an EXECUTING whose holder is r's
+        own leader (a fellow member)."""
+        if self.sender in self.view.coal:
+            return True
+        owner = self.view.owner(self.task)
+        return (
+            self.msg is not None
+            and self.msg.type is MsgType.EXECUTING
+            and owner is not None
+            and self._holder() == owner
+        )
 
     def rival_cheaper(self) -> bool:
-        """RivalCheaper: s \\notin coal[r] /\\ Cost[s][t] < Cost[r][t]."""
+        """RivalCheaper: ~Teammate /\\ Cost[s][t] < Cost[r][t]."""
         return not self.teammate() and self._sender_cheaper()
 
     def rival_costlier(self) -> bool:
-        """RivalCostlier: s \\notin coal[r] /\\ Cost[r][t] < Cost[s][t]."""
+        """RivalCostlier: ~Teammate /\\ Cost[r][t] < Cost[s][t]."""
         return not self.teammate() and self._self_cheaper()
 
     def holder_cheaper(self) -> bool:
-        """HolderCheaper: Cost[Holder(m)][t] < Cost[r][t]."""
+        """HolderCheaper: spec `HolderRival` /\\ Cost[Holder(m)][t] < Cost[r][t]."""
         holder = self._holder()
-        return holder is not None and cheaper(self.view, holder, self.view.me, self.task)
+        return (
+            holder is not None
+            and holder not in self.view.coal
+            and holder != self.view.owner(self.task)
+            and cheaper(self.view, holder, self.view.me, self.task)
+        )
 
     def holder_costlier(self) -> bool:
         """HolderCostlier: ~HolderCheaper."""

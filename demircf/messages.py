@@ -21,8 +21,8 @@ from generated.task_fsm import MSG_TASK_EVENT, MessageTaskEvent
 _ONE_ROBOT_ARG = frozenset({MsgType.AWARD_COAL_MEMBER})
 """Types whose arg names exactly one robot (MsgArgMeaning: "leader")."""
 
-_AT_MOST_ONE_ROBOT_ARG = frozenset({MsgType.WARNING, MsgType.LEADER_INFO})
-"""Types whose arg names at most one robot (holder, costliest member)."""
+_AT_MOST_ONE_ROBOT_ARG = frozenset({MsgType.WARNING, MsgType.LEADER_INFO, MsgType.EXECUTING})
+"""Types whose arg names at most one robot (holder, costliest member, executed-for holder)."""
 
 
 @dataclass(frozen=True, slots=True)

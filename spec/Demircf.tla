@@ -75,9 +75,12 @@ ASSUME TaskTableAssumption ==
          (x # y /\ x.from = y.from /\ x.on = y.on) =>
             \E G \in TaskGuardGroups : {x.guard, y.guard} \subseteq G /\ x.guard # y.guard /\ G # {"Always"}
 \* RobotTimeoutTask and RobotCloseAuction fire exactly in the states whose timers say so.
+TimerStates(tm) == {x.state : x \in {y \in TaskTimers : y.timer = tm}}
 ASSUME TimerAssumption ==
-    /\ {x.state : x \in {y \in TaskTimers : y.timer = "HolderTimeout"}} = {"others_auctioned", "others_inexec"}
-    /\ {x.state : x \in {y \in TaskTimers : y.timer = "AuctionDeadline"}} = {"self_auctioned"}
+    /\ TimerStates("HolderTimeout") = {"others_auctioned", "others_inexec"}
+    /\ TimerStates("SyncTimeout") = {"self_inexec_wait_sync"}
+    /\ TimerStates("CoalitionTimeout") = {"self_inexec"}
+    /\ TimerStates("AuctionDeadline") = {"self_auctioned"}
 ASSUME RobotTableAssumption ==
     \A x, y \in RobotTransitions :
         /\ {x.from, x.to} \subseteq RobotStates /\ x.on \in RobotEvents
@@ -143,6 +146,17 @@ Holder(m) == CHOOSE x \in m.arg : TRUE
 \* the leader that its coalition waits on a failed robot (found by the runtime fuzzer).
 LiveBids(r) == {x \in bids[r] : x = r \/ rstate[r][x] # "failed"}
 
+\* s works on t with r: a member of r's coalition, or (its EXECUTING names the holder it
+\* works for) a fellow member under r's own leader.  A member does not know its fellow
+\* members, so without the second case a coalition of three broke itself up.
+Teammate(r, t, s, m) ==
+    \/ s \in coal[r]
+    \/ m.type = "EXECUTING" /\ m.arg # {} /\ owner[r][t] # NoRobot /\ Holder(m) = owner[r][t]
+
+\* The holder a WARNING names is not r's own coalition: a stale WARNING from r's leader,
+\* sent while both auctioned, must not break the coalition they have formed since.
+HolderRival(r, t, m) == Holder(m) \notin coal[r] \cup {owner[r][t]}
+
 \* The reqno cheapest live bidders of r's auction and their leader (§4.6.1).
 Team(r, t) ==
     CHOOSE S \in SUBSET LiveBids(r) :
@@ -166,11 +180,11 @@ TaskGuardHolds(g, r, t, s, m) ==
       [] g = "SelfYields"       -> ~(ReqNo[t] > 1 \/ Cost[r][t] < Cost[s][t])
       [] g = "SenderKeeps"      -> ReqNo[t] > 1 \/ Cost[s][t] < Cost[r][t]
       [] g = "SenderYields"     -> ~(ReqNo[t] > 1 \/ Cost[s][t] < Cost[r][t])
-      [] g = "Teammate"         -> s \in coal[r]
-      [] g = "RivalCheaper"     -> s \notin coal[r] /\ Cost[s][t] < Cost[r][t]
-      [] g = "RivalCostlier"    -> s \notin coal[r] /\ Cost[r][t] < Cost[s][t]
-      [] g = "HolderCheaper"    -> Cost[Holder(m)][t] < Cost[r][t]
-      [] g = "HolderCostlier"   -> ~(Cost[Holder(m)][t] < Cost[r][t])
+      [] g = "Teammate"         -> Teammate(r, t, s, m)
+      [] g = "RivalCheaper"     -> ~Teammate(r, t, s, m) /\ Cost[s][t] < Cost[r][t]
+      [] g = "RivalCostlier"    -> ~Teammate(r, t, s, m) /\ Cost[r][t] < Cost[s][t]
+      [] g = "HolderCheaper"    -> HolderRival(r, t, m) /\ Cost[Holder(m)][t] < Cost[r][t]
+      [] g = "HolderCostlier"   -> ~(HolderRival(r, t, m) /\ Cost[Holder(m)][t] < Cost[r][t])
       [] g = "Free"             -> Free(r)
       [] g = "Busy"             -> ~Free(r)
       [] g = "SingleRobot"      -> ReqNo[t] = 1
@@ -207,6 +221,7 @@ ArgOf(ty, r, t) ==
       [] ty = "AWARD_COAL_MEMBER" -> {AuctionLeader(r, t)}
       [] ty = "WARNING"           -> IF tstate[r][t] = "achieved" THEN {} ELSE {owner[r][t]} \ {NoRobot}
       [] ty = "LEADER_INFO"       -> IF Partners(r) = {} THEN {} ELSE {Costliest(Partners(r), t)}
+      [] ty = "EXECUTING"         -> IF owner[r][t] = NoRobot THEN {r} ELSE {owner[r][t]}
       [] OTHER                    -> {}
 
 NewOwner(o, r, t, s, m) ==
@@ -403,12 +418,46 @@ HolderGone(r, t) ==
     LET o == owner[r][t] IN
     IF o = NoRobot THEN TRUE ELSE ~alive[o] \/ tstate[o][t] \notin ExclusiveTaskStates
 
-\* ACTION: a task timer of Table 4.5 rows 2-3 fires; early (on a true belief) only
-\* while the budget of early timeouts lasts.
+\* r's leader for t no longer leads it (crashed, gave the task up, or released r), and
+\* no award is on its way that would make it lead.
+LeaderGone(r, t) ==
+    LET o == owner[r][t] IN
+    IF o \in {r, NoRobot} THEN FALSE
+    ELSE /\ ~alive[o] \/ owner[o][t] # o \/ tstate[o][t] \notin ExecutionTaskStates \/ r \notin coal[o]
+         /\ ~\E m \in msgs : m.dst = o /\ m.task = t /\ m.type = "AWARD_COAL_LEADER"
+
+\* Partner q of leader r will not work on t for r: it does not, and no award or join
+\* acceptance for t is on its way to it.
+MemberStuck(r, q, t) ==
+    /\ ~(alive[q] /\ owner[q][t] = r /\ tstate[q][t] \in ExecutionTaskStates)
+    /\ ~\E m \in msgs : m.dst = q /\ m.task = t /\ m.type \in {"AWARD_COAL_MEMBER", "JOIN_ACCEPT"}
+
+\* r's coalition for t cannot go on: for the leader a partner is stuck, for a member the
+\* leader is gone.
+CoalitionBroken(r, t) ==
+    IF owner[r][t] = r THEN \E q \in Partners(r) : MemberStuck(r, q, t) ELSE LeaderGone(r, t)
+
+\* The timer of r's state of t has nothing left to wait for (Table 4.5, §4.7).
+TimerStale(r, t) ==
+    CASE tstate[r][t] \in TimerStates("HolderTimeout") -> HolderGone(r, t)
+      [] tstate[r][t] \in TimerStates("SyncTimeout") ->
+            IF owner[r][t] = r THEN \E q \in Partners(r) \ synced[r] : MemberStuck(r, q, t)
+            ELSE LeaderGone(r, t)
+      [] tstate[r][t] \in TimerStates("CoalitionTimeout") -> CoalitionBroken(r, t)
+      [] OTHER -> FALSE
+
+\* r's state of t arms a timer that raises Timeout (a CoalitionTimeout for multi-robot
+\* tasks only).
+TimerArmed(r, t) ==
+    \/ tstate[r][t] \in TimerStates("HolderTimeout") \cup TimerStates("SyncTimeout")
+    \/ tstate[r][t] \in TimerStates("CoalitionTimeout") /\ ReqNo[t] > 1
+
+\* ACTION: a task timer of Table 4.5 rows 2-3 or §4.7 fires; early (on a belief that is
+\* still true) only while the budget of early timeouts lasts.
 RobotTimeoutTask(r, t) ==
-    /\ alive[r] /\ tstate[r][t] \in {"others_auctioned", "others_inexec"}
-    /\ \/ HolderGone(r, t) /\ UNCHANGED faults
-       \/ ~HolderGone(r, t) /\ faults.early < MaxEarlyTimeouts
+    /\ alive[r] /\ TimerArmed(r, t)
+    /\ \/ TimerStale(r, t) /\ UNCHANGED faults
+       \/ ~TimerStale(r, t) /\ faults.early < MaxEarlyTimeouts
           /\ faults' = [faults EXCEPT !.early = @ + 1]
     /\ RobotLocalStep(r, t, "Timeout")
     /\ UNCHANGED <<worldVars, rstate>>
@@ -457,8 +506,8 @@ RobotBroadcastExecuting(r, t) ==
     /\ alive[r] /\ tstate[r][t] \in {"self_inexec_wait_sync", "self_inexec"}
     /\ \E q \in Others(r) :
          /\ alive[q] /\ (tstate[q][t] \in {"available", "uncertain"} \/ rstate[q][r] = "failed")
-         /\ Msg("EXECUTING", r, q, t, {}) \notin msgs
-         /\ msgs' = msgs \cup {Msg("EXECUTING", r, q, t, {})}
+         /\ Msg("EXECUTING", r, q, t, {owner[r][t]}) \notin msgs
+         /\ msgs' = msgs \cup {Msg("EXECUTING", r, q, t, {owner[r][t]})}
     /\ UNCHANGED <<worldVars, beliefVars, ownVars, faults>>
 
 \* ACTION: the coalition leader's periodic LEADER_INFO (§4.7: the leader announces the
@@ -551,7 +600,7 @@ Next ==
 \* a fair run could deliver r a stream of AUCTIONs while an AWARD to r starved.
 RobotReceiveCopy(r, s, t, ty) ==
     \E m \in msgs : m.src = s /\ m.task = t /\ m.type = ty /\ RobotReceive(r, m)
-RobotTimeoutStaleTask(r, t) == HolderGone(r, t) /\ RobotTimeoutTask(r, t)
+RobotTimeoutStaleTask(r, t) == TimerStale(r, t) /\ RobotTimeoutTask(r, t)
 RobotSuspectCrashed(r, q) == ~alive[q] /\ RobotSuspectRobot(r, q)
 
 Fairness ==
@@ -601,6 +650,17 @@ AchievedIsAbsorbing ==
     [][\A t \in Tasks : /\ done[t] => done'[t]
                         /\ \A r \in Robots : tstate[r][t] = "achieved" => tstate'[r][t] = "achieved"]_vars
 
+\* PROPERTY: Table 4.4 row 4 at the step it applies: a robot executing a single-robot
+\* task that is delivered an EXECUTING from a cheaper robot outside its coalition stops
+\* executing it in that step.  (A copy leaves msgs by delivery or by a loss, and a loss
+\* spends the budget; a duplicated delivery keeps the copy and is not judged here.)
+CostlierExecutorYields ==
+    [][\A m \in msgs :
+         (/\ m.type = "EXECUTING" /\ m \notin msgs' /\ faults'.losses = faults.losses
+          /\ alive[m.dst] /\ ReqNo[m.task] = 1 /\ tstate[m.dst][m.task] = "self_inexec"
+          /\ Cost[m.src][m.task] < Cost[m.dst][m.task] /\ m.src \notin coal[m.dst])
+         => tstate'[m.dst][m.task] # "self_inexec"]_vars
+
 \* A task can still be achieved: it is traversable, enough live robots can do it,
 \* and so can all its hard predecessors.
 RECURSIVE HardPreds(_)
@@ -624,6 +684,15 @@ ParallelExecutionTransient == \A t \in Tasks : ParallelExecution(t) ~> ~Parallel
 
 \* LIVENESS: all live robots eventually agree, for good, on the achieved tasks.
 LiveRobotsAgree == <>[]AgreeOnAchieved
+
+\* LIVENESS: every auction closes (§4.6.1).
+AuctionsClose == \A r \in Robots, t \in Tasks : tstate[r][t] = "self_auctioned" ~> tstate[r][t] # "self_auctioned"
+
+\* LIVENESS: no live robot stays committed to a task for ever: it achieves it, finds it
+\* unachievable, yields it or leaves its coalition.
+CommitmentsEnd ==
+    \A r \in Robots, t \in Tasks :
+        tstate[r][t] \in ExecutionTaskStates ~> (~alive[r] \/ tstate[r][t] \notin ExecutionTaskStates)
 
 Spec == Init /\ [][Next]_vars
 LivenessSpec == Spec /\ Fairness

@@ -26,7 +26,7 @@ ModelledMsgTypes == MsgTypes \ GeometryMsgTypes
 
 \* What the `arg` field of each modelled type holds.
 MsgArgMeaning == [
-    EXECUTING         |-> "none",
+    EXECUTING         |-> "holder (the robot the sender executes it for)",
     ACHIEVED          |-> "none",
     CANCEL_EXEC       |-> "none",
     QUERY_LEADER      |-> "none",

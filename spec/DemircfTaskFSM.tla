@@ -104,13 +104,19 @@ TaskEffects == {"OpenAuction", "RecordBid", "CloseAuction", "AdoptTeam", "AdoptA
 
 TaskDefault == "ignore"
 
-\* Timers a task state arms (Table 4.5 rows 2-3; the auction deadline of §4.6.1).
-\* On expiry the runtime raises "Timeout" for a HolderTimeout, and the outcome of
-\* the auction (AuctionWon/Joined/Delegated/Failed) for an AuctionDeadline.
+\* Timers a task state arms (Table 4.5 rows 2-3; the auction deadline of §4.6.1; the
+\* coalition's synchronization period and its watch on its own members, §4.7).
+\* On expiry the runtime raises the outcome of the auction (AuctionWon/Joined/Delegated/
+\* Failed) for an AuctionDeadline, and "Timeout" for the others.  A HolderTimeout
+\* restarts whenever the holder is heard about the task, a CoalitionTimeout whenever
+\* every partner has been heard working on it (a member's partner is its leader); a
+\* SyncTimeout runs once from entering the state.  CoalitionTimeout: multi-robot only.
 TaskTimers == {
     [state |-> "self_auctioned", timer |-> "AuctionDeadline"],
     [state |-> "others_auctioned", timer |-> "HolderTimeout"],
-    [state |-> "others_inexec", timer |-> "HolderTimeout"]}
+    [state |-> "others_inexec", timer |-> "HolderTimeout"],
+    [state |-> "self_inexec_wait_sync", timer |-> "SyncTimeout"],
+    [state |-> "self_inexec", timer |-> "CoalitionTimeout"]}
 
 R(f, e, g, t, o, em, d) ==
     [from |-> f, on |-> e, guard |-> g, to |-> t, owner |-> o, emit |-> em, do |-> d]
@@ -152,6 +158,12 @@ TaskTransitions == {
     \* ---- timers (Table 4.5) ----
     R("others_auctioned", "Timeout", "Always", "uncertain", "none", {}, {}),
     R("others_inexec", "Timeout", "Always", "uncertain", "none", {}, {}),
+    \* §4.7: a coalition not synchronized within its period, or that lost a partner while
+    \* executing, is given up (leader and members alike): the others may form it again.
+    R("self_inexec_wait_sync", "Timeout", "Always", "available", "none",
+      {<<"CANCEL_EXEC", "all">>, <<"TERMINATE_COAL", "members">>}, {"ClearCoalition"}),
+    R("self_inexec", "Timeout", "MultiRobot", "available", "none",
+      {<<"CANCEL_EXEC", "all">>, <<"TERMINATE_COAL", "members">>}, {"ClearCoalition"}),
     R("others_auctioned", "OwnerFailed", "Always", "uncertain", "none", {}, {}),
     R("others_inexec", "OwnerFailed", "Always", "uncertain", "none", {}, {}),
     R("awarded", "OwnerFailed", "Always", "uncertain", "none", {<<"CANCEL_EXEC", "all">>}, {"ClearCoalition"}),
@@ -171,6 +183,9 @@ TaskTransitions == {
     R("uncertain", "RecvAuction", "CannotBid", "others_auctioned", "sender", {}, {}),
     R("others_auctioned", "RecvAuction", "CanBid", "others_auctioned", "sender", {<<"BID", "sender">>}, {}),
     R("others_auctioned", "RecvAuction", "CannotBid", "others_auctioned", "sender", {}, {}),
+    \* An AUCTION is newer news than a believed execution: its sender believes the task free.
+    R("others_inexec", "RecvAuction", "CanBid", "others_auctioned", "sender", {<<"BID", "sender">>}, {}),
+    R("others_inexec", "RecvAuction", "CannotBid", "others_auctioned", "sender", {}, {}),
     R("self_auctioned", "RecvAuction", "SenderCheaper", "others_auctioned", "sender",
       {<<"CANCEL_AUCTION", "all">>, <<"BID", "sender">>}, {"CloseAuction"}),
     R("self_auctioned", "RecvAuction", "SelfCheaper", "self_auctioned", "keep", {<<"WARNING", "sender">>}, {}),
@@ -197,6 +212,11 @@ TaskTransitions == {
     R("others_auctioned", "RecvAwardLeader", "Busy", "available", "none", {<<"CANCEL_EXEC", "all">>}, {}),
     R("others_inexec", "RecvAwardLeader", "Free", "awarded", "self", {<<"CONFIRM", "sender">>}, {"AdoptAward"}),
     R("others_inexec", "RecvAwardLeader", "Busy", "others_inexec", "keep", {<<"CANCEL_EXEC", "all">>}, {}),
+    \* Awarded in another auction of the task it is auctioning: it takes the award.
+    \* Awarded a coalition role in another auction of the task it is auctioning itself:
+    \* it takes the role, so that the coalition formed does not wait for it in vain.
+    R("self_auctioned", "RecvAwardLeader", "MultiRobot", "awarded", "self",
+      {<<"CONFIRM", "sender">>, <<"CANCEL_AUCTION", "all">>}, {"CloseAuction", "AdoptAward"}),
     R("achieved", "RecvAwardLeader", "Always", "achieved", "keep", {<<"WARNING", "sender">>}, {}),
     R("unachievable", "RecvAwardLeader", "Always", "unachievable", "keep", {<<"UNACHIEVABLE", "sender">>}, {}),
     R("available", "RecvAwardMember", "Free", "awarded", "arg", {<<"CONFIRM", "sender">>}, {"AdoptAward"}),
@@ -207,6 +227,8 @@ TaskTransitions == {
     R("others_auctioned", "RecvAwardMember", "Busy", "available", "none", {<<"CANCEL_EXEC", "all">>}, {}),
     R("others_inexec", "RecvAwardMember", "Free", "awarded", "arg", {<<"CONFIRM", "sender">>}, {"AdoptAward"}),
     R("others_inexec", "RecvAwardMember", "Busy", "others_inexec", "keep", {<<"CANCEL_EXEC", "all">>}, {}),
+    R("self_auctioned", "RecvAwardMember", "MultiRobot", "awarded", "arg",
+      {<<"CONFIRM", "sender">>, <<"CANCEL_AUCTION", "all">>}, {"CloseAuction", "AdoptAward"}),
     R("achieved", "RecvAwardMember", "Always", "achieved", "keep", {<<"WARNING", "sender">>}, {}),
     R("unachievable", "RecvAwardMember", "Always", "unachievable", "keep", {<<"UNACHIEVABLE", "sender">>}, {}),
     \* ---- EXECUTING (Table 4.4 rows 3-4, Table 4.6 row 3) ----
@@ -295,6 +317,7 @@ TaskTransitions == {
       {}, {"RecordSync"}),
     R("self_inexec", "RecvQueryLeader", "FromMember", "self_inexec", "keep",
       {<<"SYNCHRONIZATION", "sender">>, <<"LEADER_INFO", "sender">>}, {"RecordSync"}),
+    R("achieved", "RecvQueryLeader", "Always", "achieved", "keep", {<<"WARNING", "sender">>}, {}),
     \* ---- coalition maintenance: join, release, terminate (§4.7) ----
     R("available", "RecvLeaderInfo", "ShouldJoin", "others_inexec", "sender", {<<"JOIN_REQUEST", "sender">>}, {}),
     R("available", "RecvLeaderInfo", "ShouldNotJoin", "others_inexec", "sender", {}, {}),

@@ -34,6 +34,11 @@ ModelView ==
       [r \in Robots |-> [q \in Robots |-> rstate[r][q] = "failed"]],
       bids, coal, synced, msgs, faults>>
 
+\* Bounds on the copies in flight, for the models too large to explore without one (see
+\* spec/README.md, "Bounded models"): a state with more copies in flight is not explored.
+InFlight3 == Cardinality(msgs) <= 3
+InFlight4 == Cardinality(msgs) <= 4
+
 (***************************************************************************)
 (* Guides: state constraints that steer a breadth-first search towards a   *)
 (* deep goal.  A guided search only prunes, so the goal state it reports   *)
@@ -108,4 +113,29 @@ MC_d_ReqCap == [t \in MC_d_Tasks |-> {"BUMPER"}]
 MC_d_ReqNo == [t \in MC_d_Tasks |-> 1]
 MC_d_Deps == [t \in MC_d_Tasks |-> {}]
 MC_d_Cost == [r \in MC_d_Robots |-> [t \in MC_d_Tasks |-> IF r = "r1" THEN 2 ELSE 1]]
+\* ---- model a1 / a2: model a's robots on two of its tasks (t1 and t3, hard; t1 and t2, soft) ----
+MC_a1_Tasks == {"t1", "t3"}
+MC_a2_Tasks == {"t1", "t2"}
+MC_a1_ReqCap == [t \in MC_a1_Tasks |-> {"BUMPER"}]
+MC_a2_ReqCap == [t \in MC_a2_Tasks |-> {"BUMPER"}]
+MC_a1_ReqNo == [t \in MC_a1_Tasks |-> 1]
+MC_a2_ReqNo == [t \in MC_a2_Tasks |-> 1]
+MC_a1_HardDeps == [t \in MC_a1_Tasks |-> IF t = "t3" THEN {"t1"} ELSE {}]
+MC_a2_HardDeps == [t \in MC_a2_Tasks |-> {}]
+MC_a1_SoftDeps == [t \in MC_a1_Tasks |-> {}]
+MC_a2_SoftDeps == [t \in MC_a2_Tasks |-> IF t = "t2" THEN {"t1"} ELSE {}]
+MC_a1_Cost == [r \in MC_a_Robots |-> [t \in MC_a1_Tasks |-> MC_a_Cost[r][t]]]
+MC_a2_Cost == [r \in MC_a_Robots |-> [t \in MC_a2_Tasks |-> MC_a_Cost[r][t]]]
+
+\* ---- model e: 2 robots, 1 task that needs both (a 2-robot coalition) ----
+MC_e_ReqNo == [t \in MC_d_Tasks |-> 2]
+
+\* ---- model f: 3 robots, 1 task that needs 2 of them ----
+MC_f_Robots == {"r1", "r2", "r3"}
+MC_f_RobotCaps == [r \in MC_f_Robots |-> {"BUMPER"}]
+MC_f_ReqNo == [t \in MC_d_Tasks |-> 2]
+MC_f_Cost == [r \in MC_f_Robots |-> [t \in MC_d_Tasks |-> CASE r = "r1" -> 2 [] r = "r2" -> 3 [] r = "r3" -> 1]]
+
+\* ---- model g: 3 robots, 1 task that needs all three ----
+MC_g_ReqNo == [t \in MC_d_Tasks |-> 3]
 =============================================================================

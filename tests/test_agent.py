@@ -163,18 +163,44 @@ def test_leader_cancels_a_coalition_understaffed_for_the_silence_period() -> Non
     assert {(MsgType.CANCEL_EXEC, "R1"), (MsgType.CANCEL_EXEC, "R3")} <= sent
 
 
-def test_a_partner_silent_about_the_coalition_task_counts_as_failed() -> None:
-    """A member that talks, but never about its coalition's task, leaves it understaffed."""
+def test_a_partner_silent_about_the_coalition_task_lets_the_coalition_go() -> None:
+    """Spec `SyncTimeout` (§4.7): a member that talks, but never about its coalition's task,
+    does not synchronize; the leader gives the coalition up without believing it failed."""
     agents = team({"R1": {0: 3, 1: 9}, "R2": {0: 1, 1: 9}, "R3": {0: 6, 1: 9}}, {0: 2, 1: 1})
     auction(agents, "R3", 0)
     close(agents, "R3", 2.0)
     leader = agents["R2"]
     leader.tick(3.0)
-    for now in range(4, int(TIMING.silence) + 5):
+    sent: set[tuple[MsgType, str]] = set()
+    for now in range(4, int(TIMING.sync_timeout) + 6):
         beacon = Message(MsgType.MY_LOCATION, "R1", "R2", 1, sent_at=now, caps=frozenset({"A"}))
         leader.receive(float(now), beacon)
-        leader.tick(float(now))
-    assert leader.state(0) is S.UNCERTAIN and leader.coal == frozenset()
+        sent |= {(m.type, m.dst) for m in leader.tick(float(now))}
+    assert leader.state(0) is S.AVAILABLE and leader.coal == frozenset()
+    assert leader.robots["R1"].state is not RobotState.FAILED
+    assert (MsgType.TERMINATE_COAL, "R1") in sent and (MsgType.CANCEL_EXEC, "R3") in sent
+
+
+def test_a_member_whose_leader_stops_leading_leaves_the_coalition() -> None:
+    """Spec `CoalitionTimeout` (§4.7): a member executing a coalition task that hears
+    nothing more from its leader about it gives it up (CANCEL_EXEC), the leader alive."""
+    agents = team({"R1": {0: 3, 1: 9}, "R2": {0: 1, 1: 9}, "R3": {0: 6, 1: 9}}, {0: 2, 1: 1})
+    auction(agents, "R3", 0)
+    close(agents, "R3", 2.0)
+    member = next(a for a in agents.values() if a.state(0) is S.AWARDED and a.owner(0) != a.me)
+    leader = member.owner(0)
+    assert leader is not None
+    member.tick(3.0)
+    sync = Message(MsgType.SYNCHRONIZATION, leader, member.me, 0, sent_at=3.0)
+    member.receive(3.0, sync)
+    assert member.state(0) is S.SELF_INEXEC
+    sent: set[MsgType] = set()
+    for now in range(4, int(TIMING.coalition_timeout) + 6):
+        beacon = Message(MsgType.MY_LOCATION, leader, member.me, 1, sent_at=now)
+        member.receive(float(now), beacon)
+        sent |= {m.type for m in member.tick(float(now))}
+    assert member.state(0) is S.AVAILABLE and MsgType.CANCEL_EXEC in sent
+    assert member.robots[leader].state is not RobotState.FAILED
 
 
 def test_direct_execution_when_the_only_capable_robot_alive() -> None:
