@@ -3,9 +3,8 @@ PY        ?= python3
 VENV      := .venv
 VPY       := $(VENV)/bin/python
 STAMP     := $(VENV)/.installed
-TLA_STAMP := $(VENV)/.tla-path
 
-.PHONY: help setup check check-liveness generate test lint fuzz demo clean
+.PHONY: help setup check generate test lint fuzz demo clean
 
 help: ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  %-10s %s\n", $$1, $$2}'
@@ -16,34 +15,29 @@ $(STAMP): pyproject.toml
 	$(VPY) -m pip install --quiet -e '.[dev]'
 	touch $@
 
-$(TLA_STAMP): scripts/install-tla-checker.sh | $(STAMP)
-	scripts/install-tla-checker.sh > $@.tmp && mv $@.tmp $@
+setup: $(STAMP) ## virtualenv and Python packages; finds TLC (TLA2TOOLS_JAR) and Java 11+
+	@$(VPY) scripts/check_models.py --tools
 
-setup: $(STAMP) $(TLA_STAMP) ## virtualenv, Python packages and the pinned model checker
+check: setup ## SANY, then TLC on every job of spec/manifest.json, with coverage
+	$(VPY) scripts/check_models.py $(CHECK_ARGS)
 
-check: setup ## model-check every spec model in spec/manifest.json (TLC too when TLA2TOOLS_JAR is set)
-	$(VPY) scripts/check_models.py --tla "$$(cat $(TLA_STAMP))"
-
-check-liveness: setup ## the liveness checks of spec/manifest.json (slow: see spec/README.md)
-	$(VPY) scripts/check_models.py --tla "$$(cat $(TLA_STAMP))" --only live
-
-generate: setup ## regenerate generated/ from spec/
+generate: $(STAMP) ## regenerate generated/ from spec/
 	$(VPY) -m demircf generate
 
-lint: setup ## ruff over the Python code
+lint: $(STAMP) ## ruff over the Python code
 	$(VPY) -m ruff check .
 	$(VPY) -m ruff format --check .
 
-test: setup ## lint, drift check, model checking, mutants and the Python tests
+test: setup ## lint, drift check, then pytest: SANY, the whole manifest under TLC, the Python tests
 	$(VPY) -m ruff check .
 	$(VPY) -m demircf generate --check
-	TLA_BIN="$$(cat $(TLA_STAMP))" $(VPY) -m pytest $(PYTEST_ARGS)
+	$(VPY) -m pytest $(PYTEST_ARGS)
 
 N ?= 2000
-fuzz: setup ## fuzz message orderings and faults with N examples (make fuzz N=2000)
+fuzz: $(STAMP) ## fuzz message orderings and faults with N examples (make fuzz N=2000)
 	FUZZ_EXAMPLES=$(N) FUZZ_PROGRESS=1 $(VPY) -m pytest -q -s tests/test_fuzz_protocol.py
 
-demo: setup ## run the reference scenario (MTRP 3x10, R3 fails) in the simulator
+demo: $(STAMP) ## run the reference scenario (MTRP 3x10, R3 fails) in the simulator
 	$(VPY) -m demircf run scenarios/reference.yaml --seed 1 --out out/demo
 	@echo "make demo wrote out/demo/summary.json, out/demo/trace.jsonl and out/demo/paths.png"
 

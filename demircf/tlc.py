@@ -94,19 +94,30 @@ class TlcResult:
     """What one TLC run found, read off its output."""
 
     status: str  # "ok", "violation", "timeout" or "error"
-    violated: str | None = None  # invariant or property name, "temporal", "deadlock"
+    violated: str | None = None  # invariant or property; "temporal" if unnamed; "deadlock"
     distinct: int = 0
     generated: int = 0
     left: int = -1
     depth: int = 0
     seconds: float = 0.0
     output: str = ""
-    coverage: dict[str, int] = field(default_factory=dict)
+    coverage: dict[str, int] = field(default_factory=dict)  # action -> states it generated
+    rows: set[str] = field(default_factory=set)  # "from/on/guard" of the rows TLC took
+    actions: set[str] = field(default_factory=set)  # the actions TLC took
+    table: set[str] = field(default_factory=set)  # every row of the table, as TLC read it
 
     @property
     def exhaustive(self) -> bool:
         """TLC explored every reachable state: it finished with 0 states on its queue."""
         return self.status == "ok" and self.left == 0
+
+    def error_lines(self, limit: int = 12) -> list[str]:
+        """The lines of TLC's report that say what went wrong (for a failure message)."""
+        lines = self.output.splitlines()
+        first = next((i for i, x in enumerate(lines) if x.startswith("Error:")), None)
+        if first is None:
+            return lines[-limit:]
+        return lines[first : first + limit]
 
 
 _STATS = re.compile(
@@ -115,16 +126,68 @@ _STATS = re.compile(
 _DEPTH = re.compile(r"The depth of the complete state graph search is (\d+)")
 _INV = re.compile(r"Error: Invariant (\w+) is violated")
 _ACTPROP = re.compile(r"Error: Action property (\w+) is violated")
+_TEMPORAL = re.compile(r"Error: Temporal property (\w+) was violated")
 _COVER = re.compile(
-    r"^<(\w+)(?:\([^)]*\))? line \d+, col \d+ to line \d+, col \d+ of module \w+>: (\d+):(\d+)"
+    r"^<(\w+)(?: line (\d+), col (\d+) to line \d+, col \d+ of module (\w+))?"
+    r"(?: \((\d+) (\d+) \d+ \d+\))?>: (\d+):(\d+)"
 )
+_COVER_HEAD = "The coverage statistics at"
+ROW_TAG = "DEMIRCF_ROW"
+TABLE_TAG = "DEMIRCF_TABLE_ROW"
+ACTION_TAG = "DEMIRCF_ACTION"
+_MARK = re.compile(r'^"(DEMIRCF_ROW|DEMIRCF_TABLE_ROW|DEMIRCF_ACTION) ([\w/]+)"$')
+_APPLIED = re.compile(r"\b([A-Z]\w*)\(")
 
 
 def _num(text: str) -> int:
     return int(text.replace(",", ""))
 
 
-def parse_output(text: str, seconds: float, timed_out: bool) -> TlcResult:
+def _action_at(workdir: Path | None, module: str, line: int, col: int) -> str | None:
+    """The operator a disjunct of Next applies, for a disjunct TLC names by its place
+    (it does so for ``\\E m \\in msgs : RobotReceive(m.dst, m)``: the bound set is a
+    variable).  None when the source is not at hand."""
+    if workdir is None or not (workdir / f"{module}.tla").is_file():
+        return None
+    lines = (workdir / f"{module}.tla").read_text().splitlines()
+    if not 0 < line <= len(lines):
+        return None
+    match = _APPLIED.search(lines[line - 1][col - 1 :])
+    return match.group(1) if match else None
+
+
+def parse_coverage(text: str, workdir: Path | None = None) -> dict[str, int]:
+    """The last coverage report of a ``-coverage`` run: for each action of Next, how
+    many states it generated (0: never enabled in any explored state).  The actions
+    are the counted entries after Init, up to the first uncounted one (an invariant)."""
+    block = text.rsplit(_COVER_HEAD, 1)
+    if len(block) < 2:
+        return {}
+    coverage: dict[str, int] = {}
+    in_actions = False
+    for line in block[1].splitlines():
+        if not line.startswith("<"):
+            continue
+        cov = _COVER.match(line)
+        if cov and cov.group(1) == "Init":
+            in_actions = True
+            continue
+        if not in_actions:
+            continue
+        if not cov:
+            break
+        name, module, at_line, at_col = cov.group(1), cov.group(4), cov.group(5), cov.group(6)
+        if at_line and module:
+            name = _action_at(workdir, module, int(at_line), int(at_col)) or (
+                f"{name}@{at_line}:{at_col}"
+            )
+        coverage[name] = coverage.get(name, 0) + int(cov.group(8))
+    return coverage
+
+
+def parse_output(
+    text: str, seconds: float, timed_out: bool, workdir: Path | None = None
+) -> TlcResult:
     """Turn TLC's printed report into a TlcResult."""
     res = TlcResult(status="error", seconds=seconds, output=text)
     stats = _STATS.findall(text)
@@ -134,11 +197,13 @@ def parse_output(text: str, seconds: float, timed_out: bool) -> TlcResult:
     depth = _DEPTH.findall(text)
     if depth:
         res.depth = int(depth[-1])
+    res.coverage = parse_coverage(text, workdir)
     for line in text.splitlines():
-        cov = _COVER.match(line)
-        if cov:
-            res.coverage[cov.group(1)] = res.coverage.get(cov.group(1), 0) + int(cov.group(3))
-    if (m := _INV.search(text)) or (m := _ACTPROP.search(text)):
+        mark = _MARK.match(line)
+        if mark:
+            tag, key = mark.groups()
+            {ROW_TAG: res.rows, TABLE_TAG: res.table, ACTION_TAG: res.actions}[tag].add(key)
+    if (m := _INV.search(text)) or (m := _ACTPROP.search(text)) or (m := _TEMPORAL.search(text)):
         res.status, res.violated = "violation", m.group(1)
     elif "Error: Temporal properties were violated" in text:
         res.status, res.violated = "violation", "temporal"
@@ -146,9 +211,10 @@ def parse_output(text: str, seconds: float, timed_out: bool) -> TlcResult:
         res.status, res.violated = "violation", "deadlock"
     elif timed_out:
         res.status = "timeout"
-    elif "No error has been found" in text:
-        # A run stopped by its time limit says so too: only an empty queue is exhaustive.
-        res.status = "ok" if res.left == 0 or "Model checking completed" in text else "timeout"
+    elif "No error has been found" in text and res.left >= 0:
+        # A run stopped by its time limit says "Model checking completed. No error has
+        # been found" too: only an empty queue means every reachable state was explored.
+        res.status = "ok" if res.left == 0 else "timeout"
     return res
 
 
@@ -158,15 +224,20 @@ def run_tlc(
     *,
     workers: str = "auto",
     timeout: float | None = None,
+    coverage: bool = False,
     extra: tuple[str, ...] = (),
     env: dict[str, str] | None = None,
 ) -> TlcResult:
-    """Model-check ``module`` under ``cfg`` with TLC, stopping after ``timeout`` seconds;
-    its state files go to a ``states`` folder beside the module (a scratch copy)."""
+    """Model-check ``module`` under ``cfg`` with TLC, stopping after ``timeout`` seconds
+    (the run then has states left on its queue); with ``coverage``, TLC reports how
+    often each action was enabled.  Its state files go to a ``states`` folder beside
+    the module, so the module must be a scratch copy."""
     jar = find_jar()
     java = check_java()
     work = module.parent
-    stop = [f"-Dtlc2.TLC.stopAfter={int(timeout)}"] if timeout else []
+    stop = [f"-Dtlc2.TLC.stopAfter={max(1, int(timeout))}"] if timeout else []
+    # Coverage is printed every N minutes and at the end: only the end counts.
+    cover = ["-coverage", "100000"] if coverage else []
     cmd = [
         java,
         "-XX:+UseParallelGC",
@@ -178,6 +249,7 @@ def run_tlc(
         workers,
         "-metadir",
         str(work / "states"),
+        *cover,
         "-config",
         str(cfg),
         *extra,
@@ -190,7 +262,7 @@ def run_tlc(
             cwd=work,
             capture_output=True,
             text=True,
-            timeout=timeout + 30 if timeout else None,
+            timeout=timeout + 60 if timeout else None,
             env={**os.environ, **(env or {})},
         )
         text, timed_out = proc.stdout + proc.stderr, False
@@ -198,14 +270,40 @@ def run_tlc(
         out = exc.stdout.decode() if isinstance(exc.stdout, bytes) else (exc.stdout or "")
         text, timed_out = out, True
     seconds = time.monotonic() - start
-    return parse_output(text, seconds, timed_out)
+    return parse_output(text, seconds, timed_out, work)
 
 
-_SANY_ERR = re.compile(r"line (\d+), col(?:umn)? (\d+)")
+_SANY_SEMANTIC = re.compile(
+    r"line (\d+), col \d+ to line \d+, col \d+ of module (\w+)\s*\n\s*\n(.+)"
+)
+_SANY_LINE = re.compile(r"line (\d+)")
+
+
+def sany_errors(text: str, root: str) -> list[str]:
+    """The errors of a SANY report as ``file:line: message``, each once (SANY repeats a
+    semantic error for every module that extends the faulty one)."""
+    errors = [
+        f"{m.group(2)}.tla:{m.group(1)}: {m.group(3).strip()}"
+        for m in _SANY_SEMANTIC.finditer(text)
+    ]
+    current = root
+    lines = text.splitlines()
+    for i, line in enumerate(lines):
+        if line.startswith("Parsing file "):
+            current = Path(line.split()[2]).name
+        elif line.startswith("Lexical {error") or line.startswith("***Parse Error***"):
+            msg = line if line.startswith("Lexical") else " ".join(lines[i + 1 : i + 2]) or line
+            where = _SANY_LINE.search(msg)
+            errors.append(f"{current}:{where.group(1) if where else '?'}: {msg.strip()}")
+    if not errors and re.search(r"\*\*\* Errors: [1-9]|Fatal errors", text):
+        last = [x.strip() for x in lines if x.strip()][-1:]
+        errors.append(f"{current}: SANY failed: {' '.join(last)}")
+    return list(dict.fromkeys(errors))
 
 
 def run_sany(module: Path) -> list[str]:
-    """Parse ``module`` (and what it extends) with SANY; its errors as ``file:line: text``."""
+    """Parse ``module`` (and what it extends) with SANY; its errors as ``file:line: text``.
+    SANY exits 0 after semantic errors, so its report is read, not its exit code."""
     jar = find_jar()
     java = check_java()
     proc = subprocess.run(
@@ -214,19 +312,7 @@ def run_sany(module: Path) -> list[str]:
         capture_output=True,
         text=True,
     )
-    text = proc.stdout + proc.stderr
-    errors: list[str] = []
-    current = module.name
-    lines = text.splitlines()
-    for i, line in enumerate(lines):
-        if line.startswith("Parsing file "):
-            current = Path(line.split()[2]).name
-        if "rror" in line and not line.startswith("*** Errors: 0"):
-            loc = _SANY_ERR.search(line) or next(
-                (_SANY_ERR.search(x) for x in lines[i + 1 : i + 4] if _SANY_ERR.search(x)), None
-            )
-            where = f"{current}:{loc.group(1)}" if loc else current
-            errors.append(f"{where}: {line.strip()}")
+    errors = sany_errors(proc.stdout + proc.stderr, module.name)
     if proc.returncode != 0 and not errors:
-        errors.append(f"{module.name}: SANY failed: {text.strip().splitlines()[-1:]}")
+        errors.append(f"{module.name}: SANY exited with status {proc.returncode}")
     return errors

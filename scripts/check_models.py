@@ -1,324 +1,580 @@
 #!/usr/bin/env python3
-"""Model-check the DEMiR-CF spec: every model, reachability witness and mutant of
-spec/manifest.json, with tla-checker (and TLC when TLA2TOOLS_JAR is set).
+"""Model-check the DEMiR-CF spec with TLC: every job of spec/manifest.json.
 
-A model passes when no invariant or action property is violated in the states it
-explores; the manifest bounds that exploration (`max_states`), and the report says
-whether the state space was exhausted or the bound was reached.  A reachability
-witness passes when its `Never*` invariant IS violated (the goal is reachable), and a
-mutant passes when the checker finds a violation of the property it must break.
+SANY parses every module of spec/ first.  Then each job runs TLC on a scratch copy of
+spec/*.tla and its model's cfg, with the job's edits, invariants, constraint and
+properties applied to the copy, and is judged:
+
+  model    exhaustive (0 states left on the queue) within its time limit, no violation,
+           and distinct states and depth equal to the manifest's pins (if pinned);
+  reach    its Never* invariant is violated (the goal state is reachable);
+  mutant   the mutated spec violates exactly the property the manifest names;
+  live     SPECIFICATION LivenessSpec with the job's PROPERTIES and no VIEW is
+           exhaustive and holds (a liveness mutant: violates its one property).
+
+Model jobs also collect TLC's action coverage and the rows of TaskTransitions they
+take (demircf/tlc_coverage.py); a full run fails when an action or a row is never
+reached in any model unless the manifest's `coverage` lists it with a reason.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import os
-import re
 import shutil
-import subprocess
 import sys
 import tempfile
-import time
-from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
+from concurrent.futures import ThreadPoolExecutor, as_completed
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 
-SPEC_DIR = Path(__file__).resolve().parents[1] / "spec"
-ROOT_MODULE = "MCDemircf.tla"
+import jsonschema
+from tqdm import tqdm
+
+from demircf.tlc import TlcResult, TlcSetupError, check_java, find_jar, run_sany, run_tlc
+from demircf.tlc_coverage import Coverage, CoverageSetupError, instrument, list_actions
+
+ROOT = Path(__file__).resolve().parents[1]
+SPEC_DIR = ROOT / "spec"
+SCHEMA = ROOT / "demircf" / "schemas" / "manifest.schema.json"
+KINDS = ("sany", "model", "reach", "mutant", "live")
+
+
+class ManifestError(Exception):
+    """The manifest (or a file it names) is not what the runner can use."""
 
 
 @dataclass(frozen=True)
 class Job:
-    """One run of the checker: a model, possibly with other invariants or a mutated spec."""
+    """One TLC run: a model of the manifest, possibly checked otherwise or mutated."""
 
-    kind: str  # "model", "reach" or "mutant"
+    kind: str  # "model", "reach", "mutant" or "live"
     name: str
+    model: str
     cfg: str
-    max_states: int
-    invariants: tuple[str, ...] = ()
-    expect_violation: str | None = None
-    mutation: dict | None = None
+    timeout: float
+    root: str = "MCDemircf.tla"  # the module TLC checks (checker.root_module)
+    invariants: tuple[str, ...] | None = None  # None: the cfg's own
     constraint: str | None = None
-    exhaustive: bool = False
-    properties: tuple[str, ...] = ()
+    properties: tuple[str, ...] = ()  # live: the temporal properties to check
+    edits: tuple[tuple[str, str, str], ...] = ()  # (file, find, replace)
+    expect: str | None = None  # the property that must be violated
+    pin_states: int | None = None
+    pin_depth: int | None = None
 
 
 @dataclass
 class Outcome:
     """What a run found, and whether that is what the manifest expects."""
 
-    job: Job
+    kind: str
+    name: str
+    ok: bool
+    verdict: str
     status: str
     violated: str | None
-    states: int
+    distinct: int
     depth: int
+    left: int
     seconds: float
-    ok: bool
-    detail: str
+    details: list[str] = field(default_factory=list)
 
 
-def load_jobs(manifest: dict, only: set[str] | None) -> list[Job]:
-    """Turn spec/manifest.json into the list of checker runs (liveness only when asked)."""
+# ---------------------------------------------------------------- the manifest
+
+
+def load_manifest(path: Path) -> dict:
+    """Read the manifest and check it against its schema (errors name the field)."""
+    try:
+        manifest = json.loads(path.read_text())
+    except OSError as exc:
+        raise ManifestError(f"{path}: cannot read: {exc.strerror}") from None
+    except json.JSONDecodeError as exc:
+        raise ManifestError(f"{path}:{exc.lineno}: not JSON: {exc.msg}") from None
+    schema = json.loads(SCHEMA.read_text())
+    errors = sorted(
+        jsonschema.Draft202012Validator(schema).iter_errors(manifest), key=lambda e: e.path
+    )
+    if errors:
+        where = "/".join(str(p) for p in errors[0].absolute_path) or "(top level)"
+        raise ManifestError(f"{path}: {where}: {errors[0].message}")
+    return manifest
+
+
+def load_jobs(manifest: dict, spec_dir: Path = SPEC_DIR) -> list[Job]:
+    """Turn the manifest into TLC runs, checking that what they name exists."""
+    default = float(manifest["checker"]["timeout_s"])
+    models = {m["name"]: m for m in manifest["models"]}
+    if len(models) != len(manifest["models"]):
+        raise ManifestError("manifest: two models share a name")
+
+    def model_of(entry: dict, where: str) -> dict:
+        if entry["model"] not in models:
+            raise ManifestError(f"manifest: {where}: unknown model {entry['model']!r}")
+        return models[entry["model"]]
+
+    def timeout(entry: dict, model: dict) -> float:
+        return float(entry.get("timeout_s", model.get("timeout_s", default)))
+
+    def edits(entry: dict) -> tuple[tuple[str, str, str], ...]:
+        return tuple((e["file"], e["find"], e["replace"]) for e in entry.get("edits", []))
+
     jobs: list[Job] = []
     for m in manifest["models"]:
+        if not (spec_dir / m["cfg"]).is_file():
+            raise ManifestError(f"manifest: models/{m['name']}: no file spec/{m['cfg']}")
         jobs.append(
             Job(
                 "model",
                 m["name"],
+                m["name"],
                 m["cfg"],
-                m["max_states"],
+                timeout(m, m),
                 constraint=m.get("constraint"),
-                exhaustive=m.get("exhaustive", False),
+                pin_states=m.get("distinct_states"),
+                pin_depth=m.get("depth"),
             )
         )
-    for r in manifest.get("reachability", []):
+    for i, r in enumerate(manifest.get("reachability", [])):
+        m = model_of(r, f"reachability/{i}")
         jobs.append(
             Job(
                 "reach",
                 f"{r['model']}:{r['invariant']}",
-                cfg_of(manifest, r["model"]),
-                r["max_states"],
-                (r["invariant"],),
-                r["invariant"],
+                m["name"],
+                m["cfg"],
+                timeout(r, m),
+                invariants=(r["invariant"],),
                 constraint=r.get("constraint"),
+                expect=r["invariant"],
             )
         )
-    for mu in manifest.get("mutants", []):
+    for i, mu in enumerate(manifest.get("mutants", [])):
+        m = model_of(mu, f"mutants/{i}")
         jobs.append(
             Job(
                 "mutant",
                 mu["name"],
-                cfg_of(manifest, mu["model"]),
-                mu["max_states"],
-                expect_violation=mu["violates"],
-                mutation=mu,
+                m["name"],
+                m["cfg"],
+                timeout(mu, m),
                 constraint=mu.get("constraint"),
+                edits=edits(mu),
+                expect=mu["violates"],
             )
         )
-    for lv in manifest.get("liveness", []):
+    for i, lv in enumerate(manifest.get("liveness", [])):
+        m = model_of(lv, f"liveness/{i}")
+        props = tuple(lv["properties"])
+        if "violates" in lv:
+            if lv["violates"] not in props:
+                raise ManifestError(
+                    f"manifest: liveness/{i} ({lv['name']}): violates {lv['violates']!r} "
+                    "is not one of its properties"
+                )
+            # TLC does not name the temporal property it refutes: check that one alone.
+            props = (lv["violates"],)
         jobs.append(
             Job(
                 "live",
                 lv["name"],
-                cfg_of(manifest, lv["model"]),
-                lv["max_states"],
-                expect_violation=lv.get("violates"),
-                mutation=lv if "edits" in lv else None,
-                exhaustive=True,
-                properties=tuple(lv["properties"]),
+                m["name"],
+                m["cfg"],
+                float(lv.get("timeout_s", default)),
+                invariants=(),
+                properties=props,
+                edits=edits(lv),
+                expect=lv.get("violates"),
+                pin_states=lv.get("distinct_states"),
             )
         )
-    return [j for j in jobs if j.kind in only] if only else [j for j in jobs if j.kind != "live"]
+    names = [(j.kind, j.name) for j in jobs]
+    if len(set(names)) != len(names):
+        raise ManifestError("manifest: two jobs of one kind share a name")
+    root = manifest["checker"]["root_module"]
+    if not (spec_dir / root).is_file():
+        raise ManifestError(f"manifest: checker/root_module: no file spec/{root}")
+    return [replace(j, root=root) for j in jobs]
 
 
-def cfg_of(manifest: dict, model: str) -> str:
-    """The cfg path of a model named in the manifest."""
-    for m in manifest["models"]:
-        if m["name"] == model:
-            return m["cfg"]
-    raise SystemExit(f"spec/manifest.json: unknown model {model!r}")
+# ---------------------------------------------------------------- preparing a run
+
+_KEYWORDS = {
+    "CONSTANT": "CONSTANTS",
+    "CONSTANTS": "CONSTANTS",
+    "INIT": "INIT",
+    "NEXT": "NEXT",
+    "SPECIFICATION": "SPECIFICATION",
+    "INVARIANT": "INVARIANTS",
+    "INVARIANTS": "INVARIANTS",
+    "PROPERTY": "PROPERTIES",
+    "PROPERTIES": "PROPERTIES",
+    "CONSTRAINT": "CONSTRAINTS",
+    "CONSTRAINTS": "CONSTRAINTS",
+    "ACTION_CONSTRAINT": "ACTION_CONSTRAINTS",
+    "ACTION_CONSTRAINTS": "ACTION_CONSTRAINTS",
+    "VIEW": "VIEW",
+    "SYMMETRY": "SYMMETRY",
+    "CHECK_DEADLOCK": "CHECK_DEADLOCK",
+    "POSTCONDITION": "POSTCONDITION",
+    "ALIAS": "ALIAS",
+}
 
 
-def prepare(job: Job, workdir: Path) -> Path:
-    """Copy the spec into workdir, apply the job's mutation, invariants and guiding
-    constraint; return the cfg."""
-    for f in SPEC_DIR.glob("*.tla"):
-        shutil.copy(f, workdir / f.name)
-    cfg_text = (SPEC_DIR / job.cfg).read_text()
-    if job.invariants:
-        cfg_text = re.sub(
-            r"INVARIANTS\n(?:    \w+\n)+",
-            "INVARIANTS\n" + "".join(f"    {i}\n" for i in job.invariants),
-            cfg_text,
-        )
-        cfg_text = re.sub(r"PROPERTY \w+\n", "", cfg_text)
+def parse_cfg(text: str) -> list[tuple[str, list[str]]]:
+    """A TLC cfg as (section, entries) in file order, comments dropped: a CONSTANTS
+    entry is one assignment line, any other entry one name."""
+    sections: list[tuple[str, list[str]]] = []
+    for number, raw in enumerate(text.splitlines(), 1):
+        line = raw.split("\\*", 1)[0].strip()
+        if not line:
+            continue
+        head, _, rest = line.partition(" ")
+        if head in _KEYWORDS:
+            sections.append((_KEYWORDS[head], []))
+            line = rest.strip()
+            if not line:
+                continue
+        if not sections:
+            raise ManifestError(f"cfg line {number}: {line!r} comes before any section keyword")
+        name, entries = sections[-1]
+        entries.extend([line] if name == "CONSTANTS" else line.split())
+    return sections
+
+
+_LISTS = ("CONSTANTS", "INVARIANTS", "PROPERTIES", "CONSTRAINTS", "ACTION_CONSTRAINTS")
+
+
+def render_cfg(sections: list[tuple[str, list[str]]]) -> str:
+    """Write sections back as a cfg TLC reads."""
+    out = []
+    for name, entries in sections:
+        if name in _LISTS:
+            out.append(name)
+            out.extend(f"    {e}" for e in entries)
+        else:
+            out.append(f"{name} {' '.join(entries)}")
+    return "\n".join(out) + "\n"
+
+
+def job_cfg(job: Job, cfg_text: str) -> str:
+    """The cfg of a job: its model's cfg with the job's checks in place of the model's."""
+    sections = parse_cfg(cfg_text)
+    if job.kind == "live":
+        drop = {"INIT", "NEXT", "SPECIFICATION", "VIEW", "INVARIANTS", "PROPERTIES"}
+        sections = [s for s in sections if s[0] not in drop]
+        sections.append(("SPECIFICATION", ["LivenessSpec"]))
+        sections.append(("PROPERTIES", list(job.properties)))
+    elif job.invariants is not None:
+        sections = [s for s in sections if s[0] not in ("INVARIANTS", "PROPERTIES")]
+        sections.append(("INVARIANTS", list(job.invariants)))
     if job.constraint:
-        cfg_text = cfg_text.replace("INVARIANTS\n", f"CONSTRAINT {job.constraint}\nINVARIANTS\n", 1)
-    if job.properties:
-        cfg_text = cfg_text.replace("VIEW ModelView\n", "")
-        cfg_text = cfg_text.replace("INIT Init\nNEXT Next\n", "SPECIFICATION LivenessSpec\n")
-        cfg_text = re.sub(
-            r"PROPERTY \w+\n",
-            "PROPERTIES\n" + "".join(f"    {p}\n" for p in job.properties),
-            cfg_text,
-        )
-    for edit in job.mutation["edits"] if job.mutation else []:
-        target = workdir / edit["file"]
+        constraints = [s for s in sections if s[0] == "CONSTRAINTS"]
+        if constraints:
+            constraints[0][1].append(job.constraint)
+        else:
+            sections.append(("CONSTRAINTS", [job.constraint]))
+    return render_cfg(sections)
+
+
+def apply_edits(job: Job, workdir: Path) -> None:
+    """Apply a mutant's edits to the copy; each `find` must occur exactly once."""
+    for file, find, new in job.edits:
+        target = workdir / file
+        if not target.is_file():
+            raise ManifestError(f"{job.kind} {job.name}: edit of unknown file spec/{file}")
         text = target.read_text()
-        count = text.count(edit["find"])
+        count = text.count(find)
         if count != 1:
-            raise SystemExit(
-                f"mutant {job.name}: its `find` text occurs {count} times in "
-                f"spec/{edit['file']} (it must occur once)"
+            raise ManifestError(
+                f"{job.kind} {job.name}: its `find` text occurs {count} times in "
+                f"spec/{file} (it must occur once): {find[:60]!r}"
             )
-        target.write_text(text.replace(edit["find"], edit["replace"]))
+        target.write_text(text.replace(find, new))
+
+
+def prepare(
+    job: Job, workdir: Path, spec_dir: Path = SPEC_DIR, actions: set[str] | None = None
+) -> Path:
+    """Copy spec/*.tla into workdir, apply the job to the copy (and the coverage marks
+    of ``actions``, when given), write its cfg; return it."""
+    for f in spec_dir.glob("*.tla"):
+        shutil.copy(f, workdir / f.name)
+    apply_edits(job, workdir)
+    if actions is not None:
+        instrument(workdir, actions)
     cfg = workdir / "job.cfg"
-    cfg.write_text(cfg_text)
+    cfg.write_text(job_cfg(job, (spec_dir / job.cfg).read_text()))
     return cfg
 
 
-def run_job(job: Job, tla: str) -> Outcome:
-    """Run tla-checker on one job and judge the result against the manifest."""
-    with tempfile.TemporaryDirectory(prefix="demircf-check-") as tmp:
-        work = Path(tmp)
-        cfg = prepare(job, work)
-        cmd = [
-            tla,
-            ROOT_MODULE,
-            "--config",
-            str(cfg),
-            "--max-states",
-            str(job.max_states),
-            "--max-depth",
-            "10000",
-            "--json",
-            *(["--check-liveness"] if job.properties else []),
-        ]
-        start = time.monotonic()
-        proc = subprocess.run(cmd, cwd=work, capture_output=True, text=True)
-        seconds = time.monotonic() - start
-    result = parse_json(proc.stdout)
-    stats = result.get("stats", {})
-    status = result.get("status", "error")
-    violated = violated_name(result)
-    ok, detail = judge(job, status, violated)
-    if detail == "checker failed":
-        detail = (proc.stderr.strip().splitlines() or [detail])[-1]
-    if not ok:
-        detail += "\n" + counterexample_text(result, proc)
-    states = int(stats.get("states_explored", 0))
-    depth = int(stats.get("max_depth", 0))
-    return Outcome(job, status, violated, states, depth, seconds, ok, detail)
+# ---------------------------------------------------------------- judging a run
 
 
-def judge(job: Job, status: str, violated: str | None) -> tuple[bool, str]:
-    """Whether a run's status and violated property are what the manifest expects."""
-    if status in ("ok", "success", "max_states_exceeded"):
-        bounded = status == "max_states_exceeded"
-        if bounded and job.exhaustive:
-            return False, "bound reached, but the manifest asks for an exhaustive search"
-        detail = "bound reached" if bounded else "exhausted"
-        if job.expect_violation:
-            return False, f"{detail}; expected a violation of {job.expect_violation}"
-        return True, detail
-    if violated is not None:
-        return job.expect_violation == violated, f"violates {violated}"
-    return False, "checker failed"
+def judge(job: Job, res: TlcResult) -> tuple[bool, str]:
+    """Whether a run found what the manifest expects, and a short verdict."""
+    violated = res.violated
+    if violated == "temporal" and len(job.properties) == 1:
+        violated = job.properties[0]
+    if res.status == "error":
+        return False, "TLC failed: " + (res.error_lines(1) or ["no report"])[0]
+    if res.status == "timeout":
+        queue = f"{res.left:,} states left on queue" if res.left >= 0 else "no report"
+        what = "a violation" if job.expect else "exhaustive search"
+        return False, f"stopped by the time limit ({job.timeout:g} s) before {what}: {queue}"
+    if res.status == "violation":
+        if job.expect is None:
+            shown = violated if violated != "temporal" else " or ".join(job.properties)
+            return False, f"violates {shown}"
+        if violated == job.expect:
+            return True, f"violates {violated}, as expected"
+        return False, f"violates {violated}, expected a violation of {job.expect}"
+    if job.expect is not None:
+        if job.kind == "reach":
+            return False, f"{job.expect} holds on every state: the goal is unreachable"
+        return False, f"survived: exhaustive, and {job.expect} holds"
+    changed = []
+    if job.pin_states is not None and res.distinct != job.pin_states:
+        changed.append(f"pinned {job.pin_states:,}, now {res.distinct:,} distinct states")
+    if job.pin_depth is not None and res.depth != job.pin_depth:
+        changed.append(f"pinned depth {job.pin_depth}, now {res.depth}")
+    if changed:
+        return False, "state space changed: " + "; ".join(changed)
+    return True, "exhaustive, holds" + ("" if job.pin_states is not None else " (no pin)")
 
 
-def parse_json(stdout: str) -> dict:
-    """The checker's JSON result (the last JSON object it prints)."""
-    for line in reversed(stdout.strip().splitlines()):
-        line = line.strip()
-        if line.startswith("{"):
-            try:
-                return json.loads(line)
-            except json.JSONDecodeError:
+def run_job(job: Job, workers: str, actions: set[str] | None) -> tuple[Outcome, TlcResult | None]:
+    """Prepare and run one job in a scratch folder (model jobs record the coverage of
+    ``actions`` and of the task table, when given); judge it."""
+    try:
+        with tempfile.TemporaryDirectory(prefix="demircf-tlc-") as tmp:
+            work = Path(tmp)
+            cfg = prepare(job, work, actions=actions if job.kind == "model" else None)
+            res = run_tlc(work / job.root, cfg, workers=workers, timeout=job.timeout)
+    except (ManifestError, CoverageSetupError, TlcSetupError) as exc:
+        return Outcome(job.kind, job.name, False, str(exc), "error", None, 0, 0, -1, 0.0), None
+    ok, verdict = judge(job, res)
+    details = [] if ok else res.error_lines(25 if res.status == "violation" else 12)
+    out = Outcome(
+        job.kind,
+        job.name,
+        ok,
+        verdict,
+        res.status,
+        res.violated,
+        res.distinct,
+        res.depth,
+        res.left,
+        round(res.seconds, 1),
+        details,
+    )
+    return out, res
+
+
+def run_sany_all(spec_dir: Path = SPEC_DIR) -> list[Outcome]:
+    """SANY on every module of spec/, each as its own root."""
+    outcomes = []
+    for module in sorted(spec_dir.glob("*.tla")):
+        errors = run_sany(module)
+        verdict = "parses" if not errors else errors[0]
+        outcomes.append(
+            Outcome("sany", module.name, not errors, verdict, "ok", None, 0, 0, 0, 0.0, errors)
+        )
+    return outcomes
+
+
+# ---------------------------------------------------------------- the command
+
+
+def line(o: Outcome) -> str:
+    """The one-line report of a job."""
+    mark = "ok  " if o.ok else "FAIL"
+    if o.kind == "sany":
+        return f"{mark} sany   {o.name:40} {o.verdict}"
+    return (
+        f"{mark} {o.kind:6} {o.name:40} {o.distinct:>10,} states depth {o.depth:3d} "
+        f"{o.seconds:7.1f}s  {o.verdict}"
+    )
+
+
+def update_pins(path: Path, manifest: dict, results: dict[tuple[str, str], TlcResult]) -> int:
+    """Rewrite the pins of the models (distinct_states, depth) and liveness jobs
+    (distinct_states) that ran exhaustively and held; return how many changed."""
+    changed = 0
+    for kind, entries, keys in (
+        ("model", manifest["models"], ("distinct_states", "depth")),
+        ("live", manifest.get("liveness", []), ("distinct_states",)),
+    ):
+        for entry in entries:
+            res = results.get((kind, entry["name"]))
+            if res is None or not res.exhaustive or "violates" in entry:
                 continue
-    return {}
-
-
-def violated_name(result: dict) -> str | None:
-    """The name of the invariant or property a result reports violated, if any."""
-    for key in ("invariant_name", "property_name", "invariant", "property"):
-        value = result.get(key)
-        if isinstance(value, str):
-            return value
-        if isinstance(value, dict) and isinstance(value.get("name"), str):
-            return value["name"]
-    return None
-
-
-def counterexample_text(result: dict, proc: subprocess.CompletedProcess[str]) -> str:
-    """A short rendering of the counterexample (or the checker's stderr)."""
-    trace = result.get("trace") or result.get("counterexample") or []
-    if isinstance(trace, list) and trace:
-        steps = [
-            f"  {i}: {s.get('action')} -> {json.dumps(s.get('state'))[:600]}"
-            for i, s in enumerate(trace)
-            if isinstance(s, dict)
-        ]
-        return "\n".join(steps[-4:])
-    return "\n".join(proc.stderr.strip().splitlines()[-15:])
-
-
-def run_tlc(jar: str, manifest: dict) -> bool:
-    """Run TLC on every model (only with TLA2TOOLS_JAR set); TLC explores exhaustively."""
-    ok = True
-    for m in manifest["models"]:
-        cmd = [
-            "java",
-            "-XX:+UseParallelGC",
-            "-jar",
-            jar,
-            "-deadlock",
-            "-workers",
-            "auto",
-            "-config",
-            str(SPEC_DIR / m["cfg"]),
-            str(SPEC_DIR / ROOT_MODULE),
-        ]
-        print(f"TLC {m['name']}: {' '.join(cmd)}", flush=True)
-        ok &= subprocess.run(cmd, cwd=SPEC_DIR).returncode == 0
-    return ok
+            new = {"distinct_states": res.distinct, "depth": res.depth}
+            if any(entry.get(k) != new[k] for k in keys):
+                entry.update({k: new[k] for k in keys})
+                changed += 1
+    if changed:
+        path.write_text(json.dumps(manifest, indent=2) + "\n")
+    return changed
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run the jobs two at a time, print a table, exit non-zero on any failure."""
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--tla", default=shutil.which("tla") or "tla", help="tla-checker binary")
-    parser.add_argument(
-        "--only",
-        action="append",
-        choices=["model", "reach", "mutant", "live"],
-        help="run only this kind of job (repeatable); liveness jobs (live) run only when named",
+    """Run SANY and the manifest's jobs, print one line per job, exit 1 on a failure."""
+    parser = argparse.ArgumentParser(
+        description=(__doc__ or "").split("\n\n")[0],
+        epilog="Kinds: " + ", ".join(KINDS) + ".  TLC is found through TLA2TOOLS_JAR.",
     )
-    parser.add_argument("--jobs", type=int, default=2, help="checker runs at once (default 2)")
+    parser.add_argument(
+        "--manifest", type=Path, default=SPEC_DIR / "manifest.json", help="the job manifest"
+    )
+    parser.add_argument(
+        "--only", action="append", choices=KINDS, help="run only this kind (repeatable)"
+    )
+    parser.add_argument("--name", help="run only jobs whose name contains this text")
+    parser.add_argument("--jobs", type=int, default=2, help="TLC runs at once (default 2)")
+    parser.add_argument(
+        "--workers", default="1", help="TLC -workers of each run (default 1; 'auto': all cores)"
+    )
     parser.add_argument("--json", type=Path, help="also write the results to this JSON file")
+    parser.add_argument(
+        "--update-pins",
+        action="store_true",
+        help="rewrite the manifest's distinct_states/depth pins from this run",
+    )
+    parser.add_argument("--no-coverage", action="store_true", help="skip action and row coverage")
+    parser.add_argument(
+        "--tools", action="store_true", help="only check that TLC and Java are here"
+    )
     args = parser.parse_args(argv)
-    manifest = json.loads((SPEC_DIR / "manifest.json").read_text())
-    jobs = load_jobs(manifest, set(args.only) if args.only else None)
-    print(f"model checking {len(jobs)} runs with {args.tla} ({args.jobs} at a time)", flush=True)
+    if args.tools:
+        try:
+            print(f"TLC: {find_jar()} (Java: {check_java()})")
+        except TlcSetupError as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return 1
+        return 0
+    try:
+        manifest = load_manifest(args.manifest)
+        jobs = load_jobs(manifest)
+        find_jar()
+        check_java()
+    except (ManifestError, TlcSetupError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
+    kinds = set(args.only or KINDS)
+    jobs = [j for j in jobs if j.kind in kinds and (not args.name or args.name in j.name)]
+    jobs.sort(key=lambda j: -expected_cost(j, manifest))
     outcomes: list[Outcome] = []
-    with ThreadPoolExecutor(max_workers=args.jobs) as pool:
-        for out in pool.map(lambda j: run_job(j, args.tla), jobs):
-            mark = "ok  " if out.ok else "FAIL"
-            print(
-                f"{mark} {out.job.kind:6} {out.job.name:44} {out.states:7d} states "
-                f"depth {out.depth:3d} {out.seconds:7.1f}s  {out.detail.splitlines()[0]}",
-                flush=True,
+    coverage = Coverage()
+    actions: set[str] | None = None
+    with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
+        listing = None
+        if any(j.kind == "model" for j in jobs) and not args.no_coverage:
+            model = next(j for j in jobs if j.kind == "model")
+            listing = pool.submit(
+                list_actions, SPEC_DIR, model.root, (SPEC_DIR / model.cfg).read_text()
             )
-            if not out.ok:
-                print("\n".join(out.detail.splitlines()[1:]), flush=True)
-            outcomes.append(out)
+        if "sany" in kinds and not args.name:
+            for o in run_sany_all():
+                print(line(o), flush=True)
+                print("".join(f"     {d}\n" for d in o.details[1:]), end="")
+                outcomes.append(o)
+        if listing is not None:
+            try:
+                actions = listing.result()
+            except CoverageSetupError as exc:
+                print(f"error: coverage: {exc}", file=sys.stderr)
+                return 1
+            coverage.actions = actions
+        results = run_jobs(pool, jobs, args.workers, actions, outcomes, coverage)
+    cover_problems = report_coverage(args, manifest, kinds, outcomes, coverage)
+    if args.update_pins:
+        n = update_pins(args.manifest, manifest, results)
+        print(f"--update-pins: {n} entries rewritten in {args.manifest}")
+    failed = sum(not o.ok for o in outcomes) + (1 if cover_problems else 0)
+    passed = sum(o.ok for o in outcomes)
     if args.json:
-        args.json.write_text(
-            json.dumps(
-                [
-                    {
-                        "kind": o.job.kind,
-                        "name": o.job.name,
-                        "ok": o.ok,
-                        "status": o.status,
-                        "violated": o.violated,
-                        "states": o.states,
-                        "depth": o.depth,
-                        "seconds": round(o.seconds, 2),
-                    }
-                    for o in outcomes
-                ],
-                indent=2,
-            )
-            + "\n"
-        )
-    ok = all(o.ok for o in outcomes)
-    jar = os.environ.get("TLA2TOOLS_JAR")
-    if jar:
-        ok &= run_tlc(jar, manifest)
-    failed = sum(not o.ok for o in outcomes)
-    print(f"{len(outcomes) - failed} passed, {failed} failed")
-    return 0 if ok else 1
+        report = {
+            "jobs": [asdict(o) for o in outcomes],
+            "coverage": {
+                "rows": len(coverage.table),
+                "rows_hit": len(coverage.rows & coverage.table),
+                "actions": len(coverage.actions),
+                "actions_enabled": len(coverage.actions & coverage.enabled),
+                "unreached_rows": sorted(coverage.unreached_rows),
+                "unreached_actions": sorted(coverage.unreached_actions),
+                "judged": full_run(args, kinds),
+                "problems": cover_problems,
+            },
+            "passed": passed,
+            "failed": failed,
+        }
+        args.json.write_text(json.dumps(report, indent=2) + "\n")
+    print(f"{passed} passed, {failed} failed")
+    return 0 if failed == 0 else 1
+
+
+def expected_cost(job: Job, manifest: dict) -> float:
+    """A rough size of a job, to start the longest first and end the pool together:
+    its pin, else its model's pin, else its time limit; liveness counts ~30 times."""
+    pins = {m["name"]: m.get("distinct_states") for m in manifest["models"]}
+    size = job.pin_states or pins.get(job.model) or job.timeout * 1000
+    return size * (30 if job.kind == "live" else 1)
+
+
+def run_jobs(
+    pool: ThreadPoolExecutor,
+    jobs: list[Job],
+    workers: str,
+    actions: set[str] | None,
+    outcomes: list[Outcome],
+    coverage: Coverage,
+) -> dict[tuple[str, str], TlcResult]:
+    """Run the jobs on the pool, printing each line as it ends, under a progress bar."""
+    results: dict[tuple[str, str], TlcResult] = {}
+    print(f"TLC: {len(jobs)} runs, -workers {workers} each", flush=True)
+    with tqdm(total=len(jobs), unit="run", disable=None, leave=False) as bar:
+        futures = [pool.submit(run_job, j, workers, actions) for j in jobs]
+        for fut in as_completed(futures):
+            out, res = fut.result()
+            outcomes.append(out)
+            if res is not None:
+                results[(out.kind, out.name)] = res
+                if out.kind == "model":
+                    coverage.add(res)
+            bar.write(line(out))
+            for d in out.details:
+                bar.write(f"     {d}")
+            bar.update()
+    return results
+
+
+def full_run(args: argparse.Namespace, kinds: set[str]) -> bool:
+    """Coverage is judged only when every model ran."""
+    return not args.name and "model" in kinds and not args.no_coverage
+
+
+def report_coverage(
+    args: argparse.Namespace,
+    manifest: dict,
+    kinds: set[str],
+    outcomes: list[Outcome],
+    coverage: Coverage,
+) -> list[str]:
+    """Print the coverage line; on a full run, the problems that make it fail."""
+    if args.no_coverage or not any(o.kind == "model" for o in outcomes):
+        return []
+    print(coverage.summary())
+    if not full_run(args, kinds):
+        print("(a partial run: coverage is reported, not judged)")
+        return []
+    exempt = manifest.get("coverage", {})
+    problems = coverage.problems(
+        exempt.get("unreached_actions", {}), exempt.get("unreached_rows", {})
+    )
+    for p in problems:
+        print(f"FAIL coverage {p}")
+    return problems
 
 
 if __name__ == "__main__":

@@ -1,70 +1,72 @@
 """The generated tables equal the tables as the model checker reads the spec.
 
-Codegen reads the TLA+ with tree-sitter and its own evaluator; here tla-checker
-evaluates the same modules. A small module EXTENDS them with one initial state per
-(state, event) pair holding that pair's rows, the checker exports its state graph
-(``--export-dot``, full labels) and the test parses the printed TLA+ values, so the
-two readings are independent. Needs tla-checker (``make setup``; ``TLA_BIN``).
+Codegen reads the TLA+ with tree-sitter and its own evaluator; here TLC evaluates the
+same modules. A small module EXTENDS them and, in ASSUMEs, prints one value per
+(state, event) pair holding that pair's rows (``PrintT`` of ``ToString``, one line per
+value), and the test parses the printed TLA+ values, so the two readings are
+independent. Needs TLC (``TLA2TOOLS_JAR``; see the ``tlc`` fixture).
 """
 
 from __future__ import annotations
 
-import os
 import shutil
 import subprocess
 from itertools import product
 from pathlib import Path
 from typing import Any
 
-import pytest
-
+from demircf.tlc import check_java, class_path
 from generated import messages, robot_fsm, roles, task_fsm
 
 ROOT = Path(__file__).resolve().parents[1]
 MODULES = ("DemircfTaskFSM", "DemircfRobotFSM", "DemircfMessages", "DemircfRoles")
-TLA = os.environ.get("TLA_BIN") or shutil.which("tla")
+MARK = "XCHECK "
 
-pytestmark = pytest.mark.skipif(
-    TLA is None, reason="tla-checker not installed: run `make setup` or set TLA_BIN"
-)
-
-TASK_MODULE = """---- MODULE XTaskTable ----
-EXTENDS DemircfTaskFSM
-VARIABLES key, rows, dflt
-Init == /\\ key \\in TaskStates \\X TaskEvents
-        /\\ rows = {x \\in TaskTransitions : x.from = key[1] /\\ x.on = key[2]}
-        /\\ dflt = TaskDefault
-Next == UNCHANGED <<key, rows, dflt>>
-====
-"""
-
-ROBOT_MODULE = """---- MODULE XRobotTable ----
-EXTENDS DemircfRobotFSM
-VARIABLES key, rows, dflt
-Init == /\\ key \\in RobotStates \\X RobotEvents
-        /\\ rows = {x \\in RobotTransitions : x.from = key[1] /\\ x.on = key[2]}
-        /\\ dflt = RobotDefault
-Next == UNCHANGED <<key, rows, dflt>>
-====
-"""
-
-VOCABULARY_MODULE = """---- MODULE XVocabulary ----
-EXTENDS DemircfTaskFSM, DemircfRobotFSM, DemircfMessages, DemircfRoles
-VARIABLE v
-Init == v = [taskStates |-> TaskStates, initialTask |-> InitialTaskState,
-             exclusive |-> ExclusiveTaskStates, execution |-> ExecutionTaskStates,
-             local |-> LocalTaskEvents, message |-> MessageTaskEvents,
-             msgTask |-> MsgTaskEvent, groups |-> TaskGuardGroups, owners |-> OwnerUpdates,
-             effects |-> TaskEffects, timers |-> TaskTimers,
-             robotStates |-> RobotStates, initialRobot |-> InitialRobotState,
-             robotEvents |-> RobotEvents, msgRobot |-> MsgRobotEvent,
-             msgTypes |-> MsgTypes, geometry |-> GeometryMsgTypes,
-             modelled |-> ModelledMsgTypes, argMeaning |-> MsgArgMeaning,
-             recipients |-> Recipients, roles |-> Roles, exclusiveRoles |-> ExclusiveRoles,
-             roleOfState |-> RoleOfState]
+# Each module prints values as `"XCHECK <value>"`; Init/Next only make it a spec TLC runs.
+FOOTER = """VARIABLE v
+Init == v = 0
 Next == UNCHANGED v
 ====
 """
+
+TASK_MODULE = (
+    """---- MODULE XTaskTable ----
+EXTENDS DemircfTaskFSM, TLC, Sequences
+ASSUME \\A k \\in TaskStates \\X TaskEvents :
+    PrintT("XCHECK " \\o ToString(<<k, {x \\in TaskTransitions : x.from = k[1] /\\ x.on = k[2]},
+                                    TaskDefault>>))
+"""
+    + FOOTER
+)
+
+ROBOT_MODULE = (
+    """---- MODULE XRobotTable ----
+EXTENDS DemircfRobotFSM, TLC, Sequences
+ASSUME \\A k \\in RobotStates \\X RobotEvents :
+    PrintT("XCHECK " \\o ToString(<<k, {x \\in RobotTransitions : x.from = k[1] /\\ x.on = k[2]},
+                                    RobotDefault>>))
+"""
+    + FOOTER
+)
+
+VOCABULARY_MODULE = (
+    """---- MODULE XVocabulary ----
+EXTENDS DemircfTaskFSM, DemircfRobotFSM, DemircfMessages, DemircfRoles, TLC, Sequences
+ASSUME PrintT("XCHECK " \\o ToString(
+    [taskStates |-> TaskStates, initialTask |-> InitialTaskState,
+     exclusive |-> ExclusiveTaskStates, execution |-> ExecutionTaskStates,
+     local |-> LocalTaskEvents, message |-> MessageTaskEvents,
+     msgTask |-> MsgTaskEvent, groups |-> TaskGuardGroups, owners |-> OwnerUpdates,
+     effects |-> TaskEffects, timers |-> TaskTimers,
+     robotStates |-> RobotStates, initialRobot |-> InitialRobotState,
+     robotEvents |-> RobotEvents, msgRobot |-> MsgRobotEvent,
+     msgTypes |-> MsgTypes, geometry |-> GeometryMsgTypes,
+     modelled |-> ModelledMsgTypes, argMeaning |-> MsgArgMeaning,
+     recipients |-> Recipients, roles |-> Roles, exclusiveRoles |-> ExclusiveRoles,
+     roleOfState |-> RoleOfState]))
+"""
+    + FOOTER
+)
 
 
 class Record(tuple):
@@ -72,7 +74,7 @@ class Record(tuple):
 
 
 def parse_value(text: str) -> Any:
-    """Parse one TLA+ value as tla-checker prints it: strings, numbers, booleans,
+    """Parse one TLA+ value as TLC prints it: strings, numbers, booleans,
     sets (frozenset), tuples (tuple) and records (Record)."""
     value, rest = _value(text.strip())
     assert not rest.strip(), rest
@@ -121,48 +123,24 @@ def _items(text: str, close: str, field: bool = False) -> tuple[list[Any], str]:
     return items, text[len(close) :]
 
 
-def dot_states(dot: str) -> list[dict[str, Any]]:
-    """The states of a DOT export: each label's ``var=value`` lines, values parsed."""
-    states = []
-    for line in dot.splitlines():
-        start = line.find('[label="')
-        if start < 0 or "->" in line[:start]:
-            continue
-        chars, index = [], start + len('[label="')
-        while line[index] != '"':
-            if line[index] == "\\":
-                index += 1
-                chars.append("\n" if line[index] == "n" else line[index])
-            else:
-                chars.append(line[index])
-            index += 1
-        label = "".join(chars)
-        states.append(
-            {
-                name: parse_value(value)
-                for name, _, value in (entry.partition("=") for entry in label.splitlines())
-            }
-        )
-    return states
-
-
-def checker_states(tmp_path: Path, name: str, text: str) -> list[dict[str, Any]]:
-    """Run tla-checker over a module extending copies of the FSM modules."""
+def tlc_values(jar: Path, tmp_path: Path, name: str, text: str) -> list[Any]:
+    """Run TLC over a module extending copies of the FSM modules; the values it printed."""
     for module in MODULES:
-        target = tmp_path / f"{module}.tla"
-        if not target.exists():
-            shutil.copy(ROOT / "spec" / f"{module}.tla", target)
+        shutil.copy(ROOT / "spec" / f"{module}.tla", tmp_path / f"{module}.tla")
     (tmp_path / f"{name}.tla").write_text(text)
-    dot = tmp_path / f"{name}.dot"
+    (tmp_path / f"{name}.cfg").write_text("INIT Init\nNEXT Next\n")
+    cmd = [check_java(), "-cp", class_path(jar), "tlc2.TLC", "-workers", "1"]
+    cmd += ["-metadir", str(tmp_path / "states"), "-config", f"{name}.cfg", f"{name}.tla"]
     proc = subprocess.run(
-        [str(TLA), f"{name}.tla", "--export-dot", dot.name, "--dot-mode", "full"],
+        cmd,
         cwd=tmp_path,
         capture_output=True,
         text=True,
         timeout=300,
     )
-    assert proc.returncode == 0, proc.stdout + proc.stderr
-    return dot_states(dot.read_text())
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr
+    printed = [parse_value(line) for line in proc.stdout.splitlines() if line.startswith('"XCHECK')]
+    return [parse_value(p.removeprefix(MARK)) for p in printed]
 
 
 def names(members: Any) -> frozenset[str]:
@@ -182,8 +160,13 @@ def row_record(row: task_fsm.TaskTransition) -> Record:
     return Record(sorted(fields.items()))
 
 
-def test_task_table_matches_the_checker_on_every_state_event_pair(tmp_path: Path) -> None:
-    states = checker_states(tmp_path, "XTaskTable", TASK_MODULE)
+def test_task_table_matches_the_checker_on_every_state_event_pair(
+    tlc: Path, tmp_path: Path
+) -> None:
+    states = [
+        {"key": k, "rows": r, "dflt": d}
+        for k, r, d in tlc_values(tlc, tmp_path, "XTaskTable", TASK_MODULE)
+    ]
     events = {str(e): e for e in [*task_fsm.LocalTaskEvent, *task_fsm.MessageTaskEvent]}
     keys = {(str(s), str(e)) for s, e in product(task_fsm.TaskState, events.values())}
     assert {state["key"] for state in states} == keys
@@ -200,8 +183,13 @@ def test_task_table_matches_the_checker_on_every_state_event_pair(tmp_path: Path
     assert rows_seen == len(task_fsm.TASK_TRANSITIONS)
 
 
-def test_robot_table_matches_the_checker_on_every_state_event_pair(tmp_path: Path) -> None:
-    states = checker_states(tmp_path, "XRobotTable", ROBOT_MODULE)
+def test_robot_table_matches_the_checker_on_every_state_event_pair(
+    tlc: Path, tmp_path: Path
+) -> None:
+    states = [
+        {"key": k, "rows": r, "dflt": d}
+        for k, r, d in tlc_values(tlc, tmp_path, "XRobotTable", ROBOT_MODULE)
+    ]
     keys = {(str(s), str(e)) for s, e in product(robot_fsm.RobotState, robot_fsm.RobotEvent)}
     assert {state["key"] for state in states} == keys
     for state in states:
@@ -217,9 +205,9 @@ def test_robot_table_matches_the_checker_on_every_state_event_pair(tmp_path: Pat
         assert str(robot_fsm.step(source, event).state) == next_state
 
 
-def test_vocabulary_matches_the_checker(tmp_path: Path) -> None:
-    (state,) = checker_states(tmp_path, "XVocabulary", VOCABULARY_MODULE)
-    v = dict(state["v"])
+def test_vocabulary_matches_the_checker(tlc: Path, tmp_path: Path) -> None:
+    (value,) = tlc_values(tlc, tmp_path, "XVocabulary", VOCABULARY_MODULE)
+    v = dict(value)
     assert v["taskStates"] == names(task_fsm.TaskState)
     assert v["initialTask"] == task_fsm.INITIAL_TASK_STATE
     assert v["exclusive"] == names(task_fsm.EXCLUSIVE_TASK_STATES)

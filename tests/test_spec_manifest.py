@@ -1,27 +1,51 @@
-"""The check manifest and the mutation mechanism, without running the checker."""
+"""The check manifest and the runner's logic (scripts/check_models.py), without TLC:
+what each job checks, how a mutant edits the spec, and how a run is judged (on
+outputs TLC printed, fixtures/tlc/)."""
 
 from __future__ import annotations
 
 import importlib.util
 import json
+import shutil
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
 
 from demircf.mission import TASK_STATES
+from demircf.tlc import parse_output
+from demircf.tlc_coverage import Coverage, CoverageSetupError, instrument
 
 ROOT = Path(__file__).resolve().parents[1]
 SPEC = ROOT / "spec"
+FIXTURES = Path(__file__).parent / "fixtures" / "tlc"
 spec = importlib.util.spec_from_file_location("check_models", ROOT / "scripts" / "check_models.py")
 assert spec and spec.loader
 check_models = importlib.util.module_from_spec(spec)
 sys.modules["check_models"] = check_models
 spec.loader.exec_module(check_models)
+Job = check_models.Job
 
 
 def manifest() -> dict:
-    return json.loads((SPEC / "manifest.json").read_text())
+    return check_models.load_manifest(SPEC / "manifest.json")
+
+
+def jobs(kind: str) -> list:
+    return [j for j in check_models.load_jobs(manifest()) if j.kind == kind]
+
+
+def fixture(name: str, seconds: float = 1.0):
+    return parse_output((FIXTURES / name).read_text(), seconds, False)
+
+
+# ---------------------------------------------------------------- the manifest
+
+
+def test_the_manifest_is_valid_and_every_kind_has_jobs() -> None:
+    kinds = {j.kind for j in check_models.load_jobs(manifest())}
+    assert kinds == {"model", "reach", "mutant", "live"}
 
 
 def test_every_mutant_edit_matches_the_spec_exactly_once() -> None:
@@ -32,46 +56,19 @@ def test_every_mutant_edit_matches_the_spec_exactly_once() -> None:
             assert text.count(edit["find"]) == 1, (mutant["name"], edit["find"])
 
 
-def test_every_mutant_names_a_property_the_models_check() -> None:
-    for mutant in manifest()["mutants"]:
-        cfg = (SPEC / check_models.cfg_of(manifest(), mutant["model"])).read_text()
-        assert mutant["violates"] in cfg, mutant["name"]
+def test_every_mutant_names_a_property_its_model_checks() -> None:
+    for job in jobs("mutant"):
+        sections = dict(check_models.parse_cfg((SPEC / job.cfg).read_text()))
+        checked = sections.get("INVARIANTS", []) + sections.get("PROPERTIES", [])
+        assert job.expect in checked, job.name
 
 
-def test_every_reachability_predicate_is_defined_in_the_checking_module() -> None:
-    mc = (SPEC / "MCDemircf.tla").read_text()
-    for witness in manifest()["reachability"]:
-        assert f"\n{witness['invariant']} ==" in mc
-
-
-def test_prepare_applies_the_mutation_and_replaces_the_invariants(tmp_path: Path) -> None:
-    job = check_models.Job(
-        "reach",
-        "x",
-        "models/c_heterogeneous.cfg",
-        10,
-        ("NeverAchieved",),
-        "NeverAchieved",
-        {
-            "edits": [
-                {"file": "DemircfRoles.tla", "find": '|-> "bidder"', "replace": '|-> "bidder2"'}
-            ]
-        },
-    )
-    cfg = check_models.prepare(job, tmp_path)
-    text = cfg.read_text()
-    assert "INVARIANTS\n    NeverAchieved\n" in text and "TypeOK" not in text
-    assert "PROPERTY" not in text
-    assert '"bidder2"' in (tmp_path / "DemircfRoles.tla").read_text()
-
-
-def test_a_mutant_whose_text_is_missing_is_a_clear_error(tmp_path: Path) -> None:
-    edit = {"file": "Demircf.tla", "find": "no such text", "replace": ""}
-    job = check_models.Job(
-        "mutant", "m", "models/a_two_robots_loss.cfg", 10, (), "TypeOK", {"edits": [edit]}
-    )
-    with pytest.raises(SystemExit, match="occurs 0 times"):
-        check_models.prepare(job, tmp_path)
+def test_every_predicate_a_job_names_is_defined_in_the_checking_modules() -> None:
+    text = "".join(p.read_text() for p in SPEC.glob("*.tla"))
+    for job in check_models.load_jobs(manifest()):
+        for name in [*(job.invariants or ()), *job.properties, job.constraint]:
+            if name:
+                assert f"\n{name} ==" in text, (job.name, name)
 
 
 def test_every_table_row_starts_in_a_state_the_mission_model_knows() -> None:
@@ -83,52 +80,217 @@ def test_every_table_row_starts_in_a_state_the_mission_model_knows() -> None:
         assert row[3:].split('"', 1)[0] in TASK_STATES, row
 
 
-def test_every_guide_is_defined_in_the_checking_module() -> None:
-    mc = (SPEC / "MCDemircf.tla").read_text()
-    m = manifest()
-    for entry in m["reachability"] + m["mutants"]:
-        if "constraint" in entry:
-            assert f"\n{entry['constraint']} ==" in mc, entry
+@pytest.mark.parametrize(
+    ("change", "says"),
+    [
+        (lambda m: m["models"][0].pop("cfg"), "models/0: 'cfg' is a required property"),
+        (lambda m: m["models"][0].update(distinct_state=5), "models/0: Additional properties"),
+        (lambda m: m["mutants"][0].update(model="nope"), "mutants/0: unknown model 'nope'"),
+        (lambda m: m["models"][0].update(cfg="models/none.cfg"), "no file spec/models/none.cfg"),
+        (lambda m: m["checker"].update(timeout_s=0), "checker/timeout_s: 0 is less than"),
+    ],
+)
+def test_a_bad_manifest_is_a_clear_error(tmp_path: Path, change, says: str, capsys) -> None:
+    bad = manifest()
+    change(bad)
+    path = tmp_path / "manifest.json"
+    path.write_text(json.dumps(bad))
+    assert check_models.main(["--manifest", str(path)]) == 1
+    err = capsys.readouterr().err
+    assert err.startswith("error: ") and says in err, err
 
 
-def test_prepare_adds_the_guiding_constraint(tmp_path: Path) -> None:
-    job = check_models.Job(
-        "reach",
-        "x",
-        "models/b_coalition_crash.cfg",
-        10,
-        ("NeverCoalitionAchieves",),
-        "NeverCoalitionAchieves",
-        constraint="GuideCoalition",
+def test_a_manifest_that_is_not_json_names_the_line(tmp_path: Path, capsys) -> None:
+    path = tmp_path / "manifest.json"
+    path.write_text('{\n  "checker": {\n  oops\n}')
+    assert check_models.main(["--manifest", str(path)]) == 1
+    assert f"{path}:3: not JSON" in capsys.readouterr().err
+
+
+# ---------------------------------------------------------------- preparing a run
+
+
+def test_a_mutant_applies_each_edit_exactly_once(tmp_path: Path) -> None:
+    job = jobs("mutant")[0]
+    check_models.prepare(job, tmp_path)
+    for file, find, new in job.edits:
+        text = (tmp_path / file).read_text()
+        assert find not in text.replace(new, "") and new in text
+        original = (SPEC / file).read_text()
+        assert text == original.replace(find, new, 1) or len(job.edits) > 1
+
+
+@pytest.mark.parametrize("find", ["no such text", "=="])
+def test_a_mutant_whose_text_is_missing_or_ambiguous_is_a_clear_error(
+    tmp_path: Path, find: str
+) -> None:
+    job = replace(jobs("mutant")[0], edits=(("Demircf.tla", find, "x"),))
+    with pytest.raises(check_models.ManifestError, match=r"occurs \d+ times in spec/Demircf"):
+        check_models.prepare(job, tmp_path)
+
+
+def test_the_cfg_sections_survive_a_round_trip() -> None:
+    for m in manifest()["models"]:
+        sections = check_models.parse_cfg((SPEC / m["cfg"]).read_text())
+        rendered = check_models.render_cfg(sections)
+        assert check_models.parse_cfg(rendered) == sections
+        assert dict(sections)["CONSTANTS"], m["name"]
+
+
+def test_a_model_job_keeps_its_cfg() -> None:
+    job = jobs("model")[0]
+    cfg = (SPEC / job.cfg).read_text()
+    assert check_models.parse_cfg(check_models.job_cfg(job, cfg)) == check_models.parse_cfg(cfg)
+
+
+def test_a_reachability_job_checks_its_witness_alone_under_its_guide() -> None:
+    job = next(j for j in jobs("reach") if j.constraint)
+    sections = check_models.parse_cfg(check_models.job_cfg(job, (SPEC / job.cfg).read_text()))
+    assert ("INVARIANTS", [job.expect]) in sections
+    assert ("CONSTRAINTS", [job.constraint]) in sections
+    assert "PROPERTIES" not in dict(sections)
+
+
+def test_a_liveness_job_checks_the_liveness_spec_without_the_view() -> None:
+    job = next(j for j in jobs("live") if j.expect is None)
+    sections = dict(check_models.parse_cfg(check_models.job_cfg(job, (SPEC / job.cfg).read_text())))
+    assert sections["SPECIFICATION"] == ["LivenessSpec"]
+    assert sections["PROPERTIES"] == list(job.properties) and len(job.properties) > 1
+    assert not {"INIT", "NEXT", "VIEW", "INVARIANTS"} & sections.keys()
+
+
+def test_a_liveness_mutant_checks_only_the_property_it_must_violate() -> None:
+    for job in jobs("live"):
+        if job.expect is not None:
+            assert job.properties == (job.expect,) and job.edits
+
+
+def test_a_constraint_joins_the_cfgs_own() -> None:
+    job = Job("reach", "x", "m", "c.cfg", 1.0, invariants=("NeverX",), constraint="GuideY")
+    cfg = "INIT Init\nNEXT Next\nCONSTRAINT Own\nINVARIANT TypeOK\n"
+    assert ("CONSTRAINTS", ["Own", "GuideY"]) in check_models.parse_cfg(
+        check_models.job_cfg(job, cfg)
     )
-    cfg = check_models.prepare(job, tmp_path).read_text()
-    assert "CONSTRAINT GuideCoalition\nINVARIANTS\n    NeverCoalitionAchieves\n" in cfg
 
 
-def test_judge_requires_exhaustion_where_the_manifest_asks_for_it() -> None:
-    bounded = check_models.Job("model", "d", "models/d_one_task_exhaustive.cfg", 10)
-    exhaustive = check_models.Job(
-        "model", "d", "models/d_one_task_exhaustive.cfg", 10, exhaustive=True
+# ---------------------------------------------------------------- judging a run
+
+MODEL = Job("model", "toy", "toy", "toy.cfg", 60.0, pin_states=5, pin_depth=5)
+
+
+def test_an_exhaustive_run_that_holds_with_its_pins_passes() -> None:
+    assert check_models.judge(MODEL, fixture("toy_ok.txt")) == (True, "exhaustive, holds")
+
+
+def test_a_run_stopped_by_the_time_limit_fails_although_no_error_was_found() -> None:
+    ok, verdict = check_models.judge(MODEL, fixture("c_stopped_by_time_limit.txt"))
+    assert not ok and verdict.startswith("stopped by the time limit (60 s)")
+    assert "4,616 states left on queue" in verdict
+
+
+def test_a_changed_state_space_fails_against_its_pin() -> None:
+    ok, verdict = check_models.judge(replace(MODEL, pin_states=4539), fixture("toy_ok.txt"))
+    assert (ok, verdict) == (False, "state space changed: pinned 4,539, now 5 distinct states")
+    ok, verdict = check_models.judge(replace(MODEL, pin_depth=30), fixture("toy_ok.txt"))
+    assert (ok, verdict) == (False, "state space changed: pinned depth 30, now 5")
+    unpinned = replace(MODEL, pin_states=None, pin_depth=None)
+    assert check_models.judge(unpinned, fixture("toy_ok.txt"))[0]
+
+
+@pytest.mark.parametrize("name", ["toy_inv.txt", "toy_act.txt", "toy_temp.txt"])
+def test_a_model_with_a_violation_fails(name: str) -> None:
+    ok, verdict = check_models.judge(MODEL, fixture(name))
+    assert not ok and verdict.startswith("violates ")
+
+
+@pytest.mark.parametrize(
+    ("name", "prop"),
+    [("toy_inv.txt", "Small"), ("toy_act.txt", "Monotone"), ("toy_temp.txt", "ReachesFour")],
+)
+def test_a_mutant_must_violate_exactly_the_property_it_names(name: str, prop: str) -> None:
+    mutant = Job("mutant", "m", "toy", "toy.cfg", 60.0, expect=prop)
+    assert check_models.judge(mutant, fixture(name))[0]
+    other = replace(mutant, expect="TypeOK")
+    assert check_models.judge(other, fixture(name)) == (
+        False,
+        f"violates {prop}, expected a violation of TypeOK",
     )
-    assert check_models.judge(bounded, "max_states_exceeded", None)[0]
-    assert not check_models.judge(exhaustive, "max_states_exceeded", None)[0]
-    assert check_models.judge(exhaustive, "ok", None) == (True, "exhausted")
 
 
-def test_judge_wants_the_named_violation() -> None:
-    reach = check_models.Job("reach", "r", "models/c_heterogeneous.cfg", 10, (), "NeverAchieved")
-    assert check_models.judge(reach, "invariant_violated", "NeverAchieved")[0]
-    assert not check_models.judge(reach, "invariant_violated", "TypeOK")[0]
-    assert not check_models.judge(reach, "ok", None)[0]
+def test_a_mutant_that_survives_or_times_out_fails() -> None:
+    mutant = Job("mutant", "m", "toy", "toy.cfg", 60.0, expect="Small")
+    assert check_models.judge(mutant, fixture("toy_ok.txt")) == (
+        False,
+        "survived: exhaustive, and Small holds",
+    )
+    ok, verdict = check_models.judge(mutant, fixture("c_stopped_by_time_limit.txt"))
+    assert not ok and "before a violation" in verdict
 
 
-def test_liveness_jobs_check_the_liveness_spec(tmp_path: Path) -> None:
-    job = next(j for j in check_models.load_jobs(manifest(), {"live"}) if j.mutation is None)
-    cfg = check_models.prepare(job, tmp_path).read_text()
-    assert "SPECIFICATION LivenessSpec\n" in cfg and "VIEW" not in cfg
-    assert "PROPERTIES\n    AchievableTasksAchieved\n" in cfg
+def test_a_reachability_witness_must_be_violated() -> None:
+    reach = Job("reach", "toy:Small", "toy", "toy.cfg", 60.0, invariants=("Small",), expect="Small")
+    assert check_models.judge(reach, fixture("toy_inv.txt"))[0]
+    assert check_models.judge(reach, fixture("toy_ok.txt")) == (
+        False,
+        "Small holds on every state: the goal is unreachable",
+    )
 
 
-def test_liveness_jobs_run_only_when_asked_for() -> None:
-    assert all(j.kind != "live" for j in check_models.load_jobs(manifest(), None))
-    assert {j.kind for j in check_models.load_jobs(manifest(), {"live"})} == {"live"}
+def test_an_unnamed_temporal_violation_is_named_by_the_one_property_checked() -> None:
+    text = "Error: Temporal properties were violated.\n"
+    text += "9 states generated, 7 distinct states found, 0 states left on queue.\n"
+    res = parse_output(text, 1.0, False)
+    live = Job("live", "l", "toy", "toy.cfg", 60.0, properties=("P",), expect="P")
+    assert check_models.judge(live, res) == (True, "violates P, as expected")
+    both = Job("live", "l", "toy", "toy.cfg", 60.0, properties=("P", "Q"))
+    assert check_models.judge(both, res) == (False, "violates P or Q")
+
+
+def test_update_pins_rewrites_the_pins_of_exhaustive_runs(tmp_path: Path) -> None:
+    m = {"models": [{"name": "toy", "cfg": "t.cfg", "distinct_states": 4, "depth": 1}]}
+    m["liveness"] = [{"name": "l", "model": "toy", "properties": ["P"], "description": "x"}]
+    path = tmp_path / "manifest.json"
+    results = {("model", "toy"): fixture("toy_ok.txt"), ("live", "l"): fixture("toy_ok.txt")}
+    assert check_models.update_pins(path, m, results) == 2
+    written = json.loads(path.read_text())
+    assert written["models"][0] == {
+        "name": "toy",
+        "cfg": "t.cfg",
+        "distinct_states": 5,
+        "depth": 5,
+    }
+    assert written["liveness"][0]["distinct_states"] == 5
+    stopped = {("model", "toy"): fixture("c_stopped_by_time_limit.txt")}
+    assert check_models.update_pins(path, written, stopped) == 0
+
+
+# ---------------------------------------------------------------- coverage
+
+
+def test_coverage_fails_on_what_is_unreached_and_not_excused() -> None:
+    cov = Coverage(actions={"A", "B", "C"}, table={"s/e/g", "s/f/g"})
+    res = parse_output('"DEMIRCF_ACTION A"\n"DEMIRCF_ROW s/e/g"\n', 1.0, False)
+    cov.add(res)
+    assert cov.summary().startswith("row coverage: 1/2 rows of TaskTransitions taken (50.0%)")
+    problems = cov.problems({}, {})
+    assert len(problems) == 3 and "action B is never enabled" in problems[0]
+    assert cov.problems({"B": "why", "C": "why"}, {"s/f/g": "why"}) == []
+    stale = cov.problems({"A": "x", "B": "x", "C": "x", "D": "x"}, {"s/f/g": "x", "q/q/q": "x"})
+    assert stale == [
+        "coverage.unreached_actions: A is enabled after all; drop it",
+        "coverage.unreached_actions: D is not an action of Next",
+        "coverage.unreached_rows: q/q/q is not a row (from/on/guard)",
+    ]
+
+
+def test_instrumenting_marks_each_action_and_the_row_choice(tmp_path: Path) -> None:
+    for f in SPEC.glob("*.tla"):
+        shutil.copy(f, tmp_path / f.name)
+    instrument(tmp_path, {"RobotCrash", "RobotReceive"})
+    text = (tmp_path / "Demircf.tla").read_text()
+    assert text.count('CoverAction("RobotCrash")') == 1
+    assert text.count('CoverAction("RobotReceive")') == 1
+    assert text.count("CoverRow(CHOOSE") == 1
+    assert text.index("CoverRow(x) ==") < text.index("TaskStep(r, t, e, s, m) ==")
+    with pytest.raises(CoverageSetupError, match="no definition of action NoSuchAction"):
+        instrument(tmp_path, {"NoSuchAction"})

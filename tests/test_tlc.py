@@ -1,0 +1,120 @@
+"""Reading TLC's and SANY's reports (demircf/tlc.py), on outputs TLC printed.
+
+The fixtures in fixtures/tlc/ are real TLC 1.8.0 outputs (from "Starting..." on): a toy
+spec whose invariant, action property and temporal property fail or hold; model c
+stopped by its time limit; model d with ``-coverage``.
+"""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import pytest
+
+from demircf.tlc import parse_coverage, parse_output, run_sany
+
+ROOT = Path(__file__).resolve().parents[1]
+FIXTURES = Path(__file__).parent / "fixtures" / "tlc"
+
+
+def report(name: str, timed_out: bool = False):
+    return parse_output((FIXTURES / name).read_text(), 1.0, timed_out)
+
+
+def test_a_complete_run_is_exhaustive() -> None:
+    res = report("toy_ok.txt")
+    assert (res.status, res.violated, res.exhaustive) == ("ok", None, True)
+    assert (res.generated, res.distinct, res.left, res.depth) == (6, 5, 0, 5)
+
+
+def test_a_run_stopped_by_its_time_limit_is_not_exhaustive() -> None:
+    """TLC prints "No error has been found" then too; the queue tells the difference."""
+    text = (FIXTURES / "c_stopped_by_time_limit.txt").read_text()
+    assert "No error has been found" in text
+    res = parse_output(text, 9.0, False)
+    assert res.status == "timeout" and not res.exhaustive
+    assert (res.distinct, res.left, res.depth) == (13365, 4616, 15)
+
+
+def test_a_killed_run_is_a_timeout() -> None:
+    assert report("toy_ok.txt", timed_out=True).status == "timeout"
+
+
+@pytest.mark.parametrize(
+    ("fixture", "name"),
+    [("toy_inv.txt", "Small"), ("toy_act.txt", "Monotone"), ("toy_temp.txt", "ReachesFour")],
+)
+def test_violations_are_named(fixture: str, name: str) -> None:
+    res = report(fixture)
+    assert (res.status, res.violated, res.exhaustive) == ("violation", name, False)
+
+
+def test_an_unnamed_temporal_violation_and_a_deadlock() -> None:
+    tail = "4 states generated, 4 distinct states found, 0 states left on queue.\n"
+    unnamed = parse_output("Error: Temporal properties were violated.\n" + tail, 1.0, False)
+    assert (unnamed.status, unnamed.violated) == ("violation", "temporal")
+    dead = parse_output("Error: Deadlock reached.\n" + tail, 1.0, False)
+    assert (dead.status, dead.violated) == ("violation", "deadlock")
+
+
+def test_a_run_without_a_report_is_an_error() -> None:
+    res = parse_output("Error: Parsing or semantic analysis failed.\n", 1.0, False)
+    assert res.status == "error"
+    assert res.error_lines(1) == ["Error: Parsing or semantic analysis failed."]
+
+
+def test_coverage_lists_the_actions_only() -> None:
+    """Variables, Init and the invariants are not actions."""
+    cov = parse_coverage((FIXTURES / "d_coverage.txt").read_text())
+    assert cov["RobotSelectTask"] == 344 and cov["RobotDirectExecute"] == 0
+    assert not {"Init", "TypeOK", "tstate", "BelievedAchievedIsDone"} & cov.keys()
+    # Disjuncts of Next that TLC names by their place, without the source at hand.
+    assert {"Next@539:8", "Next@542:8"} <= cov.keys()
+    assert len(cov) == 18
+
+
+def test_coverage_names_a_disjunct_by_the_operator_it_applies(tmp_path: Path) -> None:
+    lines = [""] * 545
+    lines[538] = "    \\/ \\E m \\in msgs : RobotReceive(m.dst, m)"
+    lines[541] = "    \\/ \\E m \\in msgs : NetworkDropMessage(m)"
+    (tmp_path / "Demircf.tla").write_text("\n".join(lines))
+    cov = parse_coverage((FIXTURES / "d_coverage.txt").read_text(), tmp_path)
+    assert cov["RobotReceive"] == 19543 and cov["NetworkDropMessage"] == 0
+
+
+def test_coverage_marks_are_read() -> None:
+    text = '"DEMIRCF_ROW available/Select/Always"\n"DEMIRCF_ACTION RobotCrash"\n'
+    text += '"DEMIRCF_TABLE_ROW available/Select/Always"\n"DEMIRCF_TABLE_ROW x/y/z"\n'
+    res = parse_output(text, 1.0, False)
+    assert res.rows == {"available/Select/Always"} and res.actions == {"RobotCrash"}
+    assert res.table == {"available/Select/Always", "x/y/z"}
+
+
+@pytest.mark.parametrize("module", sorted(p.name for p in (ROOT / "spec").glob("*.tla")))
+def test_sany_parses_every_module_of_the_spec(tlc: Path, module: str) -> None:
+    assert run_sany(ROOT / "spec" / module) == []
+
+
+@pytest.mark.parametrize(
+    ("broken", "shift", "says"),
+    [
+        ("BrokenRole == UndefinedOperator(1)", 1, "Unknown operator"),
+        ("(* a comment that never closes", 1, "open comment"),
+        ("BrokenRole == (1 +", 2, "Encountered"),
+    ],
+)
+def test_sany_errors_name_the_file_and_line(
+    tlc: Path, tmp_path: Path, broken: str, shift: int, says: str
+) -> None:
+    """A semantic, a lexical and a parse error in a module Demircf.tla extends."""
+    for f in (ROOT / "spec").glob("*.tla"):
+        shutil.copy(f, tmp_path / f.name)
+    roles = tmp_path / "DemircfRoles.tla"
+    lines = roles.read_text().splitlines()
+    at = max(i for i, x in enumerate(lines) if x.startswith("===="))
+    lines.insert(at, broken)
+    roles.write_text("\n".join(lines) + "\n")
+    errors = run_sany(tmp_path / "Demircf.tla")
+    assert len(errors) == 1, errors
+    assert errors[0].startswith(f"DemircfRoles.tla:{at + shift}: ") and says in errors[0]
