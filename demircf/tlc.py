@@ -13,6 +13,7 @@ import os
 import re
 import shutil
 import subprocess
+import tempfile
 import time
 import urllib.request
 from dataclasses import dataclass, field
@@ -230,45 +231,32 @@ def run_tlc(
 ) -> TlcResult:
     """Model-check ``module`` under ``cfg`` with TLC, stopping after ``timeout`` seconds
     (the run then has states left on its queue); with ``coverage``, TLC reports how
-    often each action was enabled.  Its state files go to a ``states`` folder beside
-    the module, so the module must be a scratch copy."""
+    often each action was enabled.  TLC's state files go to a temporary folder; TLC
+    runs beside the module, which should be a scratch copy of the spec."""
     jar = find_jar()
     java = check_java()
     work = module.parent
     stop = [f"-Dtlc2.TLC.stopAfter={max(1, int(timeout))}"] if timeout else []
     # Coverage is printed every N minutes and at the end: only the end counts.
     cover = ["-coverage", "100000"] if coverage else []
-    cmd = [
-        java,
-        "-XX:+UseParallelGC",
-        *stop,
-        "-cp",
-        class_path(jar),
-        "tlc2.TLC",
-        "-workers",
-        workers,
-        "-metadir",
-        str(work / "states"),
-        *cover,
-        "-config",
-        str(cfg),
-        *extra,
-        module.name,
-    ]
     start = time.monotonic()
-    try:
-        proc = subprocess.run(
-            cmd,
-            cwd=work,
-            capture_output=True,
-            text=True,
-            timeout=timeout + 60 if timeout else None,
-            env={**os.environ, **(env or {})},
-        )
-        text, timed_out = proc.stdout + proc.stderr, False
-    except subprocess.TimeoutExpired as exc:
-        out = exc.stdout.decode() if isinstance(exc.stdout, bytes) else (exc.stdout or "")
-        text, timed_out = out, True
+    with tempfile.TemporaryDirectory(prefix="demircf-states-") as states:
+        cmd = [java, "-XX:+UseParallelGC", *stop, "-cp", class_path(jar), "tlc2.TLC"]
+        cmd += ["-workers", workers, "-metadir", states, "-noGenerateSpecTE", *cover]
+        cmd += ["-config", str(cfg), *extra, module.name]
+        try:
+            proc = subprocess.run(
+                cmd,
+                cwd=work,
+                capture_output=True,
+                text=True,
+                timeout=timeout + 60 if timeout else None,
+                env={**os.environ, **(env or {})},
+            )
+            text, timed_out = proc.stdout + proc.stderr, False
+        except subprocess.TimeoutExpired as exc:
+            out = exc.stdout.decode() if isinstance(exc.stdout, bytes) else (exc.stdout or "")
+            text, timed_out = out, True
     seconds = time.monotonic() - start
     return parse_output(text, seconds, timed_out, work)
 

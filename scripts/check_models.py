@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 import shutil
 import sys
 import tempfile
@@ -343,6 +344,21 @@ def judge(job: Job, res: TlcResult) -> tuple[bool, str]:
     return True, "exhaustive, holds" + ("" if job.pin_states is not None else " (no pin)")
 
 
+def failure_details(res: TlcResult) -> list[str]:
+    """What to show under a failed job: the error, and for a counterexample its last
+    two states (the whole trace is in the --traces file)."""
+    lines = res.output.splitlines()
+    states = [i for i, x in enumerate(lines) if x.startswith("State ")]
+    if res.status != "violation" or not states:
+        return res.error_lines(12)
+    ends = [i for i, x in enumerate(lines) if _STATS_LINE in x and i > states[-1]]
+    tail = lines[states[max(0, len(states) - 2)] : ends[0] if ends else None]
+    return [*res.error_lines(1), f"... the trace has {len(states)} states; the last:", *tail]
+
+
+_STATS_LINE = "distinct states found"
+
+
 def run_job(job: Job, workers: str, actions: set[str] | None) -> tuple[Outcome, TlcResult | None]:
     """Prepare and run one job in a scratch folder (model jobs record the coverage of
     ``actions`` and of the task table, when given); judge it."""
@@ -354,7 +370,7 @@ def run_job(job: Job, workers: str, actions: set[str] | None) -> tuple[Outcome, 
     except (ManifestError, CoverageSetupError, TlcSetupError) as exc:
         return Outcome(job.kind, job.name, False, str(exc), "error", None, 0, 0, -1, 0.0), None
     ok, verdict = judge(job, res)
-    details = [] if ok else res.error_lines(25 if res.status == "violation" else 12)
+    details = [] if ok else failure_details(res)
     out = Outcome(
         job.kind,
         job.name,
@@ -378,7 +394,19 @@ def run_sany_all(spec_dir: Path = SPEC_DIR) -> list[Outcome]:
         errors = run_sany(module)
         verdict = "parses" if not errors else errors[0]
         outcomes.append(
-            Outcome("sany", module.name, not errors, verdict, "ok", None, 0, 0, 0, 0.0, errors)
+            Outcome(
+                "sany",
+                module.name,
+                not errors,
+                verdict,
+                "error" if errors else "ok",
+                None,
+                0,
+                0,
+                0,
+                0.0,
+                errors,
+            )
         )
     return outcomes
 
@@ -430,7 +458,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--only", action="append", choices=KINDS, help="run only this kind (repeatable)"
     )
-    parser.add_argument("--name", help="run only jobs whose name contains this text")
+    parser.add_argument(
+        "--name", action="append", help="run only jobs whose name contains this text (repeatable)"
+    )
     parser.add_argument("--jobs", type=int, default=2, help="TLC runs at once (default 2)")
     parser.add_argument(
         "--workers", default="1", help="TLC -workers of each run (default 1; 'auto': all cores)"
@@ -442,6 +472,9 @@ def main(argv: list[str] | None = None) -> int:
         help="rewrite the manifest's distinct_states/depth pins from this run",
     )
     parser.add_argument("--no-coverage", action="store_true", help="skip action and row coverage")
+    parser.add_argument(
+        "--traces", type=Path, help="write TLC's whole report of each failed job into this folder"
+    )
     parser.add_argument(
         "--tools", action="store_true", help="only check that TLC and Java are here"
     )
@@ -462,7 +495,11 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: {exc}", file=sys.stderr)
         return 1
     kinds = set(args.only or KINDS)
-    jobs = [j for j in jobs if j.kind in kinds and (not args.name or args.name in j.name)]
+    jobs = [
+        j
+        for j in jobs
+        if j.kind in kinds and (not args.name or any(n in j.name for n in args.name))
+    ]
     jobs.sort(key=lambda j: -expected_cost(j, manifest))
     outcomes: list[Outcome] = []
     coverage = Coverage()
@@ -487,6 +524,12 @@ def main(argv: list[str] | None = None) -> int:
                 return 1
             coverage.actions = actions
         results = run_jobs(pool, jobs, args.workers, actions, outcomes, coverage)
+    if args.traces:
+        args.traces.mkdir(parents=True, exist_ok=True)
+        for o in outcomes:
+            if not o.ok and (o.kind, o.name) in results:
+                name = re.sub(r"\W", "_", f"{o.kind}-{o.name}") + ".txt"
+                (args.traces / name).write_text(results[(o.kind, o.name)].output)
     cover_problems = report_coverage(args, manifest, kinds, outcomes, coverage)
     if args.update_pins:
         n = update_pins(args.manifest, manifest, results)

@@ -294,3 +294,13 @@ def test_instrumenting_marks_each_action_and_the_row_choice(tmp_path: Path) -> N
     assert text.index("CoverRow(x) ==") < text.index("TaskStep(r, t, e, s, m) ==")
     with pytest.raises(CoverageSetupError, match="no definition of action NoSuchAction"):
         instrument(tmp_path, {"NoSuchAction"})
+
+
+def test_a_counterexample_is_shown_by_its_error_and_last_two_states() -> None:
+    details = check_models.failure_details(fixture("toy_inv.txt"))
+    assert details[:2] == [
+        "Error: Invariant Small is violated.",
+        "... the trace has 4 states; the last:",
+    ]
+    assert details[2].startswith("State 3:") and "x = 3" in details
+    assert not any("distinct states found" in d for d in details)

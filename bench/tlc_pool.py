@@ -1,0 +1,79 @@
+"""How to share 2 cores among the TLC runs of make check: several runs of 1 worker,
+or one run of all workers at a time.
+
+Runs ``scripts/check_models.py`` (without coverage, so each job is one TLC process)
+once per configuration on the same jobs and prints, per configuration, the wall time,
+the sum of the jobs' own times and the verdicts.  Single-worker runs do not share a
+state queue or fingerprint set, but one long job left alone at the end uses one core
+only: which configuration ends first depends on the mix of jobs.
+
+    .venv/bin/python bench/tlc_pool.py [--name SUBSTR ...] [--config JOBSxWORKERS ...]
+                                       [--json FILE]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+from tqdm import tqdm
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@dataclass
+class Row:
+    """One configuration's run of the same jobs."""
+
+    config: str
+    wall_s: float
+    jobs_s: float
+    passed: int
+    failed: int
+
+
+def run(config: str, filters: list[str]) -> Row:
+    """Run the check once as ``JOBSxWORKERS`` (e.g. 2x1, 1xauto)."""
+    jobs, _, workers = config.partition("x")
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "r.json"
+        cmd = [sys.executable, str(ROOT / "scripts" / "check_models.py"), "--no-coverage"]
+        cmd += ["--only", "model", "--only", "reach", "--only", "mutant", "--only", "live"]
+        cmd += ["--jobs", jobs, "--workers", workers, "--json", str(out), *filters]
+        start = time.monotonic()
+        subprocess.run(cmd, capture_output=True, text=True, check=False)
+        wall = time.monotonic() - start
+        report = json.loads(out.read_text())
+    jobs_s = sum(j["seconds"] for j in report["jobs"])
+    return Row(config, round(wall, 1), round(jobs_s, 1), report["passed"], report["failed"])
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Print the table (and write it as JSON)."""
+    parser = argparse.ArgumentParser(description=(__doc__ or "").split("\n\n")[0])
+    parser.add_argument("--name", action="append", default=[], help="job name filter")
+    parser.add_argument(
+        "--config",
+        action="append",
+        help="JOBSxWORKERS to compare (default: 2x1 and 1xauto)",
+    )
+    parser.add_argument("--json", type=Path, help="also write the rows to this JSON file")
+    args = parser.parse_args(argv)
+    filters = [x for n in args.name for x in ("--name", n)]
+    rows = [run(c, filters) for c in tqdm(args.config or ["2x1", "1xauto"], unit="config")]
+    print(f"{'config':>8} {'wall s':>8} {'sum of jobs s':>14} {'passed':>7} {'failed':>7}")
+    for r in rows:
+        print(f"{r.config:>8} {r.wall_s:8.1f} {r.jobs_s:14.1f} {r.passed:7d} {r.failed:7d}")
+    if args.json:
+        args.json.write_text(json.dumps([asdict(r) for r in rows], indent=2) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
