@@ -36,6 +36,7 @@ class Row:
     jobs_s: float
     passed: int
     failed: int
+    failures: list[str]
 
 
 def run(config: str, filters: list[str]) -> Row:
@@ -51,7 +52,10 @@ def run(config: str, filters: list[str]) -> Row:
         wall = time.monotonic() - start
         report = json.loads(out.read_text())
     jobs_s = sum(j["seconds"] for j in report["jobs"])
-    return Row(config, round(wall, 1), round(jobs_s, 1), report["passed"], report["failed"])
+    failures = [f"{j['name']}: {j['verdict']}" for j in report["jobs"] if not j["ok"]]
+    return Row(
+        config, round(wall, 1), round(jobs_s, 1), report["passed"], report["failed"], failures
+    )
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -70,6 +74,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{'config':>8} {'wall s':>8} {'sum of jobs s':>14} {'passed':>7} {'failed':>7}")
     for r in rows:
         print(f"{r.config:>8} {r.wall_s:8.1f} {r.jobs_s:14.1f} {r.passed:7d} {r.failed:7d}")
+        for f in r.failures:
+            print(f"{'':>8} failed: {f}")
     if args.json:
         args.json.write_text(json.dumps([asdict(r) for r in rows], indent=2) + "\n")
     return 0
