@@ -370,7 +370,7 @@ def run_job(job: Job, workers: str, actions: set[str] | None) -> tuple[Outcome, 
     except (ManifestError, CoverageSetupError, TlcSetupError) as exc:
         return Outcome(job.kind, job.name, False, str(exc), "error", None, 0, 0, -1, 0.0), None
     ok, verdict = judge(job, res)
-    details = [] if ok else failure_details(res)
+    details = [] if ok or res.status == "ok" else failure_details(res)
     out = Outcome(
         job.kind,
         job.name,
@@ -575,7 +575,8 @@ def run_jobs(
 ) -> dict[tuple[str, str], TlcResult]:
     """Run the jobs on the pool, printing each line as it ends, under a progress bar."""
     results: dict[tuple[str, str], TlcResult] = {}
-    print(f"TLC: {len(jobs)} runs, -workers {workers} each", flush=True)
+    if jobs:
+        print(f"TLC: {len(jobs)} runs, -workers {workers} each", flush=True)
     with tqdm(total=len(jobs), unit="run", disable=None, leave=False) as bar:
         futures = [pool.submit(run_job, j, workers, actions) for j in jobs]
         for fut in as_completed(futures):

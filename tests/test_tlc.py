@@ -7,12 +7,17 @@ stopped by its time limit; model d with ``-coverage``.
 
 from __future__ import annotations
 
+import importlib.util
+import json
 import shutil
+import sys
 from pathlib import Path
 
 import pytest
 
-from demircf.tlc import parse_coverage, parse_output, run_sany
+from demircf.tlc import parse_coverage, parse_output, run_sany, run_tlc
+from demircf.tlc_coverage import list_actions
+from generated import task_fsm
 
 ROOT = Path(__file__).resolve().parents[1]
 FIXTURES = Path(__file__).parent / "fixtures" / "tlc"
@@ -118,3 +123,32 @@ def test_sany_errors_name_the_file_and_line(
     errors = run_sany(tmp_path / "Demircf.tla")
     assert len(errors) == 1, errors
     assert errors[0].startswith(f"DemircfRoles.tla:{at + shift}: ") and says in errors[0]
+
+
+@pytest.mark.modelcheck
+def test_the_coverage_marks_agree_with_tlc_coverage_on_the_smallest_model(
+    tlc: Path, tmp_path: Path
+) -> None:
+    """The actions the instrumented copy records as taken are exactly those TLC's own
+    ``-coverage`` counts as enabled, and every recorded row is a row of the table."""
+    spec = importlib.util.spec_from_file_location("cm", ROOT / "scripts" / "check_models.py")
+    assert spec and spec.loader
+    cm = importlib.util.module_from_spec(spec)
+    sys.modules["cm"] = cm
+    spec.loader.exec_module(cm)
+    manifest = json.loads((ROOT / "spec" / "manifest.json").read_text())
+    pinned = [m for m in manifest["models"] if "distinct_states" in m]
+    model = min(pinned, key=lambda m: m["distinct_states"])
+    job = next(j for j in cm.load_jobs(manifest) if j.kind == "model" and j.name == model["name"])
+    actions = list_actions(ROOT / "spec", job.root, (ROOT / "spec" / job.cfg).read_text())
+    assert {"RobotReceive", "RobotSelectTask", "RobotCrash"} <= actions
+    marked_dir, plain_dir = tmp_path / "marked", tmp_path / "plain"
+    marked_dir.mkdir()
+    plain_dir.mkdir()
+    marked = run_tlc(marked_dir / job.root, cm.prepare(job, marked_dir, actions=actions))
+    plain = run_tlc(plain_dir / job.root, cm.prepare(job, plain_dir), coverage=True)
+    assert marked.exhaustive and plain.exhaustive and marked.distinct == plain.distinct
+    assert set(plain.coverage) == actions
+    assert marked.actions == {a for a, n in plain.coverage.items() if n > 0}
+    assert marked.rows and marked.rows <= marked.table
+    assert len(marked.table) == len(task_fsm.TASK_TRANSITIONS)
