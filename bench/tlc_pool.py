@@ -7,8 +7,8 @@ the sum of the jobs' own times and the verdicts.  Single-worker runs do not shar
 state queue or fingerprint set, but one long job left alone at the end uses one core
 only: which configuration ends first depends on the mix of jobs.
 
-    .venv/bin/python bench/tlc_pool.py [--name SUBSTR ...] [--config JOBSxWORKERS ...]
-                                       [--json FILE]
+    .venv/bin/python bench/tlc_pool.py [--name SUBSTR ...] [--only KIND ...]
+                                       [--config JOBSxWORKERS ...] [--json FILE]
 """
 
 from __future__ import annotations
@@ -39,13 +39,13 @@ class Row:
     failures: list[str]
 
 
-def run(config: str, filters: list[str]) -> Row:
+def run(config: str, filters: list[str], kinds: list[str]) -> Row:
     """Run the check once as ``JOBSxWORKERS`` (e.g. 2x1, 1xauto)."""
     jobs, _, workers = config.partition("x")
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "r.json"
         cmd = [sys.executable, str(ROOT / "scripts" / "check_models.py"), "--no-coverage"]
-        cmd += ["--only", "model", "--only", "reach", "--only", "mutant", "--only", "live"]
+        cmd += [x for k in kinds for x in ("--only", k)]
         cmd += ["--jobs", jobs, "--workers", workers, "--json", str(out), *filters]
         start = time.monotonic()
         subprocess.run(cmd, capture_output=True, text=True, check=False)
@@ -63,6 +63,12 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=(__doc__ or "").split("\n\n")[0])
     parser.add_argument("--name", action="append", default=[], help="job name filter")
     parser.add_argument(
+        "--only",
+        action="append",
+        choices=["model", "reach", "mutant", "live"],
+        help="job kinds (default: all but SANY)",
+    )
+    parser.add_argument(
         "--config",
         action="append",
         help="JOBSxWORKERS to compare (default: 2x1 and 1xauto)",
@@ -70,7 +76,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--json", type=Path, help="also write the rows to this JSON file")
     args = parser.parse_args(argv)
     filters = [x for n in args.name for x in ("--name", n)]
-    rows = [run(c, filters) for c in tqdm(args.config or ["2x1", "1xauto"], unit="config")]
+    kinds = args.only or ["model", "reach", "mutant", "live"]
+    configs = args.config or ["2x1", "1xauto"]
+    rows = [run(c, filters, kinds) for c in tqdm(configs, unit="config")]
     print(f"{'config':>8} {'wall s':>8} {'sum of jobs s':>14} {'passed':>7} {'failed':>7}")
     for r in rows:
         print(f"{r.config:>8} {r.wall_s:8.1f} {r.jobs_s:14.1f} {r.passed:7d} {r.failed:7d}")
