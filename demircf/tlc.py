@@ -53,9 +53,10 @@ def find_jar(download: bool = True) -> Path:
     if download:
         try:
             cached.parent.mkdir(parents=True, exist_ok=True)
+            # tla2tools.jar last: once it is in the cache, so is CommunityModules.
             for url, name in (
-                (RELEASE_URL, "tla2tools.jar"),
                 (COMMUNITY_URL, "CommunityModules-deps.jar"),
+                (RELEASE_URL, "tla2tools.jar"),
             ):
                 part = cached.parent / (name + ".part")
                 with urllib.request.urlopen(url, timeout=60) as resp, part.open("wb") as out:
