@@ -129,6 +129,7 @@ _DEPTH = re.compile(r"The depth of the complete state graph search is (\d+)")
 _INV = re.compile(r"Error: Invariant (\w+) is violated")
 _ACTPROP = re.compile(r"Error: Action property (\w+) is violated")
 _TEMPORAL = re.compile(r"Error: Temporal property (\w+) was violated")
+_TEMPORALS = re.compile(r"Error: Temporal properties ([\w, ]+) were violated")
 _COVER = re.compile(
     r"^<(\w+)(?: line (\d+), col (\d+) to line \d+, col \d+ of module (\w+))?"
     r"(?: \((\d+) (\d+) \d+ \d+\))?>: (\d+):(\d+)"
@@ -207,6 +208,10 @@ def parse_output(
             {ROW_TAG: res.rows, TABLE_TAG: res.table, ACTION_TAG: res.actions}[tag].add(key)
     if (m := _INV.search(text)) or (m := _ACTPROP.search(text)) or (m := _TEMPORAL.search(text)):
         res.status, res.violated = "violation", m.group(1)
+    elif m := _TEMPORALS.search(text):
+        # "Temporal properties A, B and C were violated": all of them, comma-separated.
+        names = re.split(r",\s*|\s+and\s+", m.group(1).strip())
+        res.status, res.violated = "violation", ",".join(n for n in names if n)
     elif "Error: Temporal properties were violated" in text:
         res.status, res.violated = "violation", "temporal"
     elif "Error: Deadlock reached" in text:
