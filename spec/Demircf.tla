@@ -685,8 +685,10 @@ ParallelExecutionTransient == \A t \in Tasks : ParallelExecution(t) ~> ~Parallel
 \* LIVENESS: all live robots eventually agree, for good, on the achieved tasks.
 LiveRobotsAgree == <>[]AgreeOnAchieved
 
-\* LIVENESS: every auction closes (§4.6.1).
-AuctionsClose == \A r \in Robots, t \in Tasks : tstate[r][t] = "self_auctioned" ~> tstate[r][t] # "self_auctioned"
+\* LIVENESS: every auction of a live auctioneer closes (§4.6.1).
+AuctionsClose ==
+    \A r \in Robots, t \in Tasks :
+        tstate[r][t] = "self_auctioned" ~> (~alive[r] \/ tstate[r][t] # "self_auctioned")
 
 \* LIVENESS: no live robot stays committed to a task for ever: it achieves it, finds it
 \* unachievable, yields it or leaves its coalition.
