@@ -21,12 +21,22 @@ from __future__ import annotations
 import contextlib
 import math
 import random
-from collections.abc import Callable, Iterable, Sequence, Set
+from collections.abc import Callable, Iterable, Iterator, Sequence, Set
 from dataclasses import dataclass, field
 
 from demircf import auction
 from demircf.coalition import Bookkeeping, costliest
 from demircf.guards import Guards
+from demircf.hooks import (
+    ActionBegun,
+    ActionEnded,
+    CopySent,
+    Hook,
+    RobotStepped,
+    TaskStepped,
+    TimerFired,
+    Transition,
+)
 from demircf.messages import Message, is_geometry, problem
 from demircf.mission import (
     DepKind,
@@ -212,6 +222,7 @@ class RobotAgent:
         self._due = _Periodic()
         self.counters = Counters()
         self._out: list[Message] = []
+        self._hooks: list[Hook] = []
 
     # ---- the Views of demircf.guards and demircf.selection ----
 
@@ -373,16 +384,21 @@ class RobotAgent:
             self.counters.rejected.append(why or "not a message")
             return []
         self.counters.received += 1
+        with self._action("RobotReceive", msg.task, msg=msg):
+            self._handle(msg)
+        return self._flush()
+
+    def _handle(self, msg: Message) -> None:
         self._hear(msg)
         if msg.info is not None and msg.task in self.specs:
             self._revise(msg, msg.info)
         event = msg.event()
         if event is None or is_geometry(msg):
-            return self._flush()
+            return
         if msg.task not in self.specs:
             if msg.info is None or not self.add_task(msg.info):
                 self.counters.rejected.append(f"unknown task {msg.task}")
-                return self._flush()
+                return
             self.revisions[msg.task] = msg.revision
         if msg.type is MsgType.AUCTION:
             self._yield_auction(msg)
@@ -395,7 +411,6 @@ class RobotAgent:
         ):
             # §4.8.2: the holder's EXECUTING heartbeats show the task is still in execution.
             belief.expires = self.now + self.timing.holder_timeout
-        return self._flush()
 
     def tick(self, now: float, perception: Perception | None = None) -> list[Message]:
         """Advance to `now`: perception, timers, decisions, periodic messages."""
@@ -428,10 +443,10 @@ class RobotAgent:
             if msg.revision > known:
                 self.revisions[task] = msg.revision
             elif msg.revision < known:
-                self._out.append(self._copy(MsgType.MY_LOCATION, msg.src, task))
+                self._emit(self._copy(MsgType.MY_LOCATION, msg.src, task))
             return
         if msg.revision < known or (msg.revision == known and repr(info) > repr(mine)):
-            self._out.append(self._copy(MsgType.MY_LOCATION, msg.src, task))
+            self._emit(self._copy(MsgType.MY_LOCATION, msg.src, task))
             return
         if (info.type, info.reqcap, info.deplist) != (mine.type, mine.reqcap, mine.deplist):
             self.counters.rejected.append(f"task {task}: only reqno, relinfo, precinfo change")
@@ -442,7 +457,7 @@ class RobotAgent:
             self.counters.rejected.append(f"task {task}: {error}")  # malformed: as if lost
             return
         for dst in sorted(set(self.robots) - {msg.src}):
-            self._out.append(self._copy(MsgType.MY_LOCATION, dst, task))
+            self._emit(self._copy(MsgType.MY_LOCATION, dst, task))
 
     def _adopt(self, task: Task, revision: int) -> None:
         """Make `task` the agent's description of its id, checked on its mission copy."""
@@ -469,7 +484,13 @@ class RobotAgent:
             if belief is None or belief.state is not TaskState.SELF_INEXEC:
                 continue
             if self.reqno(task) == 1 or belief.owner == self.me:
-                self._local(task, event)
+                name = (
+                    "RobotAchieveTask"
+                    if event is LocalTaskEvent.ACHIEVE
+                    else "RobotFindUnachievable"
+                )
+                with self._action(name, task):
+                    self._local(task, event)
 
     def _check_silence(self) -> None:
         """Table 4.5 row 1 (spec `RobotSuspectRobot`, `FailureEvent`).
@@ -499,12 +520,12 @@ class RobotAgent:
 
     def suspect(self, other: str) -> None:
         """Believe `other` failed now; the tasks it held become uncertain."""
-        events = {task: self._failure_event(other, task) for task in self.tasks}
-        for task, event in events.items():
-            if event is not None:
-                self._step(task, event, other, None)
-        belief = self.robots[other]
-        belief.state = robot_fsm.step(belief.state, RobotEvent.SILENCE).state
+        with self._action("RobotSuspectRobot", other=other):
+            events = {task: self._failure_event(other, task) for task in self.tasks}
+            for task, event in events.items():
+                if event is not None:
+                    self._step(task, event, other, None)
+            self._robot_step(other, RobotEvent.SILENCE)
 
     def _failure_event(self, other: str, task: int) -> LocalTaskEvent | None:
         belief = self.tasks[task]
@@ -528,14 +549,18 @@ class RobotAgent:
         """The armed timer of `task` expires now, whatever its deadline (Table 4.5)."""
         belief = self.tasks[task]
         if belief.timer is TaskTimer.AUCTION_DEADLINE:
-            event = auction.outcome(
-                self.me, self._live_bids(), self.reqno(task), lambda r: self.cost(r, task)
-            )
-            self._local(task, event)
+            with self._action("RobotCloseAuction", task):
+                self._notify(TimerFired(task, belief.timer))
+                event = auction.outcome(
+                    self.me, self._live_bids(), self.reqno(task), lambda r: self.cost(r, task)
+                )
+                self._local(task, event)
             if event is LocalTaskEvent.AUCTION_FAILED:
                 self.quiet_until = self._back_off(self.now)
         elif belief.timer is TaskTimer.HOLDER_TIMEOUT:
-            self._local(task, LocalTaskEvent.TIMEOUT)
+            with self._action("RobotTimeoutTask", task):
+                self._notify(TimerFired(task, belief.timer))
+                self._local(task, LocalTaskEvent.TIMEOUT)
 
     def _yield_auction(self, msg: Message) -> None:
         """Spec `RobotYieldAuction` (§7.2.3, GRR for conflicting auctions of different
@@ -558,7 +583,8 @@ class RobotAgent:
                 and belief.state is TaskState.SELF_AUCTIONED
                 and self.reqno(other) > self.reqno(task)
             ):
-                self._local(task, LocalTaskEvent.PREEMPTED)
+                with self._action("RobotYieldAuction", task, msg=msg):
+                    self._local(task, LocalTaskEvent.PREEMPTED)
                 until = self._back_off(max(self.now, msg.sent_at + self.timing.auction_deadline))
                 self.quiet_until = max(self.quiet_until, until)
 
@@ -570,13 +596,15 @@ class RobotAgent:
     def _advance_tasks(self) -> None:
         for task, belief in list(self.tasks.items()):
             if belief.state is TaskState.AWARDED and self.deps_believed_achieved(task):
-                self._local(task, LocalTaskEvent.START_EXEC)
+                with self._action("RobotStartTask", task):
+                    self._local(task, LocalTaskEvent.START_EXEC)
             elif (
                 belief.state is TaskState.SELF_INEXEC_WAIT_SYNC
                 and belief.owner == self.me
                 and self.partners() <= self.book.synced
             ):
-                self._local(task, LocalTaskEvent.SYNCED)
+                with self._action("RobotSynchronizeCoalition", task):
+                    self._local(task, LocalTaskEvent.SYNCED)
 
     def _select(self) -> None:
         """The selector's decision "auction" (spec `RobotSelectTask`, `RobotDirectExecute`)."""
@@ -584,9 +612,11 @@ class RobotAgent:
         if choice is None or choice not in self.candidates():
             return
         if self.reqno(choice) == 1 and self.sole_candidate(choice):
-            self._local(choice, LocalTaskEvent.DIRECT_EXECUTE)
+            with self._action("RobotDirectExecute", choice):
+                self._local(choice, LocalTaskEvent.DIRECT_EXECUTE)
         else:
-            self._local(choice, LocalTaskEvent.SELECT)
+            with self._action("RobotSelectTask", choice):
+                self._local(choice, LocalTaskEvent.SELECT)
 
     def _periodic(self) -> None:
         """§4.8.2 periodic messages: EXECUTING, ACHIEVED, QUERY_LEADER and beacons, and
@@ -596,14 +626,17 @@ class RobotAgent:
             self._due.heartbeat = self.now + timing.heartbeat
             for task, belief in self.tasks.items():
                 if belief.state in _EXECUTING:
-                    self._broadcast(MsgType.EXECUTING, task)
+                    with self._action("RobotBroadcastExecuting", task):
+                        self._broadcast(MsgType.EXECUTING, task)
                 if self._leads_joint_execution(task):
-                    self._broadcast_leader_info(task)
+                    with self._action("RobotBroadcastLeaderInfo", task):
+                        self._broadcast_leader_info(task)
         if self.now >= self._due.rebroadcast:
             self._due.rebroadcast = self.now + timing.rebroadcast
             for task, belief in self.tasks.items():
                 if belief.state is TaskState.ACHIEVED:
-                    self._broadcast(MsgType.ACHIEVED, task)
+                    with self._action("RobotRebroadcastAchieved", task):
+                        self._broadcast(MsgType.ACHIEVED, task)
         if self.now >= self._due.query:
             self._due.query = self.now + timing.query
             for task, belief in self.tasks.items():
@@ -611,7 +644,8 @@ class RobotAgent:
                     self.me,
                     None,
                 ):
-                    self._out.append(self._copy(MsgType.QUERY_LEADER, belief.owner, task))
+                    with self._action("RobotQueryLeader", task):
+                        self._emit(self._copy(MsgType.QUERY_LEADER, belief.owner, task))
         if timing.beacon is not None and self.now >= self._due.beacon:
             self._due.beacon = self.now + timing.beacon
             about = next(iter(self.specs), None)
@@ -636,7 +670,57 @@ class RobotAgent:
         (spec/README.md, "Periodic messages"); the receivers' FSMs ignore the rest."""
         arg = self._arg(MsgType.LEADER_INFO, task)
         for dst in sorted(set(self.robots) - self.book.coal):
-            self._out.append(self._copy(MsgType.LEADER_INFO, dst, task, arg))
+            self._emit(self._copy(MsgType.LEADER_INFO, dst, task, arg))
+
+    # ---- the transition hook (demircf.hooks) ----
+
+    def add_hook(self, hook: Hook) -> None:
+        """Call `hook` with every transition from now on: the spec action each step
+        implements, its FSM steps, the timer that fired and the copies sent."""
+        self._hooks.append(hook)
+
+    def _notify(self, transition: Transition) -> None:
+        for hook in self._hooks:
+            hook(transition)
+
+    @contextlib.contextmanager
+    def _action(
+        self,
+        name: str,
+        task: int | None = None,
+        other: str | None = None,
+        msg: Message | None = None,
+    ) -> Iterator[None]:
+        """Bracket one spec action (`ActionBegun` ... `ActionEnded`) for the hooks."""
+        if not self._hooks:
+            yield
+            return
+        self._notify(ActionBegun(name, self.me, self.now, task, other, msg))
+        yield
+        book = self.book
+        self._notify(ActionEnded(name, book.bids, book.coal, book.synced))
+
+    def _notify_step(
+        self, task: int, event: TaskEvent, belief: TaskBelief, result: TaskStep, owner: str | None
+    ) -> None:
+        if not self._hooks:
+            return
+        costs = {robot: self.cost(robot, task) for robot in (self.me, *self.robots)}
+        guard = None if result.row is None else str(result.row.guard)
+        self._notify(TaskStepped(task, event, belief.state, result.state, guard, owner, costs))
+
+    def _robot_step(self, other: str, event: RobotEvent) -> None:
+        """One step of the robot model of `other` (spec `RobotStep`)."""
+        belief = self.robots[other]
+        before = belief.state
+        belief.state = robot_fsm.step(before, event).state
+        if self._hooks:
+            self._notify(RobotStepped(other, event, before, belief.state))
+
+    def _emit(self, msg: Message) -> None:
+        self._out.append(msg)
+        if self._hooks:
+            self._notify(CopySent(msg))
 
     # ---- stepping the FSMs ----
 
@@ -648,12 +732,11 @@ class RobotAgent:
         belief = self.tasks[task]
         result = step(belief.state, event, self.guards(task, sender, msg))
         if result.ignored:
+            self._notify_step(task, event, belief, result, belief.owner)
             return result
         for emit in result.emit:
             for dst in self._recipients(emit.to, event, task, sender):
-                self._out.append(
-                    self._copy(emit.msg_type, dst, task, self._arg(emit.msg_type, task))
-                )
+                self._emit(self._copy(emit.msg_type, dst, task, self._arg(emit.msg_type, task)))
         new_owner = self._new_owner(result.owner, task, sender, msg)
         arg = msg.arg if msg is not None else frozenset()
         before = self.book.coal
@@ -669,6 +752,7 @@ class RobotAgent:
             self._coal_since = self.now
         if belief.state is TaskState.SELF_INEXEC and result.state is TaskState.ACHIEVED:
             self.consumed += self.specs[task].relinfo.reqcs or 0.0
+        self._notify_step(task, event, belief, result, new_owner)
         belief.state = result.state
         belief.owner = new_owner
         self._arm(belief, result.timers)
@@ -768,8 +852,7 @@ class RobotAgent:
             belief = self.robots[msg.src] = RobotBelief(caps=msg.caps)
         belief.heard = self.now
         self.heard_about[msg.src, msg.task] = self.now
-        event = MSG_ROBOT_EVENT.get(msg.type, RobotEvent.HEARD_OTHER)
-        belief.state = robot_fsm.step(belief.state, event).state
+        self._robot_step(msg.src, MSG_ROBOT_EVENT.get(msg.type, RobotEvent.HEARD_OTHER))
         self.known_costs[msg.src, msg.task] = msg.cost
         for robot, value in msg.costs:
             if robot != self.me:
@@ -803,7 +886,7 @@ class RobotAgent:
 
     def _broadcast(self, msg_type: MsgType, task: int) -> None:
         for dst in sorted(self.robots):
-            self._out.append(self._copy(msg_type, dst, task))
+            self._emit(self._copy(msg_type, dst, task))
 
     def _flush(self) -> list[Message]:
         out, self._out = self._out, []

@@ -8,10 +8,10 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
+from demircf.trace import write_trace
 from sim.faults import FaultSchedule, parse_fault
 from sim.runner import Result, run_scenario
 from sim.scenario import Scenario, load_scenario
-from sim.tracing import write_jsonl
 
 
 @dataclass(frozen=True)
@@ -41,6 +41,13 @@ def prepare(path: str | Path, overrides: Overrides) -> Scenario:
     return scenario
 
 
+def write_jsonl(path: Path, records: list[dict[str, Any]]) -> None:
+    """Write one JSON object a line, keys sorted, so equal runs give equal files."""
+    with open(path, "w", encoding="utf-8") as out:
+        for record in records:
+            out.write(json.dumps(record, sort_keys=True, separators=(",", ":")) + "\n")
+
+
 def run_to(
     scenario: Scenario,
     seed: int,
@@ -58,7 +65,8 @@ def run_to(
     out.mkdir(parents=True, exist_ok=True)
     summary: dict[str, Any] = result.summary
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
-    write_jsonl(out / "trace.jsonl", result.trace)
+    write_trace(out / "trace.jsonl", result.header, result.lines)
+    write_jsonl(out / "events.jsonl", result.trace)
     if render or recording:
         from sim.render import record, render_paths
 

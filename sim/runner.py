@@ -25,11 +25,12 @@ from typing import Any
 
 from tqdm import tqdm
 
-from demircf.agent import Perception
+from demircf.agent import Perception, RobotAgent
 from demircf.costs import closest_cost, intercept_expected_time
 from demircf.messages import Message
 from demircf.mission import Mission, RelInfo, Robot, Task
 from demircf.network import Partition
+from demircf.trace import Line, TraceRecorder, header
 from generated.task_fsm import TaskState
 from sim.controllers import Controller, Outcome
 from sim.faults import Arrive, Blackout, Crash, Loss, OnlineTask, Split, Trap
@@ -38,7 +39,6 @@ from sim.radio import LossWindow, Radio
 from sim.scenario import Scenario
 from sim.sensing import Discovery, Sensing
 from sim.tasks import controller_for
-from sim.tracing import Record, TracedAgent
 from sim.world import World
 
 _SETTLED = frozenset({TaskState.ACHIEVED, TaskState.UNACHIEVABLE})
@@ -46,6 +46,7 @@ _REPAIR_PENALTY = 1e6
 """Added to the cost of a REPAIR task for any robot but the damaged one."""
 
 Payload = Message | Discovery
+Record = dict[str, Any]
 
 
 @dataclass
@@ -60,9 +61,13 @@ class Job:
 
 @dataclass
 class Result:
-    """A finished run: the summary data, the trace and what rendering needs."""
+    """A finished run: the summary data, the spec trace (its header and lines, as
+    `demircf.trace` writes them), the events (radio, faults, controllers) and what
+    rendering needs."""
 
     summary: dict[str, Any]
+    header: Line
+    lines: list[Line]
     trace: list[Record]
     world: World
     scenario: Scenario
@@ -78,6 +83,7 @@ class Run:
         self.seed = seed
         self.frame_every = frame_every
         self.trace: list[Record] = []
+        self.recorder = TraceRecorder()
         self.world = self._build_world()
         faults = scenario.faults
         self.radio: Radio[Payload] = Radio(
@@ -88,7 +94,7 @@ class Run:
             [RadioBlackout(f.start, f.end, frozenset(f.robots)) for f in faults.of(Blackout)],
             [LossWindow(f.start, f.end, f.loss) for f in faults.of(Loss)],
         )
-        self.agents: dict[str, TracedAgent] = {}
+        self.agents: dict[str, RobotAgent] = {}
         self.alive: set[str] = set()
         self.jobs: dict[str, Job] = {}
         self.truth: set[int] = set()
@@ -148,8 +154,8 @@ class Run:
             name=scenario.mission.name,
             world=scenario.mission.world,
         )
-        agent = TracedAgent(robot, mission, self._cost(robot.id), scenario.timing, seed=self.seed)
-        agent.attach_log(self.trace)
+        agent = RobotAgent(robot, mission, self._cost(robot.id), scenario.timing, seed=self.seed)
+        agent.add_hook(self.recorder.hook(robot.id))
         self.agents[robot.id] = agent
         self.alive.add(robot.id)
         self.radio.attach(robot.id)
@@ -210,8 +216,11 @@ class Run:
             bar.update(1)
         bar.close()
         self._radio_trace()
+        team = self.scenario.mission
         return Result(
             self._summary(completed, time.perf_counter() - started),
+            header(team.robots, [self.specs[t] for t in sorted(self.released)], team.capabilities),
+            self.recorder.lines,
             self.trace,
             self.world,
             scenario,
@@ -278,6 +287,7 @@ class Run:
         self.world.robot_crash(robot)
         self.radio.detach(robot)
         self.alive.discard(robot)
+        self.recorder.crash(robot, self.now)
         job = self.jobs.pop(robot, None)
         executing = job.task if job and job.outcome is Outcome.RUNNING else None
         self._mark("crash", robot, why=why, executing=executing)

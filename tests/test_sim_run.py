@@ -7,8 +7,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+from demircf.trace import read_trace, table_problems
 from sim.outputs import Overrides, prepare, run_to
-from sim.tracing import replay_problems
 
 SCENARIOS = Path(__file__).parent.parent / "scenarios"
 
@@ -17,19 +17,30 @@ def test_same_scenario_and_seed_give_identical_traces(tmp_path: Path) -> None:
     scenario = prepare(SCENARIOS / "reference.yaml", Overrides(loss=0.2))
     run_to(scenario, 3, tmp_path / "a", render=False)
     run_to(scenario, 3, tmp_path / "b", render=False)
-    first = (tmp_path / "a" / "trace.jsonl").read_bytes()
-    assert first == (tmp_path / "b" / "trace.jsonl").read_bytes()
+    for name in ("trace.jsonl", "events.jsonl"):
+        first = (tmp_path / "a" / name).read_bytes()
+        assert first == (tmp_path / "b" / name).read_bytes()
     assert b'"reason":"loss"' in first
 
 
 def test_every_belief_change_is_a_row_of_the_generated_tables(tmp_path: Path) -> None:
     scenario = prepare(SCENARIOS / "reference.yaml", Overrides(loss=0.3))
-    result = run_to(scenario, 2, None)
-    kinds = {record["ev"] for record in result.trace}
-    assert {"task", "robot", "send", "deliver", "drop", "fault", "controller"} <= kinds
-    assert replay_problems(result.trace) == []
-    forged = [dict(r, to="achieved") if r["ev"] == "task" else r for r in result.trace]
-    assert replay_problems(forged)
+    run_to(scenario, 2, tmp_path, render=False)
+    head, lines = read_trace(tmp_path / "trace.jsonl")
+    assert head["version"] == 1 and head["robots"] == ["R1", "R2", "R3"]
+    actions = {line["action"] for line in lines}
+    assert {"RobotReceive", "RobotSelectTask", "RobotCloseAuction", "RobotCrash"} <= actions
+    assert any(line.get("lost") for line in lines)
+    events = [json.loads(x) for x in (tmp_path / "events.jsonl").read_text().splitlines()]
+    assert {"send", "deliver", "drop", "fault", "controller"} <= {e["ev"] for e in events}
+    assert table_problems(lines) == []
+    forged = [
+        {**line, "steps": [{**s, "to": "achieved"} for s in line["steps"]]}
+        if line.get("steps")
+        else line
+        for line in lines
+    ]
+    assert table_problems(forged)
 
 
 def test_run_writes_summary_trace_and_picture(tmp_path: Path) -> None:
