@@ -35,6 +35,8 @@ from generated.task_fsm import INITIAL_TASK_STATE, TASK_TRANSITIONS
 
 FORMAT_VERSION = 1
 NO_ROBOT = "none"
+NO_ROW = "ignore"
+"""The guard of a step no row applied to (spec `TaskDefault`)."""
 
 Line = dict[str, Any]
 
@@ -92,7 +94,16 @@ class TraceRecorder:
 
     def crash(self, robot: str, now: float) -> None:
         """`robot` crashed at `now` (spec `RobotCrash`)."""
-        self.lines.append({"t": round(now, 6), "robot": robot, "action": "RobotCrash"})
+        self.lines.append(
+            {
+                "t": round(now, 6),
+                "robot": robot,
+                "action": "RobotCrash",
+                "steps": [],
+                "sent": [],
+                "costs": {},
+            }
+        )
 
     def _on(self, robot: str, stack: list[_Open], transition: Transition) -> None:
         match transition:
@@ -114,7 +125,7 @@ class TraceRecorder:
                     "coal": sorted(coal),
                     "synced": sorted(synced),
                 }
-                self.lines.append(_finish(done.line))
+                self.lines.extend(_finish(done.line))
             case TaskStepped() if stack:
                 top = stack[-1]
                 top.line["steps"].append(
@@ -122,7 +133,7 @@ class TraceRecorder:
                         "task": task_name(transition.task),
                         "on": str(transition.event),
                         "from": str(transition.before),
-                        "guard": transition.guard,
+                        "guard": transition.guard or NO_ROW,
                         "to": str(transition.after),
                         "owner": transition.owner or NO_ROBOT,
                     }
@@ -143,16 +154,42 @@ class TraceRecorder:
                 pass
 
 
-def _finish(line: Line) -> Line:
-    """A receive that stepped no task model (a geometry copy, an unknown task) only
-    refreshed the robot model of its sender: a `Hear` line."""
+_PERIODIC = frozenset(
+    {
+        "RobotBroadcastExecuting",
+        "RobotBroadcastLeaderInfo",
+        "RobotRebroadcastAchieved",
+        "RobotQueryLeader",
+    }
+)
+"""Spec actions that send one copy each: a periodic broadcast is one line per copy."""
+
+
+def _finish(line: Line) -> list[Line]:
+    """The trace lines of a finished action.
+
+    A receive that stepped no task model (a geometry copy, a copy of a task it cannot
+    learn) only refreshed the robot model of its sender: a `Hear` line, kept only when
+    that model changed. A periodic broadcast becomes one line per copy, as the spec's
+    periodic actions send one copy each.
+    """
     if line["action"] == "RobotReceive" and not line["steps"]:
+        if all(h["from"] == h["to"] for h in line["heard"]):
+            return []
         line["action"] = "Hear"
-    return line
+    if line["action"] in _PERIODIC:
+        return [{**line, "sent": [copy]} for copy in line["sent"]]
+    return [line]
 
 
-def header(robots: Iterable[Robot], tasks: Iterable[Task], capabilities: Iterable[str]) -> Line:
-    """The constants of the run: the team, the tasks and what `Demircf` needs of them."""
+def header(
+    robots: Iterable[Robot],
+    tasks: Iterable[Task],
+    capabilities: Iterable[str],
+    late: Iterable[str] = (),
+) -> Line:
+    """The constants of the run: the team, the tasks and what `Demircf` needs of them;
+    `late` robots join after the start (the others learn of them when they hear them)."""
     team = sorted(robots, key=lambda r: r.id)
     work = sorted(tasks, key=lambda t: t.id)
     return {
@@ -166,6 +203,7 @@ def header(robots: Iterable[Robot], tasks: Iterable[Task], capabilities: Iterabl
         "reqno": {task_name(t.id): t.reqno for t in work},
         "hard": {task_name(t.id): _names(t.predecessors(DepKind.HARD)) for t in work},
         "soft": {task_name(t.id): _names(t.predecessors(DepKind.SOFT)) for t in work},
+        "late": sorted(late),
     }
 
 
@@ -258,9 +296,9 @@ def table_problems(lines: Iterable[Line]) -> list[str]:
     for number, line in enumerate(lines, 2):
         for s in line.get("steps", ()):
             key = (line["robot"], s["task"])
-            if s["guard"] is not None and (s["from"], s["on"], s["guard"], s["to"]) not in rows:
+            if s["guard"] != NO_ROW and (s["from"], s["on"], s["guard"], s["to"]) not in rows:
                 problems.append(f"line {number}: {s['from']} -{s['on']}-> {s['to']} is no row")
-            if s["guard"] is None and s["from"] != s["to"]:
+            if s["guard"] == NO_ROW and s["from"] != s["to"]:
                 problems.append(f"line {number}: an ignored {s['on']} changed {s['from']}")
             previous = task_state.get(key, str(INITIAL_TASK_STATE))
             if s["from"] != previous:

@@ -1,0 +1,241 @@
+"""Trace validation with TLC: is a run's ``trace.jsonl`` a behaviour of the spec?
+
+`check_trace` prepares a scratch folder with the spec's modules, `TraceDemircfCore`
+(Demircf.tla with `Cost` turned from a constant into a variable, see
+spec/TraceDemircf.tla) and a cfg that sets Demircf's constants from the trace's
+header, and runs TLC on `TraceDemircf` with one worker. TLC violating the invariant
+`TraceNotMatched` means it found a behaviour that matches every line. Otherwise the
+deepest line it reached is the first no behaviour matches; a second, short run prints
+what the spec let that line's robot do there.
+"""
+
+from __future__ import annotations
+
+import re
+import shutil
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from demircf.tlc import run_tlc
+from demircf.trace import Line, read_trace
+
+SPEC_DIR = Path(__file__).resolve().parent.parent / "spec"
+TRACE_MODULE = "TraceDemircf"
+CORE_MODULE = "TraceDemircfCore"
+UNBOUNDED = 1_000_000
+"""A fault budget no recorded run reaches: the trace, not the budget, says what happened."""
+
+_SETTINGS = {
+    "Robots": "<- TraceRobots",
+    "Tasks": "<- TraceTasks",
+    "Capabilities": "<- TraceCapabilities",
+    "RobotCaps": "<- TraceRobotCaps",
+    "ReqCap": "<- TraceReqCap",
+    "ReqNo": "<- TraceReqNo",
+    "HardDeps": "<- TraceHardDeps",
+    "SoftDeps": "<- TraceSoftDeps",
+    "Untraversable": "<- TraceUntraversable",
+    "NoRobot": '= "none"',
+}
+"""How the cfg sets each constant of Demircf; `Cost` becomes a variable, budgets
+(`Max...`) are unbounded."""
+
+
+class TraceSpecError(RuntimeError):
+    """Demircf.tla has a shape the trace spec cannot be derived from."""
+
+
+def _units(text: str) -> list[str]:
+    """The module split into top-level units: each starts at a line that starts in
+    column 0 with something other than a comment."""
+    units: list[str] = []
+    for line in text.splitlines(keepends=True):
+        starts = line[:1] not in ("", " ", "\t", "\n") and not line.startswith("\\*")
+        if starts or not units:
+            units.append(line)
+        else:
+            units[-1] += line
+    return units
+
+
+def constants(text: str) -> list[str]:
+    """The names the CONSTANTS declaration of Demircf.tla declares."""
+    unit = next((u for u in _units(text) if u.startswith("CONSTANT")), None)
+    if unit is None:
+        raise TraceSpecError("Demircf.tla: no CONSTANTS declaration")
+    body = re.sub(r"\\\*[^\n]*", "", unit.split(None, 1)[1])
+    return [name.strip() for name in body.split(",") if name.strip()]
+
+
+def derive_core(text: str) -> str:
+    """Demircf.tla as module TraceDemircfCore, with `Cost` a VARIABLE: dropped from the
+    CONSTANTS, its ASSUMEs dropped, declared as a variable after the constants."""
+    if "Cost" not in constants(text):
+        raise TraceSpecError("Demircf.tla: no constant Cost to turn into a variable")
+    out: list[str] = []
+    for unit in _units(text):
+        if unit.startswith("CONSTANT"):
+            kept = [
+                line
+                for line in unit.splitlines(keepends=True)
+                if not re.match(r"\s*Cost\s*,", line) and not re.match(r"\s*Cost\s*$", line)
+            ]
+            out.append("".join(kept) + "\nVARIABLE Cost\n\n")
+        elif unit.startswith("ASSUME") and re.search(r"\bCost\b", unit):
+            continue
+        else:
+            out.append(unit)
+    core = "".join(out)
+    core, renamed = re.subn(r"MODULE Demircf\b", f"MODULE {CORE_MODULE}", core, count=1)
+    if not renamed:
+        raise TraceSpecError("Demircf.tla: no 'MODULE Demircf' header")
+    return core
+
+
+def cfg_text(names: list[str], report_at: int = 0) -> str:
+    """The cfg of one check: Demircf's constants from the trace's header."""
+    lines = ["\\* Written by demircf check-trace for one run.", "CONSTANTS"]
+    for name in names:
+        if name == "Cost":
+            continue
+        if name in _SETTINGS:
+            lines.append(f"    {name} {_SETTINGS[name]}")
+        elif name.startswith("Max"):
+            lines.append(f"    {name} = {UNBOUNDED}")
+        else:
+            raise TraceSpecError(
+                f"Demircf.tla declares constant {name}, which check-trace does not set: "
+                "add it to demircf/tracecheck.py (_SETTINGS)"
+            )
+    lines += [
+        "    Header <- TraceFileHeader",
+        "    Trace <- TraceFileLines",
+        f"    ReportAt = {report_at}",
+        "INIT TraceInit",
+        "NEXT TraceNext",
+        "CONSTRAINT Progress",
+        "CHECK_DEADLOCK FALSE",
+    ]
+    return "\n".join(lines) + "\n"
+
+
+@dataclass
+class CheckResult:
+    """The verdict on one trace.
+
+    Attributes:
+        ok: TLC found a behaviour of the spec matching every line.
+        lines: the number of trace lines (the header excluded).
+        line: the file line (1-based, the header is line 1) no behaviour matches.
+        record: that trace line.
+        enabled: the spec actions of its robot enabled there, as TLC prints them.
+        state: what the spec's state held of that robot there, as TLC prints it.
+        seconds: TLC's time, both runs.
+        distinct: distinct states TLC found.
+        error: TLC's own error, when it could not check at all.
+    """
+
+    ok: bool
+    lines: int
+    line: int | None = None
+    record: Line | None = None
+    enabled: list[str] = field(default_factory=list)
+    state: str = ""
+    seconds: float = 0.0
+    distinct: int = 0
+    error: str | None = None
+
+    def describe(self) -> str:
+        """One paragraph for people."""
+        if self.error:
+            return f"TLC could not check the trace: {self.error}"
+        if self.ok:
+            return f"trace of {self.lines} lines is a behaviour of the spec ({self.seconds:.1f} s)"
+        rec = self.record or {}
+        what = rec.get("action", "?")
+        about = rec.get("task") or rec.get("other") or ""
+        msg = rec.get("msg")
+        if msg:
+            about = f"{msg['type']} from {msg['src']} about {msg['task']}"
+        text = (
+            f"line {self.line}: no behaviour of the spec matches {rec.get('robot', '?')} "
+            f"{what} {about} (t={rec.get('t')})"
+        )
+        if self.enabled:
+            text += "\n  enabled for that robot there: " + ", ".join(self.enabled)
+        else:
+            text += "\n  no spec action of that robot was enabled there"
+        return text
+
+
+_REACHED = re.compile(r'<<\s*"TRACE-REACHED",\s*(\d+)\s*>>')
+_ENABLED = re.compile(r'<<\s*"TRACE-ENABLED",\s*(\d+),\s*\{(.*?)\}\s*>>', re.S)
+_STATE = re.compile(r'<<\s*"TRACE-STATE",(.*?)>>\s*$', re.S | re.M)
+_TUPLE = re.compile(r"<<([^<>]*)>>")
+
+
+def _prepare(work: Path, report_at: int) -> None:
+    for module in SPEC_DIR.glob("*.tla"):
+        shutil.copy(module, work / module.name)
+    demircf = (SPEC_DIR / "Demircf.tla").read_text(encoding="utf-8")
+    (work / f"{CORE_MODULE}.tla").write_text(derive_core(demircf), encoding="utf-8")
+    (work / f"{TRACE_MODULE}.cfg").write_text(cfg_text(constants(demircf), report_at))
+
+
+def _run(trace: Path, report_at: int, timeout: float) -> tuple[str, float, int]:
+    with tempfile.TemporaryDirectory(prefix="demircf-trace-") as scratch:
+        work = Path(scratch)
+        _prepare(work, report_at)
+        res = run_tlc(
+            work / f"{TRACE_MODULE}.tla",
+            work / f"{TRACE_MODULE}.cfg",
+            workers="1",
+            timeout=timeout,
+            extra=("-nowarning",),
+            env={"DEMIRCF_TRACE": str(trace.resolve())},
+        )
+    return res.output, res.seconds, res.distinct
+
+
+def _tlc_error(output: str) -> str | None:
+    for marker in ("Error: ", "TLC threw an unexpected exception"):
+        if marker in output:
+            at = output.index(marker)
+            return output[at : at + 600].strip()
+    return None
+
+
+def check_trace(trace: Path, timeout: float = 600.0) -> CheckResult:
+    """Validate `trace` (a ``trace.jsonl``) against the spec with TLC."""
+    _, lines = read_trace(trace)
+    output, seconds, distinct = _run(trace, 0, timeout)
+    reached = [int(x) for x in _REACHED.findall(output)]
+    deepest = max(reached, default=0)
+    error = _tlc_error(output)
+    if not error and deepest == len(lines) + 1:
+        return CheckResult(True, len(lines), seconds=seconds, distinct=distinct)
+    if error or deepest == 0 or deepest > len(lines):
+        error = error or output.strip()[-800:]
+        return CheckResult(False, len(lines), seconds=seconds, error=error)
+    second, more, _ = _run(trace, deepest, timeout)
+    enabled: list[str] = []
+    found = _ENABLED.search(second)
+    if found:
+        enabled = [
+            "(".join([parts[0], ", ".join(parts[1:])]) + ")"
+            for parts in (
+                [p.strip().strip('"') for p in t.split(",")] for t in _TUPLE.findall(found.group(2))
+            )
+        ]
+    state = _STATE.search(second)
+    return CheckResult(
+        False,
+        len(lines),
+        line=deepest + 1,
+        record=lines[deepest - 1],
+        enabled=sorted(enabled),
+        state=" ".join(state.group(1).split()) if state else "",
+        seconds=seconds + more,
+        distinct=distinct,
+    )

@@ -1,0 +1,284 @@
+---------------------------- MODULE TraceDemircf ----------------------------
+(***************************************************************************)
+(* Trace validation (Cirstea, Kuppe, Merz et al. 2024): is a recorded run  *)
+(* of the real agents a behaviour of Demircf?                              *)
+(*                                                                         *)
+(* The run is the file named by the environment variable DEMIRCF_TRACE     *)
+(* (docs/trace-format.md), read with ndJsonDeserialize: a header with the  *)
+(* team and the mission, then one line per spec action an agent took.      *)
+(* `demircf check-trace` writes the cfg that sets Demircf's constants from *)
+(* the header, and derives TraceDemircfCore from Demircf.tla with one      *)
+(* change: Cost is a variable, not a constant.  The runtime's costs move   *)
+(* with the robots; each line carries the order of the costs its robot     *)
+(* read, and Cost holds that order while the line is matched, so every     *)
+(* comparison the spec makes is the one the robot made.                    *)
+(*                                                                         *)
+(* Line l is matched by the spec action of the same name, with the logged  *)
+(* robot, task and copy as parameters and the logged outcome as            *)
+(* constraints: the task-model and robot-model states and owners after     *)
+(* it, the robot's bids, coalition and synced sets, and the copies it      *)
+(* sent.  What no robot logs is left to the search, kept deterministic by  *)
+(* the annotations of the trace: a copy never delivered is dropped         *)
+(* (NetworkDropMessage) right after the line that sent it; a copy          *)
+(* delivered twice stays in flight after its first delivery (duplication); *)
+(* copies still in flight when an auction closes are dropped first, as the *)
+(* spec closes an auction only when none is (AuctionDeadlinePassed).       *)
+(*                                                                         *)
+(* Where the spec abstracts the runtime's periodic messages ("sent only to *)
+(* robots whose belief it would change"), an extra periodic copy is a      *)
+(* stutter step when its sender is in the state that sends it; an extra    *)
+(* copy delivered (one the spec never sent, or already delivered) must     *)
+(* change no task belief and only refreshes the receiver's model of its    *)
+(* sender (ExtraCopy), as do geometry copies (Hear lines).                 *)
+(***************************************************************************)
+EXTENDS TraceDemircfCore, Json, IOUtils, TLC
+
+VARIABLES
+    l,          \* the next trace line to match
+    pending     \* copies the last matched line sent that are never delivered
+
+traceVars == <<l, pending, Cost>>
+
+\* The run: the cfg sets Header <- TraceFileHeader and Trace <- TraceFileLines, so
+\* that TLC reads the file once, when it fixes the constants.
+CONSTANTS Header, Trace
+
+TraceFile == ndJsonDeserialize(IOEnv.DEMIRCF_TRACE)
+TraceFileHeader == TraceFile[1]
+TraceFileLines == Tail(TraceFile)
+
+ToSet(s) == {s[i] : i \in DOMAIN s}
+
+(* The constants the cfg substitutes into Demircf. *)
+TraceRobots == ToSet(Header.robots)
+TraceTasks == ToSet(Header.tasks)
+TraceRobotCaps == [r \in TraceRobots |-> ToSet(Header.robot_caps[r])]
+TraceReqCap == [t \in TraceTasks |-> ToSet(Header.reqcap[t])]
+TraceCapabilities ==
+    ToSet(Header.capabilities) \cup UNION {TraceRobotCaps[r] : r \in TraceRobots}
+                             \cup UNION {TraceReqCap[t] : t \in TraceTasks}
+TraceReqNo == [t \in TraceTasks |-> Header.reqno[t]]
+TraceHardDeps == [t \in TraceTasks |-> ToSet(Header.hard[t])]
+TraceSoftDeps == [t \in TraceTasks |-> ToSet(Header.soft[t])]
+TraceUntraversable == ToSet(Header.untraversable)
+Late == ToSet(Header.late)
+
+\* Ranks no logged cost order uses, distinct per robot, for costs no robot read.
+DefaultCost == [r \in Robots |-> [t \in Tasks |->
+                  1000 + CHOOSE i \in DOMAIN Header.robots : Header.robots[i] = r]]
+
+\* The cost orders line i read, over those of the line before.
+LineCost(i, old) ==
+    IF i \notin DOMAIN Trace THEN old
+    ELSE LET c == Trace[i].costs IN
+         [r \in Robots |-> [t \in Tasks |->
+            IF t \in DOMAIN c /\ r \in DOMAIN c[t] THEN c[t][r] ELSE old[r][t]]]
+
+PeriodicNames ==
+    {"RobotBroadcastExecuting", "RobotRebroadcastAchieved", "RobotQueryLeader",
+     "RobotBroadcastLeaderInfo"}
+
+CopyOf(c) == [type |-> c.type, src |-> c.src, dst |-> c.dst, task |-> c.task, arg |-> ToSet(c.arg)]
+Copies(s) == {CopyOf(s[i]) : i \in DOMAIN s}
+
+-----------------------------------------------------------------------------
+(* What a matched line's outcome must be. *)
+
+\* Each logged task-model step: from the state the spec holds to the logged one.
+StepsMatch(e) ==
+    \A i \in DOMAIN e.steps :
+        LET s == e.steps[i] IN
+        /\ tstate[e.robot][s.task] = s.from
+        /\ tstate'[e.robot][s.task] = s.to
+        /\ owner'[e.robot][s.task] = s.owner
+
+HeardMatch(e) == \A i \in DOMAIN e.heard : rstate'[e.robot][e.heard[i].about] = e.heard[i].to
+
+OwnMatch(e) ==
+    /\ bids'[e.robot] = ToSet(e.own.bids)
+    /\ coal'[e.robot] = ToSet(e.own.coal)
+    /\ synced'[e.robot] = ToSet(e.own.synced)
+
+\* The copies logged are in flight after the step (but for a periodic copy the spec
+\* does not send), and every new copy is one of them (or to a late robot, which the
+\* runtime does not know of before it hears it).
+SentMatch(e) ==
+    LET S == Copies(e.sent) IN
+    /\ e.action \notin PeriodicNames => S \subseteq msgs'
+    /\ \A c \in msgs' \ msgs : c \in S \/ c.dst \in Late
+
+Matches(e) ==
+    /\ StepsMatch(e)
+    /\ "heard" \in DOMAIN e => HeardMatch(e)
+    /\ "own" \in DOMAIN e => OwnMatch(e)
+    /\ SentMatch(e)
+
+-----------------------------------------------------------------------------
+(* Lines that are not one Demircf action by themselves. *)
+
+\* A delivered copy the spec does not have in flight: the runtime's extra periodic
+\* copies and late copies.  It must change no task belief; it refreshes the
+\* receiver's model of the sender, as any copy does (Table 4.6 row 1).
+ExtraCopy(r, m) ==
+    /\ alive[r]
+    /\ ~TaskStep(r, m.task, MsgEvent(m), m.src, m).changed
+    /\ rstate' = [rstate EXCEPT ![r][m.src] = RobotStep(@, MsgRobotEvent[m.type])]
+    /\ UNCHANGED <<worldVars, tstate, owner, ownVars, msgs, faults>>
+
+ReceiveLine(e) ==
+    LET m == CopyOf(e.msg) IN
+    \/ /\ m \in msgs /\ RobotReceive(e.robot, m)
+       /\ IF e.dup THEN m \in msgs' ELSE m \notin msgs'
+    \/ m \notin msgs /\ ExtraCopy(e.robot, m)
+
+\* A geometry copy (or one about a task the robot cannot learn): the robot model only.
+HearLine(e) ==
+    /\ alive[e.robot]
+    /\ rstate' = [rstate EXCEPT ![e.robot][e.msg.src] = RobotStep(@, e.heard[1].on)]
+    /\ UNCHANGED <<worldVars, tstate, owner, ownVars, msgs, faults>>
+
+\* The sender-side condition of each periodic action: the runtime sends in that state.
+Sends(e, c) ==
+    LET r == e.robot
+        t == e.task
+    IN
+    /\ alive[r] /\ c.src = r /\ c.task = t
+    /\ CASE e.action = "RobotBroadcastExecuting" ->
+              c.type = "EXECUTING" /\ tstate[r][t] \in {"self_inexec_wait_sync", "self_inexec"}
+         [] e.action = "RobotRebroadcastAchieved" ->
+              c.type = "ACHIEVED" /\ tstate[r][t] = "achieved"
+         [] e.action = "RobotQueryLeader" ->
+              /\ c.type = "QUERY_LEADER" /\ tstate[r][t] = "self_inexec_wait_sync"
+              /\ owner[r][t] = c.dst /\ c.dst \notin {r, NoRobot}
+         [] e.action = "RobotBroadcastLeaderInfo" ->
+              /\ c.type = "LEADER_INFO" /\ tstate[r][t] = "self_inexec" /\ owner[r][t] = r
+              /\ ReqNo[t] > 1 /\ Partners(r) # {} /\ c.dst \notin coal[r]
+              /\ c.arg = {Costliest(Partners(r), t)}
+
+PeriodicAction(e) ==
+    LET r == e.robot
+        t == e.task
+    IN
+    \/ e.action = "RobotBroadcastExecuting" /\ RobotBroadcastExecuting(r, t)
+    \/ e.action = "RobotRebroadcastAchieved" /\ RobotRebroadcastAchieved(r, t)
+    \/ e.action = "RobotQueryLeader" /\ RobotQueryLeader(r, t)
+    \/ e.action = "RobotBroadcastLeaderInfo" /\ RobotBroadcastLeaderInfo(r, t)
+
+\* One periodic copy: the spec's periodic action when it sends this copy, else a
+\* stutter step of a sender in the sending state.
+PeriodicLine(e) ==
+    LET c == CopyOf(e.sent[1]) IN
+    IF ENABLED (PeriodicAction(e) /\ msgs' = msgs \cup {c})
+    THEN PeriodicAction(e) /\ msgs' = msgs \cup {c}
+    ELSE Sends(e, c) /\ UNCHANGED vars
+
+-----------------------------------------------------------------------------
+(* A trace line, by the name of its action. *)
+
+LineAction(e) ==
+    LET r == e.robot IN
+    \/ e.action = "RobotReceive" /\ ReceiveLine(e)
+    \/ e.action = "Hear" /\ HearLine(e)
+    \/ e.action = "RobotSelectTask" /\ RobotSelectTask(r, e.task)
+    \/ e.action = "RobotDirectExecute" /\ RobotDirectExecute(r, e.task)
+    \/ e.action = "RobotCloseAuction" /\ RobotCloseAuction(r, e.task)
+    \/ e.action = "RobotYieldAuction" /\ RobotYieldAuction(r, e.task)
+    \/ e.action = "RobotStartTask" /\ RobotStartTask(r, e.task)
+    \/ e.action = "RobotSynchronizeCoalition" /\ RobotSynchronizeCoalition(r, e.task)
+    \/ e.action = "RobotAchieveTask" /\ RobotAchieveTask(r, e.task)
+    \/ e.action = "RobotFindUnachievable" /\ RobotFindUnachievable(r, e.task)
+    \/ e.action = "RobotAbandonTask" /\ RobotAbandonTask(r, e.task)
+    \/ e.action = "RobotTimeoutTask" /\ RobotTimeoutTask(r, e.task)
+    \/ e.action = "RobotSuspectRobot" /\ RobotSuspectRobot(r, e.other)
+    \/ e.action = "RobotCrash" /\ RobotCrash(r)
+    \/ e.action \in PeriodicNames /\ PeriodicLine(e)
+
+\* Match line l; the copies it sent that are never delivered are dropped next.
+MatchLine ==
+    /\ pending = {} /\ l \in DOMAIN Trace
+    /\ LineAction(Trace[l])
+    /\ Matches(Trace[l])
+    /\ l' = l + 1
+    /\ pending' = IF "lost" \in DOMAIN Trace[l] THEN Copies(Trace[l].lost) ELSE {}
+    /\ Cost' = LineCost(l + 1, Cost)
+
+\* A copy the trace says was never delivered leaves the network.
+DropLost ==
+    /\ pending # {}
+    /\ LET m == CHOOSE x \in pending : TRUE IN
+       /\ pending' = pending \ {m}
+       /\ IF m \in msgs THEN NetworkDropMessage(m) ELSE UNCHANGED vars
+    /\ UNCHANGED <<l, Cost>>
+
+\* Copies of an auction still in flight when its robot closes it (the runtime's
+\* deadline is a timer): late, or lost.  The spec closes once none is in flight.
+Blockers(r, t) ==
+    {m \in msgs : m.task = t /\ \/ m.type = "AUCTION" /\ m.src = r /\ alive[m.dst]
+                                \/ m.type = "BID" /\ m.dst = r}
+
+DropBlocker ==
+    /\ pending = {} /\ l \in DOMAIN Trace /\ Trace[l].action = "RobotCloseAuction"
+    /\ LET B == Blockers(Trace[l].robot, Trace[l].task) IN
+       /\ B # {}
+       /\ NetworkDropMessage(CHOOSE m \in B : TRUE)
+    /\ UNCHANGED traceVars
+
+TraceInit ==
+    /\ Init
+    /\ l = 1
+    /\ pending = {}
+    /\ Cost = LineCost(1, DefaultCost)
+
+TraceNext == MatchLine \/ DropLost \/ DropBlocker
+
+-----------------------------------------------------------------------------
+(* What check-trace asks of TLC. *)
+
+\* The spec actions of robot r enabled now, with their parameters.
+TaskActionNames ==
+    {"RobotSelectTask", "RobotDirectExecute", "RobotCloseAuction", "RobotYieldAuction",
+     "RobotStartTask", "RobotSynchronizeCoalition", "RobotQueryLeader", "RobotAchieveTask",
+     "RobotFindUnachievable", "RobotAbandonTask", "RobotTimeoutTask",
+     "RobotBroadcastExecuting", "RobotBroadcastLeaderInfo", "RobotRebroadcastAchieved"}
+
+TaskActionEnabled(n, r, t) ==
+    CASE n = "RobotSelectTask" -> ENABLED RobotSelectTask(r, t)
+      [] n = "RobotDirectExecute" -> ENABLED RobotDirectExecute(r, t)
+      [] n = "RobotCloseAuction" -> ENABLED RobotCloseAuction(r, t)
+      [] n = "RobotYieldAuction" -> ENABLED RobotYieldAuction(r, t)
+      [] n = "RobotStartTask" -> ENABLED RobotStartTask(r, t)
+      [] n = "RobotSynchronizeCoalition" -> ENABLED RobotSynchronizeCoalition(r, t)
+      [] n = "RobotQueryLeader" -> ENABLED RobotQueryLeader(r, t)
+      [] n = "RobotAchieveTask" -> ENABLED RobotAchieveTask(r, t)
+      [] n = "RobotFindUnachievable" -> ENABLED RobotFindUnachievable(r, t)
+      [] n = "RobotAbandonTask" -> ENABLED RobotAbandonTask(r, t)
+      [] n = "RobotTimeoutTask" -> ENABLED RobotTimeoutTask(r, t)
+      [] n = "RobotBroadcastExecuting" -> ENABLED RobotBroadcastExecuting(r, t)
+      [] n = "RobotBroadcastLeaderInfo" -> ENABLED RobotBroadcastLeaderInfo(r, t)
+      [] n = "RobotRebroadcastAchieved" -> ENABLED RobotRebroadcastAchieved(r, t)
+
+EnabledFor(r) ==
+    {<<"RobotReceive", m.type, m.src, m.task>> : m \in {x \in msgs : ENABLED RobotReceive(r, x)}}
+    \cup {p \in TaskActionNames \X Tasks : TaskActionEnabled(p[1], r, p[2])}
+    \cup {<<"RobotSuspectRobot", q>> : q \in {x \in Robots : ENABLED RobotSuspectRobot(r, x)}}
+
+\* Register 1 holds the deepest line reached: Len(Trace) + 1 when every line matched,
+\* the first line no behaviour matches otherwise.
+ASSUME TLCSet(1, 0)
+
+\* CONSTRAINT: print each line reached for the first time, and at line ReportAt (a
+\* second run, after a failure) what the line's robot could have done instead.
+CONSTANT ReportAt
+
+Progress ==
+    /\ IF pending = {} /\ l > TLCGet(1)
+       THEN TLCSet(1, l) /\ PrintT(<<"TRACE-REACHED", l>>)
+       ELSE TRUE
+    /\ IF pending = {} /\ l = ReportAt /\ l \in DOMAIN Trace
+       THEN LET r == Trace[l].robot IN
+            /\ PrintT(<<"TRACE-ENABLED", l, EnabledFor(r)>>)
+            /\ PrintT(<<"TRACE-STATE", [tstate |-> tstate[r], owner |-> owner[r],
+                        bids |-> bids[r], coal |-> coal[r], synced |-> synced[r],
+                        inbox |-> {m \in msgs : m.dst = r}]>>)
+       ELSE TRUE
+=============================================================================
