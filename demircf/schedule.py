@@ -23,6 +23,7 @@ from demircf.invariants import Monitor, agree, believed_achieved
 from demircf.messages import Message
 from demircf.mission import Dependency, DepKind, Mission, Robot, Task
 from demircf.standin import StandIn
+from demircf.trace import TraceRecorder, header, write_trace
 from generated.task_fsm import TaskState
 
 FUZZ_TIMING = Timing(
@@ -144,8 +145,10 @@ class Sandbox:
         scenario: Scenario,
         timing: Timing = FUZZ_TIMING,
         agent: AgentFactory = RobotAgent,
+        recorder: TraceRecorder | None = None,
     ) -> None:
         self.scenario = scenario
+        self.recorder = recorder
         mission = scenario.mission()
         self.agents: dict[str, RobotAgent] = {}
         for robot in mission.robots:
@@ -153,6 +156,8 @@ class Sandbox:
             self.agents[robot.id] = agent(
                 robot, mission, lambda task, row=row: float(row[task.id]), timing, seed=0
             )
+            if recorder is not None:
+                self.agents[robot.id].add_hook(recorder.hook(robot.id))
         self.names = sorted(self.agents)
         self.alive = set(self.names)
         self.inflight: list[Message] = []
@@ -205,8 +210,11 @@ class Sandbox:
             self._deliver(self.inflight[pick])
 
     def _op_crash(self, robot: int = 0) -> None:
-        if len(self.alive) > 1:
-            self.alive.discard(self._robot(robot))
+        name = self._robot(robot)
+        if len(self.alive) > 1 and name in self.alive:
+            self.alive.discard(name)
+            if self.recorder is not None:
+                self.recorder.crash(name, self.now)
 
     def _op_tick(self, robot: int = 0) -> None:
         name = self._robot(robot)
@@ -317,9 +325,22 @@ def run(
     schedule: Schedule,
     agent: AgentFactory = RobotAgent,
     heal_rounds: int = 300,
+    trace: Path | None = None,
 ) -> Outcome:
-    """Run the steps, checking safety after each, then heal and check liveness."""
-    box = Sandbox(schedule.scenario, agent=agent)
+    """Run the steps, checking safety after each, then heal and check liveness; with
+    `trace`, write the run's trace.jsonl there (demircf.trace)."""
+    recorder = TraceRecorder() if trace is not None else None
+    box = Sandbox(schedule.scenario, agent=agent, recorder=recorder)
+    outcome = _run_box(box, schedule, heal_rounds)
+    if trace is not None and recorder is not None:
+        mission = schedule.scenario.mission()
+        write_trace(
+            trace, header(mission.robots, mission.tasks, mission.capabilities), recorder.lines
+        )
+    return outcome
+
+
+def _run_box(box: Sandbox, schedule: Schedule, heal_rounds: int) -> Outcome:
     for index, each in enumerate(schedule.steps):
         found = box.apply(each)
         if found:

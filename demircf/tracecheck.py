@@ -93,7 +93,7 @@ def derive_core(text: str) -> str:
     return core
 
 
-def cfg_text(names: list[str], report_at: int = 0) -> str:
+def cfg_text(names: list[str], report_at: int = 0, strict: bool = False) -> str:
     """The cfg of one check: Demircf's constants from the trace's header."""
     lines = ["\\* Written by demircf check-trace for one run.", "CONSTANTS"]
     for name in names:
@@ -112,6 +112,7 @@ def cfg_text(names: list[str], report_at: int = 0) -> str:
         "    Header <- TraceFileHeader",
         "    Trace <- TraceFileLines",
         f"    ReportAt = {report_at}",
+        f"    StrictPeriodic = {'TRUE' if strict else 'FALSE'}",
         "INIT TraceInit",
         "NEXT TraceNext",
         "CONSTRAINT Progress",
@@ -175,18 +176,19 @@ _STATE = re.compile(r'<<\s*"TRACE-STATE",(.*?)>>\s*$', re.S | re.M)
 _TUPLE = re.compile(r"<<([^<>]*)>>")
 
 
-def _prepare(work: Path, report_at: int) -> None:
+def _prepare(work: Path, report_at: int, strict: bool) -> None:
     for module in SPEC_DIR.glob("*.tla"):
         shutil.copy(module, work / module.name)
     demircf = (SPEC_DIR / "Demircf.tla").read_text(encoding="utf-8")
     (work / f"{CORE_MODULE}.tla").write_text(derive_core(demircf), encoding="utf-8")
-    (work / f"{TRACE_MODULE}.cfg").write_text(cfg_text(constants(demircf), report_at))
+    cfg = cfg_text(constants(demircf), report_at, strict)
+    (work / f"{TRACE_MODULE}.cfg").write_text(cfg, encoding="utf-8")
 
 
-def _run(trace: Path, report_at: int, timeout: float) -> tuple[str, float, int]:
+def _run(trace: Path, report_at: int, timeout: float, strict: bool) -> tuple[str, float, int]:
     with tempfile.TemporaryDirectory(prefix="demircf-trace-") as scratch:
         work = Path(scratch)
-        _prepare(work, report_at)
+        _prepare(work, report_at, strict)
         res = run_tlc(
             work / f"{TRACE_MODULE}.tla",
             work / f"{TRACE_MODULE}.cfg",
@@ -206,10 +208,11 @@ def _tlc_error(output: str) -> str | None:
     return None
 
 
-def check_trace(trace: Path, timeout: float = 600.0) -> CheckResult:
-    """Validate `trace` (a ``trace.jsonl``) against the spec with TLC."""
+def check_trace(trace: Path, timeout: float = 600.0, strict: bool = False) -> CheckResult:
+    """Validate `trace` (a ``trace.jsonl``) against the spec with TLC; `strict` holds
+    periodic copies to the spec's receiver conditions (TraceDemircf `StrictPeriodic`)."""
     _, lines = read_trace(trace)
-    output, seconds, distinct = _run(trace, 0, timeout)
+    output, seconds, distinct = _run(trace, 0, timeout, strict)
     reached = [int(x) for x in _REACHED.findall(output)]
     deepest = max(reached, default=0)
     error = _tlc_error(output)
@@ -218,7 +221,7 @@ def check_trace(trace: Path, timeout: float = 600.0) -> CheckResult:
     if error or deepest == 0 or deepest > len(lines):
         error = error or output.strip()[-800:]
         return CheckResult(False, len(lines), seconds=seconds, error=error)
-    second, more, _ = _run(trace, deepest, timeout)
+    second, more, _ = _run(trace, deepest, timeout, strict)
     enabled: list[str] = []
     found = _ENABLED.search(second)
     if found:

@@ -121,7 +121,10 @@ Matches(e) ==
 \* receiver's model of the sender, as any copy does (Table 4.6 row 1).
 ExtraCopy(r, m) ==
     /\ alive[r]
-    /\ ~TaskStep(r, m.task, MsgEvent(m), m.src, m).changed
+    /\ LET res == TaskStep(r, m.task, MsgEvent(m), m.src, m) IN
+       /\ res.to = tstate[r][m.task] /\ res.owner = owner[r][m.task]
+       /\ res.bids = bids[r] /\ res.coal = coal[r] /\ res.synced = synced[r]
+       /\ res.out \subseteq msgs
     /\ rstate' = [rstate EXCEPT ![r][m.src] = RobotStep(@, MsgRobotEvent[m.type])]
     /\ UNCHANGED <<worldVars, tstate, owner, ownVars, msgs, faults>>
 
@@ -164,13 +167,19 @@ PeriodicAction(e) ==
     \/ e.action = "RobotQueryLeader" /\ RobotQueryLeader(r, t)
     \/ e.action = "RobotBroadcastLeaderInfo" /\ RobotBroadcastLeaderInfo(r, t)
 
-\* One periodic copy: the spec's periodic action when it sends this copy, else a
-\* stutter step of a sender in the sending state.
+\* One periodic copy: the spec's periodic action when it sends this copy.  Else the
+\* sender must be in the sending state, and the step is a stutter (StrictPeriodic) or
+\* puts the copy in flight (the runtime sends periodic copies to every robot, not
+\* only to those the spec's receiver conditions name; see docs/trace-format.md).
+CONSTANT StrictPeriodic
+
 PeriodicLine(e) ==
     LET c == CopyOf(e.sent[1]) IN
     IF ENABLED (PeriodicAction(e) /\ msgs' = msgs \cup {c})
     THEN PeriodicAction(e) /\ msgs' = msgs \cup {c}
-    ELSE Sends(e, c) /\ UNCHANGED vars
+    ELSE /\ Sends(e, c)
+         /\ msgs' = IF StrictPeriodic THEN msgs ELSE msgs \cup {c}
+         /\ UNCHANGED <<worldVars, beliefVars, ownVars, faults>>
 
 -----------------------------------------------------------------------------
 (* A trace line, by the name of its action. *)

@@ -30,8 +30,9 @@ def register(sub: Any) -> None:
         help="run a scenario in the simulator",
         description=(
             "Run SCENARIO to completion or its time limit; write DIR/summary.json, "
-            "DIR/trace.jsonl and DIR/paths.png. Exit 0 when the mission completed, 1 when "
-            "it did not, 2 on bad input."
+            "DIR/trace.jsonl, DIR/events.jsonl and DIR/paths.png. Exit 0 when the mission "
+            "completed (and, with --check-trace, its trace is a behaviour of the spec), 1 "
+            "when it did not, 2 on bad input."
         ),
     )
     add_scenario_options(parser)
@@ -41,6 +42,11 @@ def register(sub: Any) -> None:
         "--record", choices=["gif", "mp4"], help="also write the animation DIR/run.gif or run.mp4"
     )
     parser.add_argument("--no-render", action="store_true", help="write no picture")
+    parser.add_argument(
+        "--check-trace",
+        action="store_true",
+        help="then validate DIR/trace.jsonl against the spec with TLC (demircf check-trace)",
+    )
     parser.set_defaults(run=run)
 
 
@@ -92,4 +98,10 @@ def run(args: argparse.Namespace) -> int:
     print(f"summary: {args.out / 'summary.json'}")
     if not args.no_render:
         print(f"picture: {args.out / 'paths.png'}")
+    if args.check_trace:
+        from demircf.commands.check_trace import check
+
+        verdict = check(args.out)
+        if verdict != 0:
+            return verdict
     return 0 if s["completed"] else 1
