@@ -109,8 +109,7 @@ def cfg_text(names: list[str], report_at: int = 0, strict: bool = False) -> str:
                 "add it to demircf/tracecheck.py (_SETTINGS)"
             )
     lines += [
-        "    Header <- TraceFileHeader",
-        "    Trace <- TraceFileLines",
+        "    TraceLog <- TraceFile",
         f"    ReportAt = {report_at}",
         f"    StrictPeriodic = {'TRUE' if strict else 'FALSE'}",
         "INIT TraceInit",

@@ -39,13 +39,13 @@ VARIABLES
 
 traceVars == <<l, pending, Cost>>
 
-\* The run: the cfg sets Header <- TraceFileHeader and Trace <- TraceFileLines, so
-\* that TLC reads the file once, when it fixes the constants.
-CONSTANTS Header, Trace
+\* The run: the cfg sets TraceLog <- TraceFile, so that TLC reads the file once,
+\* when it fixes the constants.
+CONSTANT TraceLog
 
 TraceFile == ndJsonDeserialize(IOEnv.DEMIRCF_TRACE)
-TraceFileHeader == TraceFile[1]
-TraceFileLines == Tail(TraceFile)
+Header == TraceLog[1]
+Trace == Tail(TraceLog)
 
 ToSet(s) == {s[i] : i \in DOMAIN s}
 
@@ -71,8 +71,10 @@ DefaultCost == [r \in Robots |-> [t \in Tasks |->
 LineCost(i, old) ==
     IF i \notin DOMAIN Trace THEN old
     ELSE LET c == Trace[i].costs IN
-         [r \in Robots |-> [t \in Tasks |->
-            IF t \in DOMAIN c /\ r \in DOMAIN c[t] THEN c[t][r] ELSE old[r][t]]]
+         IF DOMAIN c = {} THEN old
+         ELSE [r \in Robots |->
+                 [t \in DOMAIN c |-> IF r \in DOMAIN c[t] THEN c[t][r] ELSE DefaultCost[r][t]]
+                 @@ old[r]]
 
 PeriodicNames ==
     {"RobotBroadcastExecuting", "RobotRebroadcastAchieved", "RobotQueryLeader",

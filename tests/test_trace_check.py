@@ -1,0 +1,173 @@
+"""Trace validation with TLC (spec/TraceDemircf.tla): real runs are behaviours of the
+spec, and runtime mutants are rejected at the line where they diverge.
+
+Each mutant is a `RobotAgent` subclass with one defect the issue names; it runs a
+schedule that reaches the defect, and check-trace must reject the trace at the line of
+the faulty action, naming that action.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+from pathlib import Path
+
+import pytest
+
+from demircf.agent import RobotAgent
+from demircf.cli import main
+from demircf.messages import Message
+from demircf.schedule import Sandbox, Scenario, Schedule, TaskDef, run
+from demircf.trace import TraceRecorder, header, read_trace, write_trace
+from demircf.tracecheck import CheckResult, check_trace, derive_core
+from generated.messages import MsgType
+from generated.task_fsm import LocalTaskEvent, TaskState
+
+CORPUS = Path(__file__).parent / "corpus"
+SPEC = Path(__file__).parent.parent / "spec"
+
+
+def _tlc_available() -> bool:
+    return bool(os.environ.get("TLA2TOOLS_JAR")) and shutil.which("java") is not None
+
+
+needs_tlc = pytest.mark.skipif(not _tlc_available(), reason="TLC: set TLA2TOOLS_JAR")
+
+
+def test_the_core_turns_cost_into_a_variable() -> None:
+    core = derive_core((SPEC / "Demircf.tla").read_text())
+    assert "MODULE TraceDemircfCore" in core and "\nVARIABLE Cost\n" in core
+    assert "CostAssumption" not in core and "    Cost," not in core
+    assert "Cost[x][t] <= Cost[y][t]" in core
+
+
+# ---- mutants: each is the real agent with one defect ----
+
+
+class SkipsWarningWhenAchieved(RobotAgent):
+    """Answers no AUCTION of a task it knows achieved (no WARNING)."""
+
+    def _emit(self, msg: Message) -> None:
+        if msg.type is MsgType.WARNING and self.tasks[msg.task].state is TaskState.ACHIEVED:
+            return
+        super()._emit(msg)
+
+
+class AwardsSuspectedBidder(RobotAgent):
+    """Closes its auction over every bid, also those of robots it believes failed."""
+
+    def _live_bids(self) -> frozenset[str]:
+        return self.book.bids
+
+
+class StartsBeforeSync(RobotAgent):
+    """A coalition leader that starts joint execution without its members' SYNCHRONIZATION."""
+
+    def _advance_tasks(self) -> None:
+        for task, belief in list(self.tasks.items()):
+            if belief.state is TaskState.SELF_INEXEC_WAIT_SYNC and belief.owner == self.me:
+                with self._action("RobotSynchronizeCoalition", task):
+                    self._local(task, LocalTaskEvent.SYNCED)
+        super()._advance_tasks()
+
+
+def _achieved_then_announced(agent: type[RobotAgent], path: Path) -> None:
+    """R1 achieves t0 while every copy it sends is lost; then R2, which never heard,
+    announces t0 and R1 receives the AUCTION (Table 4.4: it must answer WARNING)."""
+    scenario = Scenario(
+        robots={"R1": ("A",), "R2": ("A",)},
+        tasks=(TaskDef(0, ("A",)),),
+        costs={"R1": {0: 1}, "R2": {0: 2}},
+        work=1,
+    )
+    recorder = TraceRecorder()
+    box = Sandbox(scenario, agent=agent, recorder=recorder)
+    for _ in range(12):
+        box.apply(["tick", 0])
+        box.inflight.clear()
+        if box.agents["R1"].tasks[0].state is TaskState.ACHIEVED:
+            break
+        box.apply(["advance", 1])
+    assert box.agents["R1"].tasks[0].state is TaskState.ACHIEVED
+    box.apply(["tick", 1])
+    (auction,) = [m for m in box.inflight if m.type is MsgType.AUCTION]
+    box.inflight = [auction]
+    box.apply(["deliver", 0])
+    mission = scenario.mission()
+    write_trace(path, header(mission.robots, mission.tasks, mission.capabilities), recorder.lines)
+
+
+def _rejected_at(result: CheckResult, path: Path) -> dict[str, object]:
+    assert not result.ok and result.error is None, result.describe()
+    _, lines = read_trace(path)
+    assert result.line is not None and result.record == lines[result.line - 2]
+    return result.record
+
+
+@needs_tlc
+def test_the_warning_schedule_validates_on_the_real_agent(tmp_path: Path) -> None:
+    path = tmp_path / "trace.jsonl"
+    _achieved_then_announced(RobotAgent, path)
+    assert check_trace(path).ok
+
+
+@needs_tlc
+def test_skipping_the_warning_for_an_achieved_task_is_rejected(tmp_path: Path) -> None:
+    path = tmp_path / "trace.jsonl"
+    _achieved_then_announced(SkipsWarningWhenAchieved, path)
+    record = _rejected_at(check_trace(path), path)
+    assert record["action"] == "RobotReceive" and record["robot"] == "R1"
+    assert record["msg"]["type"] == "AUCTION"
+
+
+@needs_tlc
+def test_awarding_a_suspected_bidder_is_rejected(tmp_path: Path) -> None:
+    path = tmp_path / "trace.jsonl"
+    run(Schedule.load(CORPUS / "failed_bidder_awarded.json"), AwardsSuspectedBidder, trace=path)
+    record = _rejected_at(check_trace(path), path)
+    assert record["action"] == "RobotCloseAuction"
+
+
+@needs_tlc
+def test_starting_a_coalition_task_before_synchronization_is_rejected(tmp_path: Path) -> None:
+    path = tmp_path / "trace.jsonl"
+    run(Schedule.load(CORPUS / "failed_bidder_awarded.json"), StartsBeforeSync, trace=path)
+    result = check_trace(path)
+    record = _rejected_at(result, path)
+    assert record["action"] == "RobotSynchronizeCoalition"
+    assert "RobotSynchronizeCoalition" not in " ".join(result.enabled)
+
+
+# ---- the fuzz corpus and the command line ----
+
+
+@needs_tlc
+@pytest.mark.parametrize("name", sorted(p.stem for p in CORPUS.glob("*.json")))
+def test_corpus_schedule_traces_are_behaviours_of_the_spec(name: str, tmp_path: Path) -> None:
+    path = tmp_path / "trace.jsonl"
+    run(Schedule.load(CORPUS / f"{name}.json"), trace=path)
+    result = check_trace(path)
+    assert result.ok, result.describe()
+
+
+@needs_tlc
+def test_check_trace_exit_codes(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    good, bad = tmp_path / "good", tmp_path / "bad"
+    good.mkdir()
+    bad.mkdir()
+    _achieved_then_announced(RobotAgent, good / "trace.jsonl")
+    _achieved_then_announced(SkipsWarningWhenAchieved, bad / "trace.jsonl")
+    assert main(["check-trace", str(good)]) == 0
+    assert main(["check-trace", str(bad)]) == 1
+    out = capsys.readouterr().out
+    assert "is a behaviour of the spec" in out and "no behaviour of the spec matches R1" in out
+
+
+def test_check_trace_names_a_bad_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    bad = tmp_path / "trace.jsonl"
+    bad.write_text('{"format": "demircf-trace", "version": 1}\n{"robot": "R1"}\n')
+    assert main(["check-trace", str(bad)]) == 2
+    assert "trace.jsonl:2: field 'action' missing" in capsys.readouterr().err
+    bad.write_text("not json\n")
+    assert main(["check-trace", str(bad)]) == 2
+    assert "trace.jsonl:1: not JSON" in capsys.readouterr().err
