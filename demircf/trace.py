@@ -154,15 +154,18 @@ class TraceRecorder:
                 pass
 
 
-_PERIODIC = frozenset(
-    {
-        "RobotBroadcastExecuting",
-        "RobotBroadcastLeaderInfo",
-        "RobotRebroadcastAchieved",
-        "RobotQueryLeader",
-    }
-)
-"""Spec actions that send one copy each: a periodic broadcast is one line per copy."""
+_KEYED = frozenset((str(r.from_), str(r.on)) for r in TASK_TRANSITIONS)
+"""The (state, event) pairs the task table has rows for."""
+
+
+def _no_op(line: Line) -> bool:
+    """A receive that did nothing whatever the guards: its (state, event) pair has no
+    row at all, the sender's robot model did not change and nothing was sent."""
+    return (
+        all((s["from"], s["on"]) not in _KEYED for s in line["steps"])
+        and all(h["from"] == h["to"] for h in line["heard"])
+        and not line["sent"]
+    )
 
 
 def _finish(line: Line) -> list[Line]:
@@ -170,15 +173,14 @@ def _finish(line: Line) -> list[Line]:
 
     A receive that stepped no task model (a geometry copy, a copy of a task it cannot
     learn) only refreshed the robot model of its sender: a `Hear` line, kept only when
-    that model changed. A periodic broadcast becomes one line per copy, as the spec's
-    periodic actions send one copy each.
+    that model changed. A receive that is a no-op whatever the guards (`_no_op`, most
+    of them re-broadcasts of achieved tasks) is not written: its copy counts as lost.
     """
-    if line["action"] == "RobotReceive" and not line["steps"]:
-        if all(h["from"] == h["to"] for h in line["heard"]):
+    if line["action"] == "RobotReceive":
+        if _no_op(line):
             return []
-        line["action"] = "Hear"
-    if line["action"] in _PERIODIC:
-        return [{**line, "sent": [copy]} for copy in line["sent"]]
+        if not line["steps"]:
+            line["action"] = "Hear"
     return [line]
 
 

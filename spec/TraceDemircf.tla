@@ -142,7 +142,7 @@ HearLine(e) ==
     /\ rstate' = [rstate EXCEPT ![e.robot][e.msg.src] = RobotStep(@, e.heard[1].on)]
     /\ UNCHANGED <<worldVars, tstate, owner, ownVars, msgs, faults>>
 
-\* The sender-side condition of each periodic action: the runtime sends in that state.
+\* The sender-side condition of each periodic action: the runtime sends c in that state.
 Sends(e, c) ==
     LET r == e.robot
         t == e.task
@@ -169,19 +169,21 @@ PeriodicAction(e) ==
     \/ e.action = "RobotQueryLeader" /\ RobotQueryLeader(r, t)
     \/ e.action = "RobotBroadcastLeaderInfo" /\ RobotBroadcastLeaderInfo(r, t)
 
-\* One periodic copy: the spec's periodic action when it sends this copy.  Else the
-\* sender must be in the sending state, and the step is a stutter (StrictPeriodic) or
-\* puts the copy in flight (the runtime sends periodic copies to every robot, not
-\* only to those the spec's receiver conditions name; see docs/trace-format.md).
+\* The spec's periodic action of line e sends copy c now.
+SpecSends(e, c) == ENABLED (PeriodicAction(e) /\ msgs' = msgs \cup {c})
+
+\* One periodic broadcast: its copies, each a step of the spec's periodic action when
+\* that action sends it now (the steps commute: each only adds its copy).  A copy the
+\* action does not send must come from a sender in the sending state; it is put in
+\* flight (the runtime sends periodic copies to every robot, not only to those the
+\* spec's receiver conditions name), or, with StrictPeriodic, not (a stutter step).
 CONSTANT StrictPeriodic
 
 PeriodicLine(e) ==
-    LET c == CopyOf(e.sent[1]) IN
-    IF ENABLED (PeriodicAction(e) /\ msgs' = msgs \cup {c})
-    THEN PeriodicAction(e) /\ msgs' = msgs \cup {c}
-    ELSE /\ Sends(e, c)
-         /\ msgs' = IF StrictPeriodic THEN msgs ELSE msgs \cup {c}
-         /\ UNCHANGED <<worldVars, beliefVars, ownVars, faults>>
+    LET C == Copies(e.sent) IN
+    /\ \A c \in C : Sends(e, c)
+    /\ msgs' = msgs \cup IF StrictPeriodic THEN {c \in C : SpecSends(e, c)} ELSE C
+    /\ UNCHANGED <<worldVars, beliefVars, ownVars, faults>>
 
 -----------------------------------------------------------------------------
 (* A trace line, by the name of its action. *)
@@ -213,13 +215,14 @@ MatchLine ==
     /\ pending' = IF "lost" \in DOMAIN Trace[l] THEN Copies(Trace[l].lost) ELSE {}
     /\ Cost' = LineCost(l + 1, Cost)
 
-\* A copy the trace says was never delivered leaves the network.
+\* The copies the trace says were never delivered leave the network: one
+\* NetworkDropMessage step for each of them still in flight, taken together.
 DropLost ==
     /\ pending # {}
-    /\ LET m == CHOOSE x \in pending : TRUE IN
-       /\ pending' = pending \ {m}
-       /\ IF m \in msgs THEN NetworkDropMessage(m) ELSE UNCHANGED vars
-    /\ UNCHANGED <<l, Cost>>
+    /\ msgs' = msgs \ pending
+    /\ faults' = [faults EXCEPT !.losses = @ + Cardinality(pending \cap msgs)]
+    /\ pending' = {}
+    /\ UNCHANGED <<worldVars, beliefVars, ownVars, l, Cost>>
 
 \* Copies of an auction still in flight when its robot closes it (the runtime's
 \* deadline is a timer): late, or lost.  The spec closes once none is in flight.

@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
-from demircf.commands import check_trace, generate, mission, replay, run, sweep, tsp
+from demircf.commands import check_trace, coverage, generate, mission, replay, run, sweep, tsp
 
 COMMANDS: list[Callable[[Any], None]] = [
     run.register,
@@ -15,4 +15,5 @@ COMMANDS: list[Callable[[Any], None]] = [
     generate.register,
     replay.register,
     check_trace.register,
+    coverage.register,
 ]

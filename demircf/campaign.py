@@ -1,0 +1,73 @@
+"""A seeded campaign of random fault schedules, for spec coverage and trace validation.
+
+`random_schedule` draws what the Hypothesis strategy of tests/test_fuzz_protocol.py
+draws (2-3 robots with capabilities, 1-3 tasks with hard dependencies and reqno up to
+2, a cost table, an untraversable task, up to 60 adversary steps), from a
+`random.Random`, so that campaign k of seed s is always the same schedule.
+"""
+
+from __future__ import annotations
+
+import random
+
+from demircf.schedule import Scenario, Schedule, TaskDef
+
+CAPS = ("A", "B")
+
+
+def random_scenario(rng: random.Random) -> Scenario:
+    """2-3 robots, 1-3 tasks, distinct-enough costs, maybe one untraversable task."""
+    robots = {
+        f"R{i + 1}": tuple(sorted(set(rng.sample(CAPS, rng.randint(1, len(CAPS))))))
+        for i in range(rng.randint(2, 3))
+    }
+    tasks = []
+    for task_id in range(rng.randint(1, 3)):
+        cap = rng.choice(CAPS)
+        capable = sum(cap in caps for caps in robots.values())
+        if capable == 0:
+            cap = robots["R1"][0]
+            capable = sum(cap in caps for caps in robots.values())
+        reqno = rng.randint(1, min(2, capable))
+        hard = tuple(sorted({h for h in range(task_id) if rng.random() < 0.4}))
+        tasks.append(TaskDef(task_id, (cap,), reqno, hard))
+    costs = {robot: {t.id: rng.randint(1, 20) for t in tasks} for robot in robots}
+    untraversable = {rng.choice(tasks).id} if rng.random() < 0.2 else set()
+    return Scenario(robots, tuple(tasks), costs, frozenset(untraversable), rng.randint(1, 12))
+
+
+_OPS = (
+    ("deliver", 3),
+    ("drop", 1),
+    ("dup", 1),
+    ("crash", 0.3),
+    ("tick", 2),
+    ("advance", 1),
+    ("suspect", 0.5),
+    ("fire", 0.5),
+)
+
+
+def random_steps(rng: random.Random, count: int) -> list[list[int | str]]:
+    """`count` adversary steps, weighted as the fuzzer's."""
+    names = [op for op, _ in _OPS]
+    weights = [w for _, w in _OPS]
+    steps: list[list[int | str]] = []
+    for _ in range(count):
+        op = rng.choices(names, weights)[0]
+        match op:
+            case "deliver" | "drop" | "dup":
+                steps.append([op, rng.randint(0, 50)])
+            case "crash" | "tick":
+                steps.append([op, rng.randint(0, 2)])
+            case "advance":
+                steps.append([op, rng.randint(1, 25)])
+            case _:
+                steps.append([op, rng.randint(0, 2), rng.randint(0, 2)])
+    return steps
+
+
+def random_schedule(seed: int, index: int) -> Schedule:
+    """Schedule `index` of the campaign of `seed`."""
+    rng = random.Random(f"campaign:{seed}:{index}")
+    return Schedule(random_scenario(rng), random_steps(rng, rng.randint(0, 60)))

@@ -1,0 +1,133 @@
+"""`demircf coverage`: which spec actions and task-table rows real runs exercised."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+from tqdm import tqdm
+
+
+def register(sub: Any) -> None:
+    """Add the `coverage` sub-command."""
+    parser = sub.add_parser(
+        "coverage",
+        help="spec actions and TaskTransitions rows exercised by recorded runs",
+        description=(
+            "Count, over trace files (docs/trace-format.md), the actions of spec/Demircf.tla "
+            "and the rows of its TaskTransitions table that real runs took; print the "
+            "percentages and what was never exercised. --ci runs every CI scenario (seed 1) "
+            "and the fuzz corpus first, --campaign N as many seeded random fault schedules; "
+            "their traces go to --out. --check also validates each trace with TLC. Exit 0, "
+            "1 when --check rejects a trace, 2 on bad input."
+        ),
+    )
+    parser.add_argument("paths", nargs="*", type=Path, help="trace files or folders of them")
+    parser.add_argument("--ci", action="store_true", help="run the CI scenarios and the corpus")
+    parser.add_argument("--campaign", type=int, default=0, metavar="N", help="N random schedules")
+    parser.add_argument("--seed", type=int, default=1, help="the campaign's seed (1)")
+    parser.add_argument("--out", type=Path, default=Path("out/coverage"), help="trace folder")
+    parser.add_argument("--check", action="store_true", help="validate every trace with TLC")
+    parser.add_argument("--json", action="store_true", help="print the counts as JSON")
+    parser.set_defaults(run=run)
+
+
+def _record(args: argparse.Namespace) -> list[Path]:
+    """Run what --ci and --campaign ask for; the trace files written."""
+    from demircf.campaign import random_schedule
+    from demircf.schedule import Schedule
+    from demircf.schedule import run as run_schedule
+
+    written: list[Path] = []
+    out: Path = args.out
+    if args.ci:
+        from bench.trace_validation import CI_SCENARIOS, SCENARIOS
+        from sim.outputs import Overrides, prepare, run_to
+
+        for name in tqdm(CI_SCENARIOS, desc="scenarios", unit="run", disable=args.json):
+            folder = out / "scenarios" / name
+            run_to(prepare(SCENARIOS / f"{name}.yaml", Overrides()), 1, folder, render=False)
+            written.append(folder / "trace.jsonl")
+        corpus = Path(__file__).resolve().parents[2] / "tests" / "corpus"
+        (out / "corpus").mkdir(parents=True, exist_ok=True)
+        for path in sorted(corpus.glob("*.json")):
+            trace = out / "corpus" / f"{path.stem}.jsonl"
+            run_schedule(Schedule.load(path), trace=trace)
+            written.append(trace)
+    if args.campaign:
+        (out / "campaign").mkdir(parents=True, exist_ok=True)
+        for index in tqdm(range(args.campaign), desc="campaign", unit="run", disable=args.json):
+            trace = out / "campaign" / f"{args.seed}-{index}.jsonl"
+            run_schedule(random_schedule(args.seed, index), trace=trace)
+            written.append(trace)
+    return written
+
+
+def _traces(paths: list[Path]) -> list[Path]:
+    found: list[Path] = []
+    for path in paths:
+        if path.is_dir():
+            found += sorted(p for p in path.rglob("*.jsonl") if p.name != "events.jsonl")
+        else:
+            found.append(path)
+    return found
+
+
+def run(args: argparse.Namespace) -> int:
+    """Record what is asked, count and print."""
+    from demircf.coverage import measure, percent, row_keys, spec_actions
+    from demircf.trace import TraceError, read_trace
+    from demircf.tracecheck import SPEC_DIR
+
+    if args.campaign < 0:
+        print("demircf coverage: --campaign must be at least 0", file=sys.stderr)
+        return 2
+    paths = _traces(args.paths) + _record(args)
+    if not paths:
+        print("demircf coverage: no traces: give paths, --ci or --campaign N", file=sys.stderr)
+        return 2
+    try:
+        traces = [read_trace(p)[1] for p in paths]
+    except TraceError as error:
+        print(f"demircf coverage: {error}", file=sys.stderr)
+        return 2
+    cover = measure(traces)
+    actions = spec_actions(SPEC_DIR / "Demircf.tla")
+    rows = row_keys()
+    missed_actions = [a for a in actions if not cover.actions[a]]
+    missed_rows = [r for r in rows if not cover.rows[r]]
+    rejected: list[str] = []
+    if args.check:
+        from demircf.tracecheck import check_trace
+
+        for path in tqdm(paths, desc="check-trace", unit="trace", disable=args.json):
+            verdict = check_trace(path)
+            if not verdict.ok:
+                rejected.append(f"{path}: {verdict.describe()}")
+    report = {
+        "traces": len(paths),
+        "actions": {"hit": len(actions) - len(missed_actions), "total": len(actions)},
+        "rows": {"hit": len(rows) - len(missed_rows), "total": len(rows)},
+        "actions_never_hit": missed_actions,
+        "rows_never_hit": [list(r) for r in missed_rows],
+        "rejected": rejected if args.check else None,
+    }
+    if args.json:
+        print(json.dumps(report, indent=1))
+    else:
+        hit_a, hit_r = report["actions"]["hit"], report["rows"]["hit"]
+        print(f"{len(paths)} traces")
+        print(f"spec actions: {hit_a}/{len(actions)} ({percent(hit_a, len(actions)):.1f} %)")
+        print(f"TaskTransitions rows: {hit_r}/{len(rows)} ({percent(hit_r, len(rows)):.1f} %)")
+        for action in missed_actions:
+            print(f"  action never taken: {action}")
+        for row in missed_rows:
+            print(f"  row never taken: {row[0]} --{row[1]} [{row[2]}]--> {row[3]}")
+        if args.check:
+            print(f"check-trace: {len(paths) - len(rejected)}/{len(paths)} traces validated")
+            for line in rejected:
+                print(f"  {line}")
+    return 1 if rejected else 0

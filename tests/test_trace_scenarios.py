@@ -1,0 +1,45 @@
+"""Every CI scenario (seed 1), a few fault-injected runs and the fuzz corpus (in
+test_trace_check.py) are behaviours of the spec: check-trace validates their traces."""
+
+from __future__ import annotations
+
+import os
+import shutil
+from pathlib import Path
+
+import pytest
+
+from bench.trace_validation import CI_SCENARIOS, SCENARIOS
+from demircf.tracecheck import check_trace
+from sim.outputs import Overrides, prepare, run_to
+
+pytestmark = pytest.mark.skipif(
+    not os.environ.get("TLA2TOOLS_JAR") or shutil.which("java") is None,
+    reason="TLC: set TLA2TOOLS_JAR",
+)
+
+FAULTED = [
+    ("reference", 2, Overrides(loss=0.3)),
+    ("realrobot_s1", 2, Overrides(faults=("crash:R2@5", "loss:0.5@0-10"), robots=4)),
+    ("mtrp_3x10", 3, Overrides(faults=("partition:R1|R2,R3@5-25",))),
+    ("heavy_box", 1, Overrides(faults=("blackout:R1@3-9",))),
+]
+"""Runs with losses, a crash on top of losses, a partition and a blackout."""
+
+
+@pytest.mark.parametrize("name", CI_SCENARIOS)
+def test_ci_scenario_trace_is_a_behaviour_of_the_spec(name: str, tmp_path: Path) -> None:
+    run_to(prepare(SCENARIOS / f"{name}.yaml", Overrides()), 1, tmp_path, render=False)
+    result = check_trace(tmp_path / "trace.jsonl")
+    assert result.ok, result.describe()
+
+
+@pytest.mark.parametrize(
+    ("name", "seed", "overrides"), FAULTED, ids=[f"{n}-{s}" for n, s, _ in FAULTED]
+)
+def test_fault_injected_trace_is_a_behaviour_of_the_spec(
+    name: str, seed: int, overrides: Overrides, tmp_path: Path
+) -> None:
+    run_to(prepare(SCENARIOS / f"{name}.yaml", overrides), seed, tmp_path, render=False)
+    result = check_trace(tmp_path / "trace.jsonl")
+    assert result.ok, result.describe()
