@@ -109,7 +109,6 @@ def cfg_text(names: list[str], report_at: int = 0, strict: bool = False) -> str:
                 "add it to demircf/tracecheck.py (_SETTINGS)"
             )
     lines += [
-        "    TraceLog <- TraceFile",
         f"    ReportAt = {report_at}",
         f"    StrictPeriodic = {'TRUE' if strict else 'FALSE'}",
         "INIT TraceInit",
@@ -188,13 +187,18 @@ def _run(trace: Path, report_at: int, timeout: float, strict: bool) -> tuple[str
     with tempfile.TemporaryDirectory(prefix="demircf-trace-") as scratch:
         work = Path(scratch)
         _prepare(work, report_at, strict)
+        with trace.open(encoding="utf-8") as lines:
+            (work / "header.json").write_text(lines.readline(), encoding="utf-8")
         res = run_tlc(
             work / f"{TRACE_MODULE}.tla",
             work / f"{TRACE_MODULE}.cfg",
             workers="1",
             timeout=timeout,
             extra=("-nowarning",),
-            env={"DEMIRCF_TRACE": str(trace.resolve())},
+            env={
+                "DEMIRCF_TRACE": str(trace.resolve()),
+                "DEMIRCF_TRACE_HEADER": str(work / "header.json"),
+            },
         )
     return res.output, res.seconds, res.distinct
 

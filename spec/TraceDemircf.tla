@@ -39,13 +39,15 @@ VARIABLES
 
 traceVars == <<l, pending, Cost>>
 
-\* The run: the cfg sets TraceLog <- TraceFile, so that TLC reads the file once,
-\* when it fixes the constants.
-CONSTANT TraceLog
+\* The run: its lines, read once (TLC evaluates a constant definition when it starts),
+\* and its header, which check-trace also writes alone to DEMIRCF_TRACE_HEADER: the
+\* cfg's substitutions read it before TLC caches anything, so they read the small file.
+TraceLines == Tail(ndJsonDeserialize(IOEnv.DEMIRCF_TRACE))
+Header == JsonDeserialize(IOEnv.DEMIRCF_TRACE_HEADER)
 
-TraceFile == ndJsonDeserialize(IOEnv.DEMIRCF_TRACE)
-Header == TraceLog[1]
-Trace == Tail(TraceLog)
+\* Trace line i (the file's line i + 1), and whether there is one.
+Trace(i) == TraceLines[i]
+InTrace(i) == i \in 1 .. Len(TraceLines)
 
 ToSet(s) == {s[i] : i \in DOMAIN s}
 
@@ -69,8 +71,8 @@ DefaultCost == [r \in Robots |-> [t \in Tasks |->
 
 \* The cost orders line i read, over those of the line before.
 LineCost(i, old) ==
-    IF i \notin DOMAIN Trace THEN old
-    ELSE LET c == Trace[i].costs IN
+    IF ~InTrace(i) THEN old
+    ELSE LET c == Trace(i).costs IN
          IF DOMAIN c = {} THEN old
          ELSE [r \in Robots |->
                  [t \in DOMAIN c |-> IF r \in DOMAIN c[t] THEN c[t][r] ELSE DefaultCost[r][t]]
@@ -208,11 +210,11 @@ LineAction(e) ==
 
 \* Match line l; the copies it sent that are never delivered are dropped next.
 MatchLine ==
-    /\ pending = {} /\ l \in DOMAIN Trace
-    /\ LineAction(Trace[l])
-    /\ Matches(Trace[l])
+    /\ pending = {} /\ InTrace(l)
+    /\ LineAction(Trace(l))
+    /\ Matches(Trace(l))
     /\ l' = l + 1
-    /\ pending' = IF "lost" \in DOMAIN Trace[l] THEN Copies(Trace[l].lost) ELSE {}
+    /\ pending' = IF "lost" \in DOMAIN Trace(l) THEN Copies(Trace(l).lost) ELSE {}
     /\ Cost' = LineCost(l + 1, Cost)
 
 \* The copies the trace says were never delivered leave the network: one
@@ -231,8 +233,8 @@ Blockers(r, t) ==
                                 \/ m.type = "BID" /\ m.dst = r}
 
 DropBlocker ==
-    /\ pending = {} /\ l \in DOMAIN Trace /\ Trace[l].action = "RobotCloseAuction"
-    /\ LET B == Blockers(Trace[l].robot, Trace[l].task) IN
+    /\ pending = {} /\ InTrace(l) /\ Trace(l).action = "RobotCloseAuction"
+    /\ LET B == Blockers(Trace(l).robot, Trace(l).task) IN
        /\ B # {}
        /\ NetworkDropMessage(CHOOSE m \in B : TRUE)
     /\ UNCHANGED traceVars
@@ -276,7 +278,7 @@ EnabledFor(r) ==
     \cup {p \in TaskActionNames \X Tasks : TaskActionEnabled(p[1], r, p[2])}
     \cup {<<"RobotSuspectRobot", q>> : q \in {x \in Robots : ENABLED RobotSuspectRobot(r, x)}}
 
-\* Register 1 holds the deepest line reached: Len(Trace) + 1 when every line matched,
+\* Register 1 holds the deepest line reached: Len(TraceLines) + 1 when every line matched,
 \* the first line no behaviour matches otherwise.
 ASSUME TLCSet(1, 0)
 
@@ -288,8 +290,8 @@ Progress ==
     /\ IF pending = {} /\ l > TLCGet(1)
        THEN TLCSet(1, l) /\ PrintT(<<"TRACE-REACHED", l>>)
        ELSE TRUE
-    /\ IF pending = {} /\ l = ReportAt /\ l \in DOMAIN Trace
-       THEN LET r == Trace[l].robot IN
+    /\ IF pending = {} /\ l = ReportAt /\ InTrace(l)
+       THEN LET r == Trace(l).robot IN
             /\ PrintT(<<"TRACE-ENABLED", l, EnabledFor(r)>>)
             /\ PrintT(<<"TRACE-STATE", [tstate |-> tstate[r], owner |-> owner[r],
                         bids |-> bids[r], coal |-> coal[r], synced |-> synced[r],
