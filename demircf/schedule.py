@@ -40,8 +40,9 @@ FUZZ_TIMING = Timing(
 PARALLEL_BOUND = 4
 """Healing rounds two robots may execute one single-robot task before it is a violation."""
 
-OPS = ("deliver", "drop", "dup", "crash", "tick", "advance", "suspect", "fire")
-"""The step operations; each step is ``[op, *ints]``."""
+OPS = ("deliver", "drop", "dup", "crash", "tick", "advance", "suspect", "fire", "select")
+"""The step operations; each step is ``[op, *ints]``. ``select`` (a tick whose task
+selection picks a given task) replays counterexamples (`demircf.cex`)."""
 
 Step = list[Any]
 
@@ -221,6 +222,18 @@ class Sandbox:
         if name in self.alive:
             seen = self.world.perceive(name, self.agents, self.alive)
             self._send(self.agents[name].tick(self.now, seen))
+
+    def _op_select(self, robot: int = 0, task: int = 0) -> None:
+        name = self._robot(robot)
+        agent = self.agents[name]
+        if name not in self.alive:
+            return
+        chosen = agent.selector
+        agent.selector = lambda view: task
+        try:
+            self._op_tick(robot)
+        finally:
+            agent.selector = chosen
 
     def _op_advance(self, units: int = 1) -> None:
         self.now += max(0, units)

@@ -219,7 +219,12 @@ class Run:
         team = self.scenario.mission
         return Result(
             self._summary(completed, time.perf_counter() - started),
-            header(team.robots, [self.specs[t] for t in sorted(self.released)], team.capabilities),
+            header(
+                team.robots,
+                [self.specs[t] for t in sorted(self.released)],
+                team.capabilities,
+                self.scenario.late(),
+            ),
             self.recorder.lines,
             self.trace,
             self.world,
@@ -312,7 +317,7 @@ class Run:
                     out += agent.receive(self.now, envelope.payload)
             news = self._sense(name)
             job = self.jobs.get(name)
-            done = job is not None and job.outcome is Outcome.DONE
+            done = job is not None and job.outcome is Outcome.DONE and self._jointly(job.task)
             lost = job is not None and job.reason == "unreachable"
             seen = Perception(
                 achieved=frozenset({job.task}) if done and job else frozenset(),
@@ -328,6 +333,18 @@ class Run:
                 newly = {t for t, b in agent.tasks.items() if b.state is TaskState.ACHIEVED}
                 if job.task in newly - before:
                     self._count_achieved(name, job.task)
+
+    def _jointly(self, task: int) -> bool:
+        """Spec `JointlyWorked`: a multi-robot task counts as achieved only while reqno
+        live robots execute it; a leader whose controller finds the goal already met
+        waits for its members' synchronization (found by trace validation)."""
+        executing = [
+            r
+            for r in self.alive
+            if (b := self.agents[r].tasks.get(task)) is not None
+            and b.state is TaskState.SELF_INEXEC
+        ]
+        return len(executing) >= self.specs[task].reqno
 
     def _sense(self, name: str) -> list[Task]:
         """The online tasks `name` senses that are new to it (§6.2.2-6.2.3)."""

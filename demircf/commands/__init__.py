@@ -5,7 +5,17 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
-from demircf.commands import check_trace, coverage, generate, mission, replay, run, sweep, tsp
+from demircf.commands import (
+    check_trace,
+    coverage,
+    generate,
+    mission,
+    replay,
+    replay_cex,
+    run,
+    sweep,
+    tsp,
+)
 
 COMMANDS: list[Callable[[Any], None]] = [
     run.register,
@@ -16,4 +26,5 @@ COMMANDS: list[Callable[[Any], None]] = [
     replay.register,
     check_trace.register,
     coverage.register,
+    replay_cex.register,
 ]
