@@ -143,10 +143,31 @@ def _same(msg: Message, m: Mapping[str, Any]) -> bool:
     )
 
 
+def _infer(before: Mapping[str, Any], after: Mapping[str, Any]) -> tuple[str, dict[str, Any]]:
+    """The network step between two states TLC names only ``Next`` (the quantified
+    disjuncts of Next): the copy that left the network was lost or delivered, or the
+    copy whose receiver changed was delivered and kept (a duplicate)."""
+    gone = [m for m in before["msgs"] if m not in after["msgs"]]
+    if gone and after["faults"]["losses"] > before["faults"]["losses"]:
+        return "NetworkDropMessage", {"m": gone[0]}
+    if gone:
+        return "RobotReceive", {"m": gone[0]}
+    for m in before["msgs"]:
+        r = m["dst"]
+        if any(before[v][r] != after[v][r] for v in ("tstate", "owner", "rstate", "bids", "coal")):
+            return "RobotReceive", {"m": m}
+    return "Next", {}
+
+
 def _steps(doc: Mapping[str, Any], path: Path) -> list[tuple[str, dict[str, Any], dict[str, Any]]]:
     try:
-        actions = doc["counterexample"]["action"]
-        return [(a[1]["name"], a[1].get("context", {}), a[2][1]) for a in actions]
+        steps = []
+        for a in doc["counterexample"]["action"]:
+            name, context = a[1]["name"], a[1].get("context", {})
+            if not context:
+                name, context = _infer(a[0][1], a[2][1])
+            steps.append((name, context, a[2][1]))
+        return steps
     except (KeyError, IndexError, TypeError):
         raise CexError(f"{path}: not a TLC counterexample (-dumpTrace json)") from None
 
@@ -161,7 +182,10 @@ def replay(path: Path, agent: AgentFactory = RobotAgent) -> Replay:
         raise CexError(f"{error.filename}: cannot read: {error.strerror}") from None
     except json.JSONDecodeError as error:
         raise CexError(f"{path}: not JSON: {error.msg} (line {error.lineno})") from None
-    scenario = scenario_of(constants)
+    try:
+        scenario = scenario_of(constants)
+    except (KeyError, TypeError, AttributeError) as error:
+        raise CexError(f"{constants_path}: missing or malformed field {error}") from None
     box = Sandbox(scenario, agent=agent)
     result = Replay(Schedule(scenario))
 

@@ -1,0 +1,84 @@
+"""TLC counterexamples of the manifest's spec mutants, replayed on real agents
+(`demircf replay-cex`): the real agents do not violate what the mutant violates, and a
+runtime mutant with the same defect reproduces the violation."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+from pathlib import Path
+
+import pytest
+
+from demircf.agent import RobotAgent
+from demircf.cex import CexError, model_counterexample, replay
+from demircf.cli import main
+from demircf.schedule import Schedule
+from demircf.schedule import run as run_schedule
+from generated.task_fsm import LocalTaskEvent, TaskState
+
+pytestmark = pytest.mark.skipif(
+    not os.environ.get("TLA2TOOLS_JAR") or shutil.which("java") is None,
+    reason="TLC: set TLA2TOOLS_JAR",
+)
+
+
+class AnnouncesWhileBusy(RobotAgent):
+    """Believes itself free whatever its exclusive role (spec mutant auction_while_busy)."""
+
+    def free(self) -> bool:
+        return True
+
+
+class LeaderStartsWithoutSync(RobotAgent):
+    """A coalition leader that starts without its members' SYNCHRONIZATION (spec mutant
+    leader_starts_without_sync)."""
+
+    def _advance_tasks(self) -> None:
+        for task, belief in list(self.tasks.items()):
+            if belief.state is TaskState.SELF_INEXEC_WAIT_SYNC and belief.owner == self.me:
+                self._local(task, LocalTaskEvent.SYNCED)
+        super()._advance_tasks()
+
+
+@pytest.mark.parametrize(
+    ("mutant", "twin", "invariant"),
+    [
+        ("auction_while_busy", AnnouncesWhileBusy, "OneExclusiveRole"),
+        ("leader_starts_without_sync", LeaderStartsWithoutSync, "SyncBeforeJointExecution"),
+    ],
+)
+def test_a_mutant_counterexample_replays_on_real_and_mutated_agents(
+    mutant: str, twin: type[RobotAgent], invariant: str, tmp_path: Path
+) -> None:
+    cex = model_counterexample(mutant, tmp_path / f"{mutant}.json")
+    real = replay(cex)
+    assert real.violations == [] and real.unmatched == []
+    assert real.schedule.steps
+    broken = replay(cex, twin)
+    assert broken.violations and broken.violations[0].startswith(invariant)
+    saved = tmp_path / "schedule.json"
+    broken.schedule.save(saved)
+    assert not run_schedule(Schedule.load(saved), twin).ok
+
+
+def test_a_capability_mutant_is_not_taken_by_the_real_agents(tmp_path: Path) -> None:
+    cex = model_counterexample("select_without_capability", tmp_path / "cex.json")
+    outcome = replay(cex)
+    assert outcome.violations == []
+    assert outcome.unmatched, "the real agents must refuse the incapable robot's steps"
+
+
+def test_replay_cex_command(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    cex = tmp_path / "cex.json"
+    assert main(["replay-cex", str(cex), "--mutant", "auction_while_busy", "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["violations"] == [] and report["steps"] > 0
+    assert main(["replay-cex", str(tmp_path / "missing.json")]) == 2
+    assert main(["replay-cex", str(cex), "--mutant", "no_such_mutant"]) == 2
+    assert "no mutant 'no_such_mutant'" in capsys.readouterr().err
+    with pytest.raises(CexError):
+        (tmp_path / "bad.json").write_text("{}")
+        (tmp_path / "bad.constants.json").write_text("{}")
+        replay(tmp_path / "bad.json")
