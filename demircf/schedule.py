@@ -23,6 +23,7 @@ from demircf.invariants import Monitor, agree, believed_achieved
 from demircf.messages import Message
 from demircf.mission import Dependency, DepKind, Mission, Robot, Task
 from demircf.standin import StandIn
+from demircf.trace import TraceRecorder, header, write_trace
 from generated.task_fsm import TaskState
 
 FUZZ_TIMING = Timing(
@@ -39,8 +40,9 @@ FUZZ_TIMING = Timing(
 PARALLEL_BOUND = 4
 """Healing rounds two robots may execute one single-robot task before it is a violation."""
 
-OPS = ("deliver", "drop", "dup", "crash", "tick", "advance", "suspect", "fire")
-"""The step operations; each step is ``[op, *ints]``."""
+OPS = ("deliver", "drop", "dup", "crash", "tick", "advance", "suspect", "fire", "select")
+"""The step operations; each step is ``[op, *ints]``. ``select`` (a tick whose task
+selection picks a given task) replays counterexamples (`demircf.cex`)."""
 
 Step = list[Any]
 
@@ -144,8 +146,10 @@ class Sandbox:
         scenario: Scenario,
         timing: Timing = FUZZ_TIMING,
         agent: AgentFactory = RobotAgent,
+        recorder: TraceRecorder | None = None,
     ) -> None:
         self.scenario = scenario
+        self.recorder = recorder
         mission = scenario.mission()
         self.agents: dict[str, RobotAgent] = {}
         for robot in mission.robots:
@@ -153,6 +157,8 @@ class Sandbox:
             self.agents[robot.id] = agent(
                 robot, mission, lambda task, row=row: float(row[task.id]), timing, seed=0
             )
+            if recorder is not None:
+                self.agents[robot.id].add_hook(recorder.hook(robot.id))
         self.names = sorted(self.agents)
         self.alive = set(self.names)
         self.inflight: list[Message] = []
@@ -205,14 +211,29 @@ class Sandbox:
             self._deliver(self.inflight[pick])
 
     def _op_crash(self, robot: int = 0) -> None:
-        if len(self.alive) > 1:
-            self.alive.discard(self._robot(robot))
+        name = self._robot(robot)
+        if len(self.alive) > 1 and name in self.alive:
+            self.alive.discard(name)
+            if self.recorder is not None:
+                self.recorder.crash(name, self.now)
 
     def _op_tick(self, robot: int = 0) -> None:
         name = self._robot(robot)
         if name in self.alive:
             seen = self.world.perceive(name, self.agents, self.alive)
             self._send(self.agents[name].tick(self.now, seen))
+
+    def _op_select(self, robot: int = 0, task: int = 0) -> None:
+        name = self._robot(robot)
+        agent = self.agents[name]
+        if name not in self.alive:
+            return
+        chosen = agent.selector
+        agent.selector = lambda view: task
+        try:
+            self._op_tick(robot)
+        finally:
+            agent.selector = chosen
 
     def _op_advance(self, units: int = 1) -> None:
         self.now += max(0, units)
@@ -317,9 +338,22 @@ def run(
     schedule: Schedule,
     agent: AgentFactory = RobotAgent,
     heal_rounds: int = 300,
+    trace: Path | None = None,
 ) -> Outcome:
-    """Run the steps, checking safety after each, then heal and check liveness."""
-    box = Sandbox(schedule.scenario, agent=agent)
+    """Run the steps, checking safety after each, then heal and check liveness; with
+    `trace`, write the run's trace.jsonl there (demircf.trace)."""
+    recorder = TraceRecorder() if trace is not None else None
+    box = Sandbox(schedule.scenario, agent=agent, recorder=recorder)
+    outcome = _run_box(box, schedule, heal_rounds)
+    if trace is not None and recorder is not None:
+        mission = schedule.scenario.mission()
+        write_trace(
+            trace, header(mission.robots, mission.tasks, mission.capabilities), recorder.lines
+        )
+    return outcome
+
+
+def _run_box(box: Sandbox, schedule: Schedule, heal_rounds: int) -> Outcome:
     for index, each in enumerate(schedule.steps):
         found = box.apply(each)
         if found:

@@ -25,11 +25,12 @@ from typing import Any
 
 from tqdm import tqdm
 
-from demircf.agent import Perception
+from demircf.agent import Perception, RobotAgent
 from demircf.costs import closest_cost, intercept_expected_time
 from demircf.messages import Message
 from demircf.mission import Mission, RelInfo, Robot, Task
 from demircf.network import Partition
+from demircf.trace import Line, TraceRecorder, header
 from generated.task_fsm import TaskState
 from sim.controllers import Controller, Outcome
 from sim.faults import Arrive, Blackout, Crash, Loss, OnlineTask, Split, Trap
@@ -38,7 +39,6 @@ from sim.radio import LossWindow, Radio
 from sim.scenario import Scenario
 from sim.sensing import Discovery, Sensing
 from sim.tasks import controller_for
-from sim.tracing import Record, TracedAgent
 from sim.world import World
 
 _SETTLED = frozenset({TaskState.ACHIEVED, TaskState.UNACHIEVABLE})
@@ -46,6 +46,7 @@ _REPAIR_PENALTY = 1e6
 """Added to the cost of a REPAIR task for any robot but the damaged one."""
 
 Payload = Message | Discovery
+Record = dict[str, Any]
 
 
 @dataclass
@@ -60,9 +61,13 @@ class Job:
 
 @dataclass
 class Result:
-    """A finished run: the summary data, the trace and what rendering needs."""
+    """A finished run: the summary data, the spec trace (its header and lines, as
+    `demircf.trace` writes them), the events (radio, faults, controllers) and what
+    rendering needs."""
 
     summary: dict[str, Any]
+    header: Line
+    lines: list[Line]
     trace: list[Record]
     world: World
     scenario: Scenario
@@ -78,6 +83,7 @@ class Run:
         self.seed = seed
         self.frame_every = frame_every
         self.trace: list[Record] = []
+        self.recorder = TraceRecorder()
         self.world = self._build_world()
         faults = scenario.faults
         self.radio: Radio[Payload] = Radio(
@@ -88,7 +94,7 @@ class Run:
             [RadioBlackout(f.start, f.end, frozenset(f.robots)) for f in faults.of(Blackout)],
             [LossWindow(f.start, f.end, f.loss) for f in faults.of(Loss)],
         )
-        self.agents: dict[str, TracedAgent] = {}
+        self.agents: dict[str, RobotAgent] = {}
         self.alive: set[str] = set()
         self.jobs: dict[str, Job] = {}
         self.truth: set[int] = set()
@@ -148,8 +154,8 @@ class Run:
             name=scenario.mission.name,
             world=scenario.mission.world,
         )
-        agent = TracedAgent(robot, mission, self._cost(robot.id), scenario.timing, seed=self.seed)
-        agent.attach_log(self.trace)
+        agent = RobotAgent(robot, mission, self._cost(robot.id), scenario.timing, seed=self.seed)
+        agent.add_hook(self.recorder.hook(robot.id))
         self.agents[robot.id] = agent
         self.alive.add(robot.id)
         self.radio.attach(robot.id)
@@ -210,8 +216,16 @@ class Run:
             bar.update(1)
         bar.close()
         self._radio_trace()
+        team = self.scenario.mission
         return Result(
             self._summary(completed, time.perf_counter() - started),
+            header(
+                team.robots,
+                [self.specs[t] for t in sorted(self.released)],
+                team.capabilities,
+                self.scenario.late(),
+            ),
+            self.recorder.lines,
             self.trace,
             self.world,
             scenario,
@@ -278,6 +292,7 @@ class Run:
         self.world.robot_crash(robot)
         self.radio.detach(robot)
         self.alive.discard(robot)
+        self.recorder.crash(robot, self.now)
         job = self.jobs.pop(robot, None)
         executing = job.task if job and job.outcome is Outcome.RUNNING else None
         self._mark("crash", robot, why=why, executing=executing)
@@ -302,7 +317,7 @@ class Run:
                     out += agent.receive(self.now, envelope.payload)
             news = self._sense(name)
             job = self.jobs.get(name)
-            done = job is not None and job.outcome is Outcome.DONE
+            done = job is not None and job.outcome is Outcome.DONE and self._jointly(job.task)
             lost = job is not None and job.reason == "unreachable"
             seen = Perception(
                 achieved=frozenset({job.task}) if done and job else frozenset(),
@@ -318,6 +333,18 @@ class Run:
                 newly = {t for t, b in agent.tasks.items() if b.state is TaskState.ACHIEVED}
                 if job.task in newly - before:
                     self._count_achieved(name, job.task)
+
+    def _jointly(self, task: int) -> bool:
+        """Spec `JointlyWorked`: a multi-robot task counts as achieved only while reqno
+        live robots execute it; a leader whose controller finds the goal already met
+        waits for its members' synchronization (found by trace validation)."""
+        executing = [
+            r
+            for r in self.alive
+            if (b := self.agents[r].tasks.get(task)) is not None
+            and b.state is TaskState.SELF_INEXEC
+        ]
+        return len(executing) >= self.specs[task].reqno
 
     def _sense(self, name: str) -> list[Task]:
         """The online tasks `name` senses that are new to it (§6.2.2-6.2.3)."""
