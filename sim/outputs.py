@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -39,6 +40,20 @@ def prepare(path: str | Path, overrides: Overrides) -> Scenario:
             FaultSchedule(tuple(parse_fault(spec) for spec in overrides.faults))
         )
     return scenario
+
+
+def writable_problem(out: Path) -> str | None:
+    """Why output folder `out` cannot be written (None: it can), checked before a run."""
+    probe = out
+    while not probe.exists():
+        if probe.parent == probe:
+            return "no existing parent folder"
+        probe = probe.parent
+    if not probe.is_dir():
+        return f"{probe} is not a folder"
+    if not os.access(probe, os.W_OK | os.X_OK):
+        return f"{probe} is not writable"
+    return None
 
 
 def run_to(

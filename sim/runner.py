@@ -105,6 +105,7 @@ class Run:
         self.damaged: set[str] = set()
         self.sensing = Sensing(scenario, self.world, self._new_id) if scenario.discover else None
         self.now = 0.0
+        self.observer: Callable[[Run], None] | None = None
         late = scenario.late()
         for robot in scenario.mission.robots:
             if robot.id not in late:
@@ -201,6 +202,8 @@ class Run:
             self._threats()
             self.radio.advance(self.now)
             self._agents()
+            if self.observer is not None:
+                self.observer(self)
             if self._complete():
                 completed = True
                 break
