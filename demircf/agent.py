@@ -209,6 +209,7 @@ class RobotAgent:
         self._coal_since = 0.0
         self.now = 0.0
         self.quiet_until = -math.inf
+        self.shunned: dict[int, float] = {}
         self._due = _Periodic()
         self.counters = Counters()
         self._out: list[Message] = []
@@ -280,7 +281,8 @@ class RobotAgent:
         capable of in others_auctioned) announces nothing, so that an award does not
         find it busy with an auction of its own; nor does it during the pause after a
         failed auction of its own, or after one preempted by an auction of a task with a
-        greater reqno (§7.2.3), which lasts at least until that auction closes.
+        greater reqno (§7.2.3), which lasts at least until that auction closes. A task
+        it abandoned is no candidate until its back-off has passed (`abandon_task`).
         """
         if not self.free() or self.now < self.quiet_until:
             return ()
@@ -291,7 +293,10 @@ class RobotAgent:
         return [
             task
             for task, belief in self.tasks.items()
-            if belief.state in _OPEN and self.capable(task) and self.deps_believed_achieved(task)
+            if belief.state in _OPEN
+            and self.capable(task)
+            and self.deps_believed_achieved(task)
+            and self.shunned.get(task, -math.inf) <= self.now
         ]
 
     def peers(self) -> dict[str, frozenset[str]]:
@@ -409,6 +414,26 @@ class RobotAgent:
         self._advance_tasks()
         self._select()
         self._periodic()
+        return self._flush()
+
+    def abandon_task(self, now: float, task: int, back_off: float | None = None) -> list[Message]:
+        """Spec `RobotAbandonTask(r, t)`: give up `task`, which the robot works on
+        (awarded, self_inexec_wait_sync or self_inexec), when it cannot go on with it (a
+        stalled motion, a trap, an object another robot carried away; §5.5.3 and Table
+        4.4's "a robot cannot complete its task").
+
+        The `Abandon` rows make the task available with no owner, send CANCEL_EXEC to
+        all and TERMINATE_COAL to the members and clear the coalition, so that another
+        robot can take the task over. The robot itself does not select the task again
+        for `back_off` seconds (default: `timing.holder_timeout`). Returns the copies to
+        send; none when the task is in no state the rows start from.
+        """
+        self.now = max(self.now, now)
+        if task not in self.tasks:
+            return []
+        if not self._local(task, LocalTaskEvent.ABANDON).ignored:
+            wait = self.timing.holder_timeout if back_off is None else back_off
+            self.shunned[task] = self.now + wait
         return self._flush()
 
     # ---- run-time task changes (§4.2) ----

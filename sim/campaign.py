@@ -184,17 +184,28 @@ def _base(path: str) -> Scenario:
     return load_scenario(path)
 
 
-class Drawer:
-    """Draws the faults of one case for a scenario, from a seeded `random.Random`."""
+@functools.cache
+def nominal_time(path: str) -> float:
+    """How long the scenario takes with its own faults only (seed 1), or a quarter of its
+    time limit if it does not complete: faults are drawn within this horizon, so that
+    they strike while the mission runs."""
+    scenario = _base(path)
+    summary = Run(scenario, 1).run().summary
+    return float(summary["sim_time_s"]) if summary["completed"] else scenario.time_limit / 4
 
-    def __init__(self, scenario: Scenario, rng: random.Random) -> None:
+
+class Drawer:
+    """Draws the faults of one case for a scenario, from a seeded `random.Random`; their
+    times lie within `horizon` seconds."""
+
+    def __init__(self, scenario: Scenario, rng: random.Random, horizon: float) -> None:
         self.scenario = scenario
         self.rng = rng
         self.robots = [robot.id for robot in scenario.mission.robots]
         own = scenario.faults.faults
         self.crashed = {f.robot for f in own if isinstance(f, Crash)}
         self.late = set(scenario.late())
-        self.horizon = min(max(scenario.time_limit / 4.0, 20.0), 120.0)
+        self.horizon = horizon
         self.faults: list[str] = []
         self.loss: float | None = None
 
@@ -350,7 +361,7 @@ def draw_cases(
         path = scenarios[index % len(scenarios)]
         kind = classes[(index // len(scenarios)) % len(classes)]
         rng = random.Random(f"{seed}:{index}")
-        drawer = Drawer(_base(path), rng)
+        drawer = Drawer(_base(path), rng, nominal_time(path))
         drawer.draw(kind)
         case = Case(index, path, kind, rng.randint(1, 2**31 - 1), tuple(drawer.faults), drawer.loss)
         cases.append(_judged(case))

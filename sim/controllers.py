@@ -2,8 +2,10 @@
 
 `GoTo` plans once over the static obstacles (a grid A* with the robot's clearance,
 line-of-sight shortcuts) and follows the waypoints; a goal in another connected part
-of the free space fails as "unreachable", which the agent reports as UNACHIEVABLE
-(§5.5.3). `PushBox` pushes from behind the box relative to its goal, several robots
+of the free space, or one a crashed robot's body covers, fails as "unreachable", which
+the agent reports as UNACHIEVABLE (§5.5.3); a goal it stops getting closer to for
+other reasons fails as "stalled", and the robot abandons the task. `PushBox` pushes
+from behind the box relative to its goal, several robots
 at lateral offsets together (§7.3). `SpiralSearch` follows the Archimedean spiral
 r = a + b·θ until the object is found or the deadline passes (§5.4).
 """
@@ -320,7 +322,7 @@ class GoTo:
             self._mark, self._since = remaining, world.time
         elif world.time - self._since >= STALL_WINDOW:
             if self._replanned:
-                return FAILED("stalled")
+                return FAILED("unreachable" if self._goal_blocked(world) else "stalled")
             self._replanned = True
             self.waypoints = self._plan(world, here, around_boxes=True)
             if self.waypoints is None:
@@ -340,6 +342,12 @@ class GoTo:
             speed = approach_speed(world, self.robot, distance(here, target))
         head_for(world, self.robot, target, speed)
         return RUNNING
+
+    def _goal_blocked(self, world: World) -> bool:
+        """Whether the goal itself lies in the static geometry grown by the robot's
+        clearance (a crashed robot's body on it, say): no robot can ever get there."""
+        grid = planner(world, _clearance(world.robots[self.robot].radius))
+        return not grid._is_free(self.point)
 
     def _remaining(self, here: Point) -> float:
         """Length of the path left: to the next waypoint, then along the rest."""

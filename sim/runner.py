@@ -9,8 +9,11 @@ frame. With `discover` rules, what a robot senses becomes online tasks, which it
 as `Discovery` frames (`sim.sensing`); a hostile diver with a weapon range damages the
 robots that come within it, each of which then needs a REPAIR task (§6.4). Then each
 robot executing a task (task state self_inexec) runs the controller of that task for
-the tick's physics steps. The run ends when every task is achieved and every live robot
-believes so (or believes it unachievable), or at the time limit.
+the tick's physics steps; a controller that fails for another reason than an
+unreachable goal (stalled, trapped, its item carried off) makes its robot abandon the
+task. The run ends when every task is achieved and every live robot believes so (or
+believes it unachievable) and no online task, release or arrival is still to come, or
+at the time limit; a run in which no task was achieved never completes.
 """
 
 from __future__ import annotations
@@ -19,7 +22,7 @@ import math
 import random
 import time
 from collections import Counter
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -28,14 +31,14 @@ from tqdm import tqdm
 from demircf.agent import Perception
 from demircf.costs import closest_cost, intercept_expected_time
 from demircf.messages import Message
-from demircf.mission import Mission, RelInfo, Robot, Task
+from demircf.mission import Mission, MissionError, RelInfo, Robot, Task
 from demircf.network import Partition
 from generated.task_fsm import TaskState
 from sim.controllers import Controller, Outcome
 from sim.faults import Arrive, Blackout, Crash, Loss, OnlineTask, Split, Trap
 from sim.radio import Blackout as RadioBlackout
 from sim.radio import LossWindow, Radio
-from sim.scenario import Scenario
+from sim.scenario import Scenario, scenario_warnings
 from sim.sensing import Discovery, Sensing
 from sim.tasks import controller_for
 from sim.tracing import Record, TracedAgent
@@ -142,13 +145,13 @@ class Run:
         )
         late = scenario.late() - self.alive - {robot.id}
         present = [r for r in scenario.mission.robots if r.id not in late]
-        mission = Mission(
-            [self.specs[t] for t in sorted(self.released)],
-            present,
-            scenario.mission.capabilities,
-            name=scenario.mission.name,
-            world=scenario.mission.world,
-        )
+        tasks = [self.specs[t] for t in sorted(self.released)]
+        try:
+            mission = self._mission(tasks, present)
+        except MissionError:
+            # Feasible only once the late robots arrive: the agent plans with the whole
+            # team, as the scenario's mission does (`sim.scenario.scenario_warnings`).
+            mission = self._mission(tasks, scenario.mission.robots)
         agent = TracedAgent(robot, mission, self._cost(robot.id), scenario.timing, seed=self.seed)
         agent.attach_log(self.trace)
         self.agents[robot.id] = agent
@@ -156,6 +159,10 @@ class Run:
         self.radio.attach(robot.id)
         self.pending[robot.id] = []
         self.heard[robot.id] = set(self.released)
+
+    def _mission(self, tasks: list[Task], robots: Sequence[Robot]) -> Mission:
+        mission = self.scenario.mission
+        return Mission(tasks, robots, mission.capabilities, name=mission.name, world=mission.world)
 
     def _cost(self, robot: str) -> Callable[[Task], float]:
         """Closest Cost (Eq. 5.3) from where the robot is now; pushing adds the box's way."""
@@ -307,6 +314,9 @@ class Run:
             job = self.jobs.get(name)
             done = job is not None and job.outcome is Outcome.DONE
             lost = job is not None and job.reason == "unreachable"
+            if job is not None and job.outcome is Outcome.FAILED and not lost:
+                out += self._abandon(name, job)
+                job = None
             seen = Perception(
                 achieved=frozenset({job.task}) if done and job else frozenset(),
                 unachievable=frozenset({job.task}) if lost and job else frozenset(),
@@ -321,6 +331,13 @@ class Run:
                 newly = {t for t, b in agent.tasks.items() if b.state is TaskState.ACHIEVED}
                 if job.task in newly - before:
                     self._count_achieved(name, job.task)
+
+    def _abandon(self, name: str, job: Job) -> list[Message]:
+        """The robot cannot go on with its task (stalled, trapped, its item carried off):
+        it gives the task up (spec `RobotAbandonTask`) so that another can take it over."""
+        self.jobs.pop(name, None)
+        self._log({"ev": "abandon", "robot": name, "task": job.task, "reason": job.reason})
+        return self.agents[name].abandon_task(self.now, job.task)
 
     def _sense(self, name: str) -> list[Task]:
         """The online tasks `name` senses that are new to it (§6.2.2-6.2.3)."""
@@ -432,13 +449,20 @@ class Run:
             self.unreachable.add(job.task)
 
     def _complete(self) -> bool:
+        """Every released task is achieved or unachievable and every live robot believes
+        so, at least one task was achieved, and no task, release or arrival is to come."""
+        if not self.alive or not self.truth:
+            return False
+        coming = self.scenario.faults.of(OnlineTask) + self.scenario.faults.of(Arrive)
+        if any(fault.at > self.now for fault in coming):
+            return False
         for task in self.released:
             beliefs = [self.agents[r].tasks.get(task) for r in self.alive]
             if any(b is None or b.state not in _SETTLED for b in beliefs):
                 return False
             if task not in self.truth and task not in self.unreachable:
                 return False
-        return bool(self.alive)
+        return True
 
     # ---- outputs ----
 
@@ -482,6 +506,7 @@ class Run:
                 "dropped": dict(sorted(drops.items())),
             },
             "faults": {"scheduled": self.scenario.faults.describe(), "applied": self.marks},
+            "warnings": scenario_warnings(self.scenario),
         }
 
 

@@ -159,7 +159,13 @@ class Scenario:
             robots.append(replace(model, id=f"R{index + 1}", start=(x, y)))
             while robots[-1].id in {robot.id for robot in robots[:-1]}:
                 robots[-1] = replace(robots[-1], id=robots[-1].id + "x")
-        return replace(self, mission=_rebuild(self.mission, robots[:count]))
+        try:
+            return replace(self, mission=_rebuild(self.mission, robots[:count]))
+        except MissionError as error:
+            problems = [
+                replace(p, message=f"with --robots {count}: {p.message}") for p in error.problems
+            ]
+            raise ScenarioError(problems, self.source) from None
 
     def with_loss(self, loss: float) -> Scenario:
         """The same scenario with the radio's base loss set to `loss`."""
@@ -172,6 +178,34 @@ class Scenario:
         if problems:
             raise ScenarioError(problems, self.source)
         return scenario
+
+
+def scenario_warnings(scenario: Scenario) -> list[str]:
+    """What runs but deserves a word: tasks the robots present at the start cannot do
+    until late robots arrive (accepted: the mission becomes feasible then)."""
+    late = scenario.late()
+    if not late:
+        return []
+    arrivals = {f.robot: f.at for f in scenario.faults.of(Arrive)}
+    start = [r for r in scenario.mission.robots if r.id not in late]
+    found = []
+    for task in scenario.mission.tasks:
+        present = [r.id for r in start if r.suits(task)]
+        if len(present) >= task.reqno:
+            continue
+        coming = sorted(
+            (arrivals[r.id], r.id)
+            for r in scenario.mission.robots
+            if r.id in late and r.suits(task)
+        )
+        when = coming[task.reqno - len(present) - 1][0]
+        found.append(
+            f"task {task.id} needs {task.reqno} robot(s) with "
+            f"{', '.join(sorted(task.reqcap)) or 'no capabilities'}; {len(present)} present "
+            f"at the start, so it can be done only from t = {when:g} s, when "
+            f"{', '.join(r for _, r in coming)} arrive(s)"
+        )
+    return found
 
 
 def _rebuild(mission: Mission, robots: list[Robot]) -> Mission:

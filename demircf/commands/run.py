@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import argparse
+import json
+import math
 import sys
 from pathlib import Path
 from typing import Any
@@ -14,13 +16,24 @@ FAULT_HELP = (
 )
 
 
-def add_scenario_options(parser: argparse.ArgumentParser) -> None:
-    """The options `run` and `sweep` share."""
-    parser.add_argument("scenario", type=Path, help="scenario YAML file")
+def add_scenario_options(parser: argparse.ArgumentParser, optional: bool = False) -> None:
+    """The options `run` and `sweep` share; `optional`: the scenario may come from a file."""
+    if optional:
+        help_text = "scenario YAML file (default: the one --faults-file names)"
+        parser.add_argument("scenario", type=Path, nargs="?", help=help_text)
+    else:
+        parser.add_argument("scenario", type=Path, help="scenario YAML file")
     parser.add_argument("--robots", type=int, help="use K robots (copies when K is larger)")
     parser.add_argument("--loss", type=float, help="the radio's per-copy loss probability")
     parser.add_argument("--fault", action="append", default=[], metavar="SPEC", help=FAULT_HELP)
     parser.add_argument("--time-limit", type=float, help="simulated seconds at most")
+
+
+MAX_ROBOTS = 200
+"""The most robots `--robots` asks for (every robot ticks its agent and physics)."""
+
+MAX_TIME_LIMIT = 86_400.0
+"""The longest `--time-limit`: one simulated day."""
 
 
 def register(sub: Any) -> None:
@@ -34,8 +47,18 @@ def register(sub: Any) -> None:
             "it did not, 2 on bad input."
         ),
     )
-    add_scenario_options(parser)
-    parser.add_argument("--seed", type=int, default=1, help="the run's seed (1)")
+    add_scenario_options(parser, optional=True)
+    parser.add_argument(
+        "--faults-file",
+        type=Path,
+        metavar="F",
+        help=(
+            "a run saved by `demircf campaign` (JSON: scenario, seed, loss, faults): run its "
+            "scenario with its seed, base loss and faults; --seed, --loss and --fault "
+            "given as well take precedence or add to them"
+        ),
+    )
+    parser.add_argument("--seed", type=int, help="the run's seed (1, or the --faults-file seed)")
     parser.add_argument("--out", type=Path, default=Path("out/run"), help="output folder")
     parser.add_argument(
         "--record", choices=["gif", "mp4"], help="also write the animation DIR/run.gif or run.mp4"
@@ -55,11 +78,9 @@ def load(args: argparse.Namespace, command: str) -> Any:
     """The scenario with the overrides, or None after printing why it is bad."""
     from sim.outputs import prepare
 
-    if args.robots is not None and args.robots < 1:
-        print(f"demircf {command}: --robots must be at least 1", file=sys.stderr)
-        return None
-    if args.loss is not None and not 0.0 <= args.loss <= 1.0:
-        print(f"demircf {command}: --loss must be in [0, 1]", file=sys.stderr)
+    problem = option_problem(args)
+    if problem:
+        print(f"demircf {command}: {problem}", file=sys.stderr)
         return None
     try:
         return prepare(args.scenario, overrides(args))
@@ -68,13 +89,74 @@ def load(args: argparse.Namespace, command: str) -> Any:
         return None
 
 
+def option_problem(args: argparse.Namespace) -> str | None:
+    """What is wrong with the shared options, if anything."""
+    if args.robots is not None and not 1 <= args.robots <= MAX_ROBOTS:
+        return f"--robots must be in 1..{MAX_ROBOTS}"
+    if args.loss is not None and not 0.0 <= args.loss <= 1.0:
+        return "--loss must be in [0, 1]"
+    limit = args.time_limit
+    if limit is not None and not (math.isfinite(limit) and 0 < limit <= MAX_TIME_LIMIT):
+        return f"--time-limit must be a number of seconds in (0, {MAX_TIME_LIMIT:g}]"
+    return None
+
+
+def read_faults_file(args: argparse.Namespace) -> str | None:
+    """Fill the scenario, seed, loss and faults from `--faults-file`; why not, or None."""
+    path = args.faults_file
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError) as error:
+        return f"{path}: cannot read: {error}"
+    except json.JSONDecodeError as error:
+        return f"{path}:{error.lineno}: not JSON: {error.msg}"
+    if not isinstance(data, dict):
+        return f"{path}: expected a JSON object with scenario, seed, loss and faults"
+    checks = {
+        "scenario": lambda v: isinstance(v, str) and v != "",
+        "seed": lambda v: isinstance(v, int) and not isinstance(v, bool),
+        "loss": lambda v: v is None or (isinstance(v, int | float) and 0.0 <= v <= 1.0),
+        "faults": lambda v: isinstance(v, list) and all(isinstance(f, str) for f in v),
+    }
+    for key, valid in checks.items():
+        if key not in data:
+            return f"{path}: missing field {key!r}"
+        if not valid(data[key]):
+            return f"{path}: field {key!r} is invalid: {data[key]!r}"
+    if args.scenario is None:
+        args.scenario = Path(data["scenario"])
+    if args.seed is None:
+        args.seed = data["seed"]
+    if args.loss is None:
+        args.loss = data["loss"]
+    args.fault = [*data["faults"], *args.fault]
+    return None
+
+
 def run(args: argparse.Namespace) -> int:
     """Run once and say where the outputs are."""
-    from sim.outputs import run_to
+    from sim.outputs import run_to, writable_problem
+    from sim.scenario import scenario_warnings
 
+    if args.faults_file is not None:
+        problem = read_faults_file(args)
+        if problem:
+            print(f"demircf run: {problem}", file=sys.stderr)
+            return 2
+    if args.scenario is None:
+        print("demircf run: give a SCENARIO or a --faults-file", file=sys.stderr)
+        return 2
+    if args.seed is None:
+        args.seed = 1
+    problem = writable_problem(args.out)
+    if problem:
+        print(f"demircf run: --out {args.out}: {problem}", file=sys.stderr)
+        return 2
     scenario = load(args, "run")
     if scenario is None:
         return 2
+    for warning in scenario_warnings(scenario):
+        print(f"warning: {warning}", file=sys.stderr)
     result = run_to(
         scenario,
         args.seed,
