@@ -37,6 +37,13 @@ STALL_WINDOW = 5.0
 STALL_PROGRESS = 0.5
 """Progress, in robot radii of remaining path, that counts as getting closer."""
 
+PUSH_STALL_WINDOW = 10.0
+"""Seconds of pushing without the box getting nearer its goal after which `PushBox`
+lets go and approaches the box afresh."""
+
+PUSH_STALLS = 5
+"""Fresh approaches after which `PushBox` gives up as stalled (its robot abandons)."""
+
 PUSH_CONE = math.radians(15.0)
 """How far off the normal of the face it touches a robot pushes: inside the cone that
 robot-box friction (0.3, about 17°) holds, so it neither slides off the face nor wastes
@@ -402,6 +409,25 @@ class PushBox:
         self.tolerance = tolerance
         self.approach: GoTo | None = None
         self.pushing = False
+        self._best = math.inf
+        self._since: float | None = None
+        self._stalls = 0
+
+    def _stalled(self, world: World, gap: float, radius: float) -> bool:
+        """Whether a push that has stopped bringing the box nearer its goal for
+        `PUSH_STALL_WINDOW` s should start over: the robot lets go and approaches the
+        box afresh (from behind it as it lies now)."""
+        if not self.pushing:
+            self._since = None
+            return False
+        if self._since is None or gap < self._best - STALL_PROGRESS * radius:
+            self._best, self._since = gap, world.time
+            return False
+        if world.time - self._since < PUSH_STALL_WINDOW:
+            return False
+        self._stalls += 1
+        self.pushing, self.approach, self._since = False, None, None
+        return True
 
     def _against_occupant(self, world: World) -> bool:
         """Whether the box touches another box that already lies at the goal: the spot
@@ -452,6 +478,8 @@ class PushBox:
             self.pushing = False
         if not self.pushing and in_place:
             self.pushing, self.approach = True, None
+        if self._stalled(world, gap, robot.radius) and self._stalls >= PUSH_STALLS:
+            return FAILED("stalled")
         if self.pushing:
             steer = -lateral / max(robot.radius, 1e-9)
             _, normal = back_face(box.size, angle, (dx, dy), lateral + self.offset)

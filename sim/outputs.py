@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import json
-import os
+import tempfile
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -43,16 +43,14 @@ def prepare(path: str | Path, overrides: Overrides) -> Scenario:
 
 
 def writable_problem(out: Path) -> str | None:
-    """Why output folder `out` cannot be written (None: it can), checked before a run."""
-    probe = out
-    while not probe.exists():
-        if probe.parent == probe:
-            return "no existing parent folder"
-        probe = probe.parent
-    if not probe.is_dir():
-        return f"{probe} is not a folder"
-    if not os.access(probe, os.W_OK | os.X_OK):
-        return f"{probe} is not writable"
+    """Why output folder `out` cannot be written (None: it can), checked before a run by
+    creating it and a probe file in it."""
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=out):
+            pass
+    except OSError as error:
+        return f"cannot write there: {error.strerror or error}"
     return None
 
 
