@@ -151,14 +151,14 @@ def test_campaign_command_writes_rows_table_and_replayable_failures(tmp_path: Pa
     for saved in failures:
         record = json.loads(saved.read_text())
         assert set(record["faults"]) <= set(record["original_faults"])
+        again = ["run", "--faults-file", str(saved), "--no-render", "--out", str(tmp_path / "r")]
         replay = subprocess.run(
-            [sys.executable, "-m", "demircf", "run", "--faults-file", str(saved), "--no-render"]
-            + ["--out", str(tmp_path / "replay")],
+            [sys.executable, "-m", "demircf", *again],
             capture_output=True,
             text=True,
         )
         assert replay.returncode == 1, replay.stderr  # incomplete again
-        summary = json.loads((tmp_path / "replay" / "summary.json").read_text())
+        summary = json.loads((tmp_path / "r" / "summary.json").read_text())
         assert summary["seed"] == record["seed"]
 
 
