@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import heapq
 import math
-from collections.abc import Iterable, Iterator, Mapping, Sequence
+from collections.abc import Iterable, Iterator, Mapping, Sequence, Set
 from dataclasses import dataclass, field, replace
 from enum import StrEnum
 from typing import Final
@@ -550,9 +550,10 @@ def mission_problems(
         problems.extend(_point_problems((*path, "start"), robot.start, world))
 
     available = {cap for robot in robots for cap in robot.capabilities}
+    known = {task.id for task in tasks}
     seen_tasks: dict[int, int] = {}
     for index, task in enumerate(tasks):
-        problems.extend(_task_problems(index, task, tasks, robots, capabilities, available, world))
+        problems.extend(_task_problems(index, task, known, robots, capabilities, available, world))
         if task.id in seen_tasks:
             report(
                 ("tasks", index, "id"),
@@ -566,7 +567,7 @@ def mission_problems(
 def _task_problems(
     index: int,
     task: Task,
-    tasks: Sequence[Task],
+    known: Set[int],
     robots: Sequence[Robot],
     capabilities: Sequence[str],
     available: set[str],
@@ -595,16 +596,16 @@ def _task_problems(
             f"reqno {task.reqno} exceeds the {len(suitable)} robot(s){team} that have {needs}",
         )
 
-    known = {other.id for other in tasks}
+    listed: set[int] = set()
     for position, dep in enumerate(task.deplist):
         dep_path = (*path, "deplist", position)
         if dep.task == task.id:
             yield Problem(dep_path, f"task {task.id} depends on itself")
         elif dep.task not in known:
-            ids = ", ".join(str(each) for each in sorted(known))
-            yield Problem(dep_path, f"unknown task id {dep.task} (known ids: {ids})")
-        if any(other.task == dep.task for other in task.deplist[:position]):
+            yield Problem(dep_path, f"unknown task id {dep.task} (known ids: {_ids(known)})")
+        if dep.task in listed:
             yield Problem(dep_path, f"task {dep.task} is listed twice in the deplist")
+        listed.add(dep.task)
 
     relinfo_path = (*path, "relinfo")
     for name in ("location", "destination"):
@@ -686,6 +687,13 @@ def _point_problems(path: FieldPath, point: Point, world: World | None) -> Itera
             f"position {list(point)} lies outside the world [0, {world.width:g}] x "
             f"[0, {world.height:g}]",
         )
+
+
+def _ids(known: Set[int], most: int = 20) -> str:
+    """The known ids for a message, the first `most` of them."""
+    ids = sorted(known)
+    shown = ", ".join(str(each) for each in ids[:most])
+    return shown + (f", ... ({len(ids)} in all)" if len(ids) > most else "")
 
 
 def _non_negative(value: float) -> bool:

@@ -16,6 +16,7 @@ from __future__ import annotations
 import functools
 import json
 import os
+import re
 from collections.abc import Mapping
 from dataclasses import replace
 from importlib import resources
@@ -74,7 +75,23 @@ def mission_schema() -> dict[str, Any]:
 
 @functools.cache
 def _validator() -> Draft202012Validator:
-    return Draft202012Validator(mission_schema())
+    schema = mission_schema()
+    return Draft202012Validator(_inlined(schema, schema.get("$defs", {})))
+
+
+def _inlined(node: Any, defs: Mapping[str, Any]) -> Any:
+    """`node` with every ``#/$defs/...`` reference replaced by its definition (the schema
+    has no recursive ones), so that validating a large mission does not resolve a
+    reference per item; a definition's keywords win over those beside its ``$ref``."""
+    if isinstance(node, list):
+        return [_inlined(item, defs) for item in node]
+    if not isinstance(node, dict):
+        return node
+    ref = node.get("$ref")
+    if isinstance(ref, str) and ref.startswith("#/$defs/"):
+        siblings = {k: _inlined(v, defs) for k, v in node.items() if k != "$ref"}
+        return {**siblings, **_inlined(defs[ref.removeprefix("#/$defs/")], defs)}
+    return {key: _inlined(value, defs) for key, value in node.items()}
 
 
 def format_of(path: str | os.PathLike[str]) -> Format:
@@ -113,8 +130,44 @@ def parse_mission(text: str, fmt: Format, source: str = "<string>") -> Mission:
         raise MissionError(located, source) from None
 
 
+MAX_TASKS = 5_000
+"""The most tasks a mission file may hold."""
+
+MAX_ROBOTS = 1_000
+"""The most robots a mission file may hold."""
+
+MAX_DEPENDENCIES = 50_000
+"""The most dependencies, over all tasks, a mission file may hold."""
+
+
+def _size_problems(data: Any) -> list[Problem]:
+    """Refuse, before the schema (whose check grows with the size), a mission too large
+    to validate and run in reasonable time."""
+    if not isinstance(data, Mapping):
+        return []
+    problems = []
+    for key, most in (("tasks", MAX_TASKS), ("robots", MAX_ROBOTS)):
+        entries = data.get(key)
+        if isinstance(entries, list) and len(entries) > most:
+            problems.append(Problem((key,), f"{len(entries)} {key}, more than {most:,}"))
+    tasks = data.get("tasks")
+    if isinstance(tasks, list):
+        deps = sum(
+            len(t["deplist"])
+            for t in tasks
+            if isinstance(t, Mapping) and isinstance(t.get("deplist"), list)
+        )
+        if deps > MAX_DEPENDENCIES:
+            message = f"{deps} dependencies in all, more than {MAX_DEPENDENCIES:,}"
+            problems.append(Problem(("tasks",), message))
+    return problems
+
+
 def mission_from_data(data: Any) -> Mission:
     """Build a mission from parsed JSON/YAML data after validating it against the schema."""
+    problems = _size_problems(data)
+    if problems:
+        raise MissionError(problems)
     problems = [_schema_problem(error) for error in _validator().iter_errors(data)]
     if problems:
         raise MissionError(problems)
@@ -162,15 +215,44 @@ def save_mission(mission: Mission, path: str | os.PathLike[str]) -> None:
     Path(path).write_text(dump_mission(mission, format_of(path)), encoding="utf-8")
 
 
+MAX_NODES = 1_000_000
+"""The most values a document may expand to (YAML aliases included)."""
+
+MAX_DEPTH = 64
+"""The deepest nesting of lists and mappings a document may have."""
+
+
+class _Loader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):  # type: ignore[misc]
+    """PyYAML's safe loader (on libyaml when PyYAML has it), reading exponent floats
+    without a dot (``1e12``, ``5e-2``) as numbers as YAML 1.2 and JSON do, not as
+    strings as YAML 1.1 does."""
+
+
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?[0-9][0-9_]*(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
+    list("-+0123456789"),
+)
+
+
+class _TooBig(Exception):
+    """The document is too large or too deep to read."""
+
+
 def _read_yaml(text: str, source: str) -> tuple[Any, dict[FieldPath, int]]:
-    """Parse YAML keeping the line of every field; duplicate keys are errors."""
-    loader = yaml.SafeLoader(text)
+    """Parse YAML keeping the line of every field; duplicate keys are errors, and so is
+    a document expanding to more than `MAX_NODES` values or nesting deeper than
+    `MAX_DEPTH` (an alias bomb, a runaway generator)."""
+    loader = _Loader(text)
     try:
         node = loader.get_single_node()
         if node is None:
             raise MissionError([Problem((), "the file is empty")], source)
         lines: dict[FieldPath, int] = {}
-        duplicates = _walk(node, (), lines)
+        try:
+            duplicates = _walk(node, (), lines, [0])
+        except _TooBig as error:
+            raise MissionError([Problem((), str(error))], source) from None
         if duplicates:
             raise MissionError(duplicates, source)
         return loader.construct_document(node), lines
@@ -183,7 +265,7 @@ def _read_yaml(text: str, source: str) -> tuple[Any, dict[FieldPath, int]]:
     except yaml.YAMLError as error:
         raise MissionError([Problem((), f"YAML error: {error}")], source) from None
     except RecursionError:
-        message = "recursive YAML aliases are not supported"
+        message = f"the document nests deeper than {MAX_DEPTH} levels, or its aliases recurse"
         raise MissionError([Problem((), message)], source) from None
     finally:
         loader.dispose()
@@ -203,11 +285,14 @@ def _read_json(text: str, source: str) -> tuple[Any, dict[FieldPath, int]]:
     except json.JSONDecodeError as error:
         problem = Problem((), f"JSON syntax error: {error.msg}", error.lineno)
         raise MissionError([problem], source) from None
+    except RecursionError:
+        message = f"the document nests deeper than {MAX_DEPTH} levels"
+        raise MissionError([Problem((), message)], source) from None
     lines: dict[FieldPath, int] = {}
     duplicates: list[Problem] = []
     try:
-        duplicates = _walk(yaml.compose(text, Loader=yaml.SafeLoader), (), lines)
-    except yaml.YAMLError:
+        duplicates = _walk(yaml.compose(text, Loader=_Loader), (), lines, [0])
+    except (yaml.YAMLError, RecursionError, _TooBig):
         lines.clear()
     if repeated:
         raise MissionError(
@@ -216,8 +301,16 @@ def _read_json(text: str, source: str) -> tuple[Any, dict[FieldPath, int]]:
     return data, lines
 
 
-def _walk(node: yaml.Node | None, path: FieldPath, lines: dict[FieldPath, int]) -> list[Problem]:
-    """Record the line of every field and item under `node`; return its duplicate keys."""
+def _walk(
+    node: yaml.Node | None, path: FieldPath, lines: dict[FieldPath, int], count: list[int]
+) -> list[Problem]:
+    """Record the line of every field and item under `node`; return its duplicate keys.
+    `count` counts the values seen; `_TooBig` when there are too many or too deep."""
+    count[0] += 1
+    if count[0] > MAX_NODES:
+        raise _TooBig(f"the document expands to more than {MAX_NODES} values (YAML aliases?)")
+    if len(path) > MAX_DEPTH:
+        raise _TooBig(f"the document nests deeper than {MAX_DEPTH} levels")
     duplicates: list[Problem] = []
     if isinstance(node, yaml.MappingNode):
         seen: set[str] = set()
@@ -228,11 +321,11 @@ def _walk(node: yaml.Node | None, path: FieldPath, lines: dict[FieldPath, int]) 
                 duplicates.append(Problem((*path, key), f"duplicate key {key!r}", line))
             seen.add(key)
             lines.setdefault((*path, key), line)
-            duplicates += _walk(value_node, (*path, key), lines)
+            duplicates += _walk(value_node, (*path, key), lines, count)
     elif isinstance(node, yaml.SequenceNode):
         for index, item in enumerate(node.value):
             lines.setdefault((*path, index), item.start_mark.line + 1)
-            duplicates += _walk(item, (*path, index), lines)
+            duplicates += _walk(item, (*path, index), lines, count)
     return duplicates
 
 

@@ -37,9 +37,13 @@ STALL_WINDOW = 5.0
 STALL_PROGRESS = 0.5
 """Progress, in robot radii of remaining path, that counts as getting closer."""
 
-PUSH_STALL_WINDOW = 10.0
-"""Seconds of pushing without the box getting nearer its goal after which `PushBox`
-lets go and approaches the box afresh."""
+PUSH_STALL_WINDOW = 20.0
+"""Seconds of pushing without the box getting `PUSH_PROGRESS` nearer its goal after
+which `PushBox` lets go and approaches the box afresh."""
+
+PUSH_PROGRESS = 0.1
+"""Progress, in robot radii, that counts for `PUSH_STALL_WINDOW`: a box that creeps on
+(against another, say) keeps its pushers; one that does not move at all does not."""
 
 PUSH_STALLS = 5
 """Fresh approaches after which `PushBox` gives up as stalled (its robot abandons)."""
@@ -420,7 +424,7 @@ class PushBox:
         if not self.pushing:
             self._since = None
             return False
-        if self._since is None or gap < self._best - STALL_PROGRESS * radius:
+        if self._since is None or gap < self._best - PUSH_PROGRESS * radius:
             self._best, self._since = gap, world.time
             return False
         if world.time - self._since < PUSH_STALL_WINDOW:

@@ -34,7 +34,7 @@ def prepare(path: str | Path, overrides: Overrides) -> Scenario:
     if overrides.loss is not None:
         scenario = scenario.with_loss(overrides.loss)
     if overrides.time_limit is not None:
-        scenario = replace(scenario, time_limit=overrides.time_limit)
+        scenario = replace(scenario, time_limit=overrides.time_limit).validate()
     if overrides.faults:
         scenario = scenario.with_faults(
             FaultSchedule(tuple(parse_fault(spec) for spec in overrides.faults))

@@ -17,11 +17,13 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
+import Box2D
 from jsonschema import Draft202012Validator
 
 from demircf.agent import Timing
 from demircf.mission import FieldPath, Mission, MissionError, Problem, Robot
 from demircf.mission_io import _line, _read_yaml, _schema_problem, load_mission, mission_from_data
+from sim.bodies import convex
 from sim.faults import Arrive, Crash, FaultError, FaultSchedule, OnlineTask, Trap, fault_from_data
 from sim.radio import RadioConfig
 
@@ -160,12 +162,22 @@ class Scenario:
             while robots[-1].id in {robot.id for robot in robots[:-1]}:
                 robots[-1] = replace(robots[-1], id=robots[-1].id + "x")
         try:
-            return replace(self, mission=_rebuild(self.mission, robots[:count]))
+            scenario = replace(self, mission=_rebuild(self.mission, robots[:count]))
+            problems = _cross_problems(scenario)
         except MissionError as error:
-            problems = [
-                replace(p, message=f"with --robots {count}: {p.message}") for p in error.problems
-            ]
-            raise ScenarioError(problems, self.source) from None
+            problems = list(error.problems)
+        if problems:
+            problems = [replace(p, message=f"with --robots {count}: {p.message}") for p in problems]
+            raise ScenarioError(problems, self.source)
+        return scenario
+
+    def validate(self) -> Scenario:
+        """The scenario itself, after checking what overrides may break (a time limit, a
+        robot count); raises `ScenarioError`."""
+        problems = _cross_problems(self)
+        if problems:
+            raise ScenarioError(problems, self.source)
+        return self
 
     def with_loss(self, loss: float) -> Scenario:
         """The same scenario with the radio's base loss set to `loss`."""
@@ -181,8 +193,35 @@ class Scenario:
 
 
 def scenario_warnings(scenario: Scenario) -> list[str]:
-    """What runs but deserves a word: tasks the robots present at the start cannot do
-    until late robots arrive (accepted: the mission becomes feasible then)."""
+    """What runs but deserves a word: goto tasks with nothing to reach, tasks inside an
+    obstacle, and tasks the robots present at the start cannot do until late robots
+    arrive (accepted: the mission becomes feasible then)."""
+    found = [*_idle_warnings(scenario), *_late_warnings(scenario)]
+    return found
+
+
+def _idle_warnings(scenario: Scenario) -> list[str]:
+    found = []
+    boxes = {box.id for box in scenario.boxes}
+    for task in scenario.mission.tasks:
+        info = task.relinfo
+        idle = info.location is None and info.object not in boxes
+        if scenario.controller(task.type) == "goto" and idle:
+            found.append(
+                f"task {task.id} ({task.type}) has no relinfo.location: the robot that "
+                "executes it achieves it where it stands"
+            )
+        for k, outline in enumerate(scenario.obstacles):
+            if any(
+                p is not None and _inside(p, outline) for p in (info.location, info.destination)
+            ):
+                found.append(
+                    f"task {task.id} lies inside world.obstacles[{k}]: it will be unachievable"
+                )
+    return found
+
+
+def _late_warnings(scenario: Scenario) -> list[str]:
     late = scenario.late()
     if not late:
         return []
@@ -251,7 +290,16 @@ def load_scenario(path: str | Path) -> Scenario:
 
 def _scenario(data: Any, source: str, folder: Path) -> Scenario:
     validator = Draft202012Validator(scenario_schema())
-    problems = [_schema_problem(error) for error in validator.iter_errors(data)]
+    problems = list(_non_finite(data, ()))
+    problems += [_schema_problem(error) for error in validator.iter_errors(data)]
+    if problems:
+        raise ScenarioError(problems)
+    obstacles = data.get("world", {}).get("obstacles", [])
+    problems = [
+        Problem(("world", "obstacles", index), problem)
+        for index, entry in enumerate(obstacles)
+        if (problem := _obstacle_problem(entry))
+    ]
     if problems:
         raise ScenarioError(problems)
     mission = _mission(data["mission"], folder)
@@ -327,6 +375,50 @@ def _pt(value: Any) -> Point:
     return (float(value[0]), float(value[1]))
 
 
+_INFINITE_OK: frozenset[FieldPath] = frozenset(
+    {("radio", "range_m"), ("radio", "baud"), ("timing", "max_age")}
+)
+"""Fields where infinity means "no limit"; every other number must be finite."""
+
+
+def _non_finite(data: Any, path: FieldPath) -> Any:
+    """Problems for NaN and infinite numbers anywhere in `data`."""
+    if isinstance(data, float) and not math.isfinite(data):
+        if not (data == math.inf and path in _INFINITE_OK):
+            yield Problem(path, f"must be a finite number, got {data}")
+    elif isinstance(data, Mapping):
+        for key, value in data.items():
+            yield from _non_finite(value, (*path, str(key)))
+    elif isinstance(data, list):
+        for index, value in enumerate(data):
+            yield from _non_finite(value, (*path, index))
+
+
+def _obstacle_problem(entry: Mapping[str, Any]) -> str | None:
+    """Why an obstacle entry is no simple convex polygon Box2D can take, or None."""
+    if "rect" in entry:
+        x0, y0, x1, y1 = entry["rect"]
+        return None if x0 < x1 and y0 < y1 else "a rect is [x0, y0, x1, y1] with x0 < x1, y0 < y1"
+    corners = [_pt(point) for point in entry["polygon"]]
+    most = Box2D.b2_maxPolygonVertices
+    if len(corners) > most:
+        return f"a polygon has at most {most} corners, got {len(corners)}; split it"
+    if not convex(corners) or abs(_winding(corners)) != 1:
+        return "the polygon is not convex (or crosses itself, or has collinear corners); split it"
+    return None
+
+
+def _winding(corners: list[Point]) -> int:
+    """How many times the polygon's edges turn round: ±1 for a simple polygon."""
+    total = 0.0
+    for index, (ax, ay) in enumerate(corners):
+        bx, by = corners[(index + 1) % len(corners)]
+        cx, cy = corners[(index + 2) % len(corners)]
+        turn = math.atan2(by - ay, bx - ax) - math.atan2(cy - by, cx - bx)
+        total += (turn + math.pi) % (2.0 * math.pi) - math.pi
+    return round(total / (2.0 * math.pi))
+
+
 def _obstacle(entry: Mapping[str, Any]) -> tuple[Point, ...]:
     if "rect" in entry:
         x0, y0, x1, y1 = entry["rect"]
@@ -366,7 +458,121 @@ def _cross_problems(scenario: Scenario) -> list[Problem]:
             problems.append(Problem(("world", "boxes"), message))
     if not math.isfinite(scenario.time_limit):
         problems.append(Problem(("time_limit",), "must be finite"))
+    problems += _limit_problems(scenario)
+    problems += _body_problems(scenario)
+    problems += _controller_problems(scenario)
     return problems
+
+
+MAX_STEPS = 2_000_000
+"""The most physics steps (time_limit / dt) one run may take."""
+
+MAX_BODIES = 2_000
+"""The most bodies (robots, boxes, items, mines, divers) a world may hold."""
+
+
+def _limit_problems(scenario: Scenario) -> list[Problem]:
+    """Ticks and steps: dt no longer than the tick, and a bounded number of steps."""
+    problems = []
+    if scenario.dt > scenario.tick:
+        problems.append(Problem(("dt",), f"dt {scenario.dt} exceeds the tick {scenario.tick}"))
+    if scenario.time_limit <= 0:
+        problems.append(Problem(("time_limit",), "must be > 0"))
+    steps = scenario.time_limit / scenario.dt
+    if steps > MAX_STEPS:
+        problems.append(
+            Problem(
+                ("dt",),
+                f"time_limit / dt = {steps:.3g} physics steps, more than {MAX_STEPS:,}: "
+                "raise dt or lower the time limit",
+            )
+        )
+    return problems
+
+
+def _body_problems(scenario: Scenario) -> list[Problem]:
+    """Unique body ids; robots that fit in the world, outside the obstacles."""
+    problems: list[Problem] = []
+    width, height = scenario.size
+    named: dict[str, str] = {}
+    groups = [
+        ("robots", [robot.id for robot in scenario.mission.robots]),
+        ("world.boxes", [box.id for box in scenario.boxes]),
+        ("world.items", [item.id for item in scenario.items]),
+        ("world.mines", [mine.id for mine in scenario.mines]),
+        ("world.divers", [diver.id for diver in scenario.divers]),
+    ]
+    for group, ids in groups:
+        for name in ids:
+            if name in named:
+                where = ("world",) if group.startswith("world") else ("mission",)
+                message = f"duplicate body id {name!r} (in {named[name]} and {group})"
+                problems.append(Problem(where, message))
+            named.setdefault(name, group)
+    if len(named) > MAX_BODIES:
+        problems.append(Problem((), f"{len(named)} bodies, more than {MAX_BODIES}"))
+    for index, robot in enumerate(scenario.mission.robots):
+        path: FieldPath = ("mission", "robots", index, "start")
+        radius = scenario.body(robot.id).radius
+        x, y = robot.start
+        if not (radius <= x <= width - radius and radius <= y <= height - radius):
+            message = (
+                f"robot {robot.id} (radius {radius:g}) at {list(robot.start)} does not fit "
+                f"in the {width:g} x {height:g} world"
+            )
+            problems.append(Problem(path, message))
+        for k, outline in enumerate(scenario.obstacles):
+            if _inside(robot.start, outline):
+                message = f"robot {robot.id} starts inside world.obstacles[{k}]"
+                problems.append(Problem(path, message))
+    return problems
+
+
+def _controller_problems(scenario: Scenario) -> list[Problem]:
+    """Tasks whose controller lacks what it works on (an item, a diver, an area, a
+    location), and online tasks outside the world or of a type a point cannot make."""
+    problems: list[Problem] = []
+    items = {item.id for item in scenario.items}
+    divers = {diver.id for diver in scenario.divers}
+    for index, task in enumerate(scenario.mission.tasks):
+        path: FieldPath = ("mission", "tasks", index, "relinfo")
+        info, kind = task.relinfo, scenario.controller(task.type)
+        if kind == "carry" and info.object not in items:
+            message = (
+                f"task {task.id} ({task.type}) carries {info.object!r}, which is no world item"
+            )
+            problems.append(Problem((*path, "object"), message))
+        elif kind == "intercept" and info.object not in divers:
+            message = f"task {task.id} ({task.type}) chases {info.object!r}, which is no diver"
+            problems.append(Problem((*path, "object"), message))
+        elif kind == "cover" and not info.area:
+            problems.append(Problem(path, f"task {task.id} ({task.type}) needs an area"))
+        elif kind == "spiral" and info.location is None:
+            problems.append(Problem(path, f"task {task.id} ({task.type}) needs a location"))
+    world = scenario.mission.world
+    for index, fault in enumerate(scenario.faults.faults):
+        if not isinstance(fault, OnlineTask) or fault.location is None:
+            continue
+        path = ("faults", index)
+        if world is not None and not world.contains(fault.location):
+            message = f"the online task's location {list(fault.location)} is outside the world"
+            problems.append(Problem(path, message))
+        if scenario.controller(fault.type) not in ("goto", "spiral"):
+            message = f"an online {fault.type} task needs more than a location"
+            problems.append(Problem(path, message))
+    return problems
+
+
+def _inside(point: Point, outline: tuple[Point, ...]) -> bool:
+    """Whether `point` lies strictly inside the convex polygon `outline`."""
+    sides = set()
+    for index, (ax, ay) in enumerate(outline):
+        bx, by = outline[(index + 1) % len(outline)]
+        cross = (bx - ax) * (point[1] - ay) - (by - ay) * (point[0] - ax)
+        if cross == 0.0:
+            return False
+        sides.add(cross > 0.0)
+    return len(sides) == 1
 
 
 def _members(fault: object) -> list[str]:

@@ -434,11 +434,11 @@ def test_json_errors_name_the_file_field_path_and_line(tmp_path: Path) -> None:
     )
 
 
-def test_json_that_yaml_cannot_read_still_gets_field_paths_without_lines(tmp_path: Path) -> None:
+def test_tab_indented_json_gets_field_paths_and_lines(tmp_path: Path) -> None:
     text = '{\n\t"robots": [{"id": "R1", "speed": 1, "start": [0, 0]}],\n\t"tasks": [{"id": 0, '
     text += '"type": "A", "deplist": ["H4"]}]\n}\n'
     path = write(tmp_path, text, "tabs.json")
-    assert error_of(path) == f"{path}: tasks[0].deplist[0]: unknown task id 4 (known ids: 0)"
+    assert error_of(path) == f"{path}:3: tasks[0].deplist[0]: unknown task id 4 (known ids: 0)"
 
 
 def test_json_syntax_error_gives_its_line(tmp_path: Path) -> None:
