@@ -470,6 +470,14 @@ MAX_STEPS = 2_000_000
 MAX_BODIES = 2_000
 """The most bodies (robots, boxes, items, mines, divers) a world may hold."""
 
+MAX_ROBOTS = 50
+"""The most robots a simulated run may have: every tick each agent runs and every
+broadcast reaches every robot, so the work grows with the square of the team (about
+20 s of wall time for 20 simulated seconds of 30 robots)."""
+
+MAX_PAIRS = 50_000
+"""The most robot x task pairs a simulated run may have (each agent weighs every task)."""
+
 
 def _limit_problems(scenario: Scenario) -> list[Problem]:
     """Ticks and steps: dt no longer than the tick, and a bounded number of steps."""
@@ -478,6 +486,17 @@ def _limit_problems(scenario: Scenario) -> list[Problem]:
         problems.append(Problem(("dt",), f"dt {scenario.dt} exceeds the tick {scenario.tick}"))
     if scenario.time_limit <= 0:
         problems.append(Problem(("time_limit",), "must be > 0"))
+    robots, tasks = len(scenario.mission.robots), len(scenario.mission.tasks)
+    if robots > MAX_ROBOTS:
+        message = (
+            f"{robots} robots, more than the {MAX_ROBOTS} the simulator runs in reasonable time"
+        )
+        problems.append(Problem(("mission", "robots"), message))
+    elif robots * tasks > MAX_PAIRS:
+        message = (
+            f"{robots} robots x {tasks} tasks = {robots * tasks:,} pairs, more than {MAX_PAIRS:,}"
+        )
+        problems.append(Problem(("mission", "tasks"), message))
     steps = scenario.time_limit / scenario.dt
     if steps > MAX_STEPS:
         problems.append(
@@ -549,6 +568,11 @@ def _controller_problems(scenario: Scenario) -> list[Problem]:
             problems.append(Problem(path, f"task {task.id} ({task.type}) needs an area"))
         elif kind == "spiral" and info.location is None:
             problems.append(Problem(path, f"task {task.id} ({task.type}) needs a location"))
+    for index, rule in enumerate(scenario.discover):
+        if not any(rule.reqcap <= robot.capabilities for robot in scenario.mission.robots):
+            caps = ", ".join(sorted(rule.reqcap))
+            message = f"no robot has {caps} for the {rule.type} tasks this rule makes"
+            problems.append(Problem(("discover", index, "reqcap"), message))
     world = scenario.mission.world
     for index, fault in enumerate(scenario.faults.faults):
         if not isinstance(fault, OnlineTask) or fault.location is None:

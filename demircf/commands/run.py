@@ -29,9 +29,6 @@ def add_scenario_options(parser: argparse.ArgumentParser, optional: bool = False
     parser.add_argument("--time-limit", type=float, help="simulated seconds at most")
 
 
-MAX_ROBOTS = 200
-"""The most robots `--robots` asks for (every robot ticks its agent and physics)."""
-
 MAX_TIME_LIMIT = 86_400.0
 """The longest `--time-limit`: one simulated day."""
 
@@ -91,8 +88,10 @@ def load(args: argparse.Namespace, command: str) -> Any:
 
 def option_problem(args: argparse.Namespace) -> str | None:
     """What is wrong with the shared options, if anything."""
+    from sim.scenario import MAX_ROBOTS
+
     if args.robots is not None and not 1 <= args.robots <= MAX_ROBOTS:
-        return f"--robots must be in 1..{MAX_ROBOTS}"
+        return f"--robots must be in 1..{MAX_ROBOTS} (the simulator's bound on the team)"
     if args.loss is not None and not 0.0 <= args.loss <= 1.0:
         return "--loss must be in [0, 1]"
     limit = args.time_limit

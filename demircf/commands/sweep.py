@@ -42,12 +42,23 @@ def register(sub: Any) -> None:
     parser.set_defaults(run=run)
 
 
+MAX_SEEDS = 10_000
+"""The most seeds one sweep runs."""
+
+
 def seeds(text: str) -> list[int]:
-    """``1..5`` or ``1,4,9``."""
+    """``1..5`` or ``1,4,9``; ValueError when unreadable, empty or more than `MAX_SEEDS`."""
     if ".." in text:
-        low, _, high = text.partition("..")
-        return list(range(int(low), int(high) + 1))
-    return [int(part) for part in text.split(",")]
+        first, _, last = text.partition("..")
+        low, high = int(first), int(last)
+        count = high - low + 1
+        chosen = range(low, high + 1) if 0 < count <= MAX_SEEDS else None
+    else:
+        chosen = [int(part) for part in text.split(",")]
+        count = len(chosen)
+    if chosen is None or not 0 < count <= MAX_SEEDS:
+        raise ValueError(f"{count} seeds; a sweep runs 1 to {MAX_SEEDS}")
+    return list(chosen)
 
 
 def _one(job: tuple[Any, int]) -> dict[str, Any]:
@@ -63,11 +74,24 @@ def _one(job: tuple[Any, int]) -> dict[str, Any]:
 
 def run(args: argparse.Namespace) -> int:
     """Run the batch, write the CSV and print the table."""
+    from sim.outputs import writable_problem
+
     try:
         chosen = seeds(args.seeds)
+    except ValueError as error:
+        print(f"demircf sweep: --seeds reads A..B or A,B,C: {error}", file=sys.stderr)
+        return 2
+    try:
         losses = [float(p) for p in args.losses.split(",")] if args.losses else [args.loss]
     except ValueError:
-        print("demircf sweep: --seeds reads A..B or A,B,C; --losses a comma list", file=sys.stderr)
+        print("demircf sweep: --losses reads a comma list of numbers", file=sys.stderr)
+        return 2
+    if args.jobs < 1:
+        print("demircf sweep: --jobs must be at least 1", file=sys.stderr)
+        return 2
+    problem = writable_problem(args.out)
+    if problem:
+        print(f"demircf sweep: --out {args.out}: {problem}", file=sys.stderr)
         return 2
     batches = []
     for loss in losses:
