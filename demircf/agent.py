@@ -70,6 +70,10 @@ _OPEN = frozenset({TaskState.AVAILABLE, TaskState.UNCERTAIN})
 CostModel = Callable[[Task], float]
 """A robot's own cost for a task, e.g. from `demircf.costs`; lower is better."""
 
+ABANDON_PENALTY = 1e6
+"""Added to the robot's own cost of a task it abandoned, during the back-off: its bids
+lose to any other robot's, so that another takes the task over (`abandon_task`)."""
+
 _EXECUTING = frozenset({TaskState.SELF_INEXEC_WAIT_SYNC, TaskState.SELF_INEXEC})
 """States in which the robot sends EXECUTING heartbeats (spec `RobotBroadcastExecuting`)."""
 
@@ -253,7 +257,8 @@ class RobotAgent:
     def cost(self, robot: str, task: int) -> float:
         """Spec `Cost[robot][t]` as this robot knows it: its own, or the last one heard."""
         if robot == self.me:
-            return self._own_cost(self.specs[task])
+            penalty = ABANDON_PENALTY if self.shunned.get(task, -math.inf) > self.now else 0.0
+            return self._own_cost(self.specs[task]) + penalty
         return self.known_costs.get((robot, task), math.inf)
 
     def costliest(self, robots: Set[str], task: int) -> str:
@@ -424,9 +429,11 @@ class RobotAgent:
 
         The `Abandon` rows make the task available with no owner, send CANCEL_EXEC to
         all and TERMINATE_COAL to the members and clear the coalition, so that another
-        robot can take the task over. The robot itself does not select the task again
-        for `back_off` seconds (default: `timing.holder_timeout`). Returns the copies to
-        send; none when the task is in no state the rows start from.
+        robot can take the task over. For `back_off` seconds (default:
+        `timing.holder_timeout`) the robot does not select the task again and bids for it
+        at its cost plus `ABANDON_PENALTY`, so that it wins the task back only if no other
+        robot bids. Returns the copies to send; none when the task is in no state the
+        rows start from.
         """
         self.now = max(self.now, now)
         if task not in self.tasks:

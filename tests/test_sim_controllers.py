@@ -214,13 +214,24 @@ def test_the_box_depth_is_taken_on_the_robots_own_line_of_push() -> None:
     assert box_depth((0.2, 0.2), math.pi / 4, (1.0, 0.0), 0.5) == pytest.approx(0.0, abs=1e-9)
 
 
-def test_goto_gives_up_on_a_goal_it_cannot_get_near_as_stalled() -> None:
+def test_goto_gives_up_on_a_goal_its_body_cannot_get_near_as_unreachable() -> None:
+    # On the world's edge: the robot stalls against the wall, re-plans once, and the
+    # goal lies in the static geometry grown by its clearance, for good.
     world = World(seed=0, size=(5.0, 5.0))
     robot(world, "r", (4.0, 2.5))
     go = GoTo("r", (5.0, 2.5), tolerance=0.01)
-    assert run(world, {"r": go}, 60.0) == {"r": FAILED("stalled")}
+    assert run(world, {"r": go}, 60.0) == {"r": FAILED("unreachable")}
     assert go._replanned
     assert world.time < 30.0
+
+
+def test_goto_gives_up_as_stalled_when_its_robot_cannot_move() -> None:
+    world = World(seed=0, size=(5.0, 5.0))
+    robot(world, "r", (1.0, 2.5))
+    world.trap("r", 100.0)
+    go = GoTo("r", (4.0, 2.5))
+    assert run(world, {"r": go}, 60.0) == {"r": FAILED("stalled")}
+    assert go._replanned and world.time < 30.0
 
 
 def test_coverage_skips_sweep_points_it_stalls_short_of() -> None:
