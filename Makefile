@@ -5,7 +5,7 @@ VPY       := $(VENV)/bin/python
 STAMP     := $(VENV)/.installed
 TLA_STAMP := $(VENV)/.tla-path
 
-.PHONY: help setup check check-liveness generate test lint fuzz demo clean
+.PHONY: help setup check check-liveness generate test lint fuzz faults demo clean
 
 help: ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  %-10s %s\n", $$1, $$2}'
@@ -42,6 +42,10 @@ test: setup ## lint, drift check, model checking, mutants and the Python tests
 N ?= 2000
 fuzz: setup ## fuzz message orderings and faults with N examples (make fuzz N=2000)
 	FUZZ_EXAMPLES=$(N) FUZZ_PROGRESS=1 $(VPY) -m pytest -q -s tests/test_fuzz_protocol.py
+
+faults: N = 200
+faults: $(STAMP) ## random fault-injection campaign of N runs over the CI scenarios (make faults N=200)
+	$(VPY) -m demircf campaign --runs $(N) --jobs $(or $(JOBS),2) --out out/faults
 
 demo: setup ## run the reference scenario (MTRP 3x10, R3 fails) in the simulator
 	$(VPY) -m demircf run scenarios/reference.yaml --seed 1 --out out/demo

@@ -6,6 +6,7 @@ import argparse
 import csv
 import statistics
 import sys
+from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
@@ -52,11 +53,11 @@ def seeds(text: str) -> list[int]:
         first, _, last = text.partition("..")
         low, high = int(first), int(last)
         count = high - low + 1
-        chosen = range(low, high + 1) if 0 < count <= MAX_SEEDS else None
+        chosen: Sequence[int] = range(low, high + 1) if 0 < count <= MAX_SEEDS else ()
     else:
         chosen = [int(part) for part in text.split(",")]
         count = len(chosen)
-    if chosen is None or not 0 < count <= MAX_SEEDS:
+    if not 0 < count <= MAX_SEEDS:
         raise ValueError(f"{count} seeds; a sweep runs 1 to {MAX_SEEDS}")
     return list(chosen)
 
