@@ -99,7 +99,8 @@ def run(args: argparse.Namespace) -> int:
     print(format_table(table))
     print(f"{len(failing)} failing run(s) of {len(outcomes)}; rows: {args.out / 'campaign.csv'}")
     for path in saved:
-        print(f"failure: {path['file']}: {' '.join(path['faults']) or '(no fault)'}")
+        loss = "" if path["loss"] is None else f" (base loss {path['loss']})"
+        print(f"failure: {path['file']}: {' '.join(path['faults']) or '(no fault)'}{loss}")
     return 1 if failing else 0
 
 
@@ -238,7 +239,7 @@ def _save_failures(
         }
         name = f"{outcome.case.index:05d}-{Path(case.scenario).stem}.json"
         (folder / name).write_text(json.dumps(record, indent=1) + "\n", encoding="utf-8")
-        saved.append({"file": str(folder / name), "faults": record["faults"]})
+        saved.append({"file": str(folder / name), "faults": record["faults"], "loss": case.loss})
     return saved
 
 
