@@ -13,10 +13,12 @@ completion. `execute` runs one case and applies the oracles of `sim.oracles`.
 from __future__ import annotations
 
 import functools
+import hashlib
+import json
 import random
 import traceback
 from collections.abc import Iterable, Sequence
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -75,6 +77,7 @@ class Case:
     faults: tuple[str, ...] = ()
     loss: float | None = None
     feasibility: str = "feasible"
+    repeat: bool = False
 
     def overrides(self) -> Overrides:
         """The overrides `sim.outputs.prepare` applies for this case."""
@@ -352,10 +355,11 @@ def _outside(point: tuple[float, float], outline: list[tuple[float, float]], pad
 
 
 def draw_cases(
-    scenarios: Sequence[str], runs: int, seed: int, classes: Sequence[str]
+    scenarios: Sequence[str], runs: int, seed: int, classes: Sequence[str], repeat: int = 0
 ) -> list[Case]:
     """`runs` cases, round-robin over the scenarios and, every round, the next class;
-    each drawn from its own stream of the master `seed` (same arguments, same cases)."""
+    each drawn from its own stream of the master `seed` (same arguments, same cases).
+    The first `repeat` cases run twice, to check that their traces are equal."""
     cases = []
     for index in range(runs):
         path = scenarios[index % len(scenarios)]
@@ -363,30 +367,20 @@ def draw_cases(
         rng = random.Random(f"{seed}:{index}")
         drawer = Drawer(_base(path), rng, nominal_time(path))
         drawer.draw(kind)
-        case = Case(index, path, kind, rng.randint(1, 2**31 - 1), tuple(drawer.faults), drawer.loss)
-        cases.append(_judged(case))
+        run_seed = rng.randint(1, 2**31 - 1)
+        case = Case(index, path, kind, run_seed, tuple(drawer.faults), drawer.loss)
+        cases.append(replace(_judged(case), repeat=index < repeat))
     return cases
 
 
 def _judged(case: Case) -> Case:
     """`case` with the feasibility its whole fault schedule gives."""
-    scenario = prepare(case.scenario, case.overrides())
-    return Case(
-        case.index,
-        case.scenario,
-        case.fault_class,
-        case.seed,
-        case.faults,
-        case.loss,
-        feasibility(scenario),
-    )
+    return replace(case, feasibility=feasibility(prepare(case.scenario, case.overrides())))
 
 
 def with_faults(case: Case, faults: Sequence[str], loss: float | None) -> Case:
     """`case` with another fault list and base loss, judged again."""
-    return _judged(
-        Case(case.index, case.scenario, case.fault_class, case.seed, tuple(faults), loss)
-    )
+    return _judged(replace(case, faults=tuple(faults), loss=loss))
 
 
 # ---- running ----
@@ -414,7 +408,18 @@ def execute(case: Case) -> Outcome:
     outcome.tasks_total = int(summary["tasks_total"])
     outcome.tasks_achieved = int(summary["tasks_achieved"])
     outcome.findings = judge(case.feasibility, summary, result.trace, watch)
+    if case.repeat:
+        again = Run(prepare(case.scenario, case.overrides()), case.seed).run()
+        if digest(again.trace) != digest(result.trace):
+            detail = "the same scenario, seed and faults gave another trace"
+            outcome.findings.append(Finding("nondeterminism", detail))
     return outcome
+
+
+def digest(trace: Sequence[dict[str, Any]]) -> str:
+    """A fingerprint of a trace, as `sim.tracing.write_jsonl` would write it."""
+    text = "\n".join(json.dumps(r, sort_keys=True, separators=(",", ":")) for r in trace)
+    return hashlib.sha256(text.encode()).hexdigest()
 
 
 def loss_of(case: Case) -> float:

@@ -11,6 +11,8 @@
   achieved is absorbing.
 - ``replay``: a belief change of the trace is no row of the generated tables
   (`sim.tracing.replay_problems`).
+- ``nondeterminism``: a run repeated with the same scenario, seed and faults gave
+  another trace (checked on the campaign's first ``--repeat`` runs).
 """
 
 from __future__ import annotations
@@ -24,7 +26,7 @@ from demircf.standin import StandIn
 from sim.runner import Run
 from sim.tracing import Record, replay_problems
 
-ORACLES = ("exception", "incomplete", "false_completion", "safety", "replay")
+ORACLES = ("exception", "incomplete", "false_completion", "safety", "replay", "nondeterminism")
 """The oracle names, in the order tables show them."""
 
 KEEP = 5

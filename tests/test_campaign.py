@@ -96,6 +96,15 @@ def test_the_exception_oracle_catches_an_error_of_the_run(monkeypatch) -> None:
     assert "ZeroDivisionError: boom" in outcome.findings[0].detail
 
 
+def test_the_nondeterminism_oracle_compares_the_traces_of_a_repeated_run(monkeypatch) -> None:
+    case = Case(0, S1, "crash", 1, ("crash:R2@5",), repeat=True)
+    assert execute(case).findings == []
+    digests = iter(["one", "two"])
+    monkeypatch.setattr("sim.campaign.digest", lambda trace: next(digests))
+    assert execute(case).oracles() == ["nondeterminism"]
+    assert [c.repeat for c in draw_cases([S1], 4, 1, ["trap"], repeat=2)] == [1, 1, 0, 0]
+
+
 def test_ddmin_finds_a_one_minimal_failing_subset() -> None:
     calls = []
 

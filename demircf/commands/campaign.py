@@ -59,6 +59,12 @@ def register(sub: Any) -> None:
         "--shrink-budget", type=int, default=40, help="runs at most to shrink one failure (40)"
     )
     parser.add_argument("--no-shrink", action="store_true", help="save failures unshrunk")
+    parser.add_argument(
+        "--repeat",
+        type=int,
+        default=5,
+        help="run the first K runs twice and check their traces are equal (5)",
+    )
     parser.add_argument("--out", type=Path, default=Path("out/campaign"), help="output folder")
     parser.set_defaults(run=run)
 
@@ -77,7 +83,7 @@ def run(args: argparse.Namespace) -> int:
     if problem:
         print(f"demircf campaign: --out {args.out}: {problem}", file=sys.stderr)
         return 2
-    cases = _draw(scenarios, args.runs, args.seed, classes)
+    cases = _draw(scenarios, args.runs, args.seed, classes, args.repeat)
     if cases is None:
         return 2
     progress = sys.stderr.isatty()
@@ -117,8 +123,9 @@ def _arguments(args: argparse.Namespace) -> tuple[list[str], list[str]] | None:
     if not 1 <= args.runs <= MAX_RUNS:
         print(f"demircf campaign: --runs must be in 1..{MAX_RUNS}", file=sys.stderr)
         return None
-    if args.jobs < 1 or args.shrink_budget < 0:
-        print("demircf campaign: --jobs must be >= 1, --shrink-budget >= 0", file=sys.stderr)
+    if args.jobs < 1 or args.shrink_budget < 0 or args.repeat < 0:
+        message = "--jobs must be >= 1, --shrink-budget and --repeat >= 0"
+        print(f"demircf campaign: {message}", file=sys.stderr)
         return None
     if args.address and args.engine != "ray":
         print("demircf campaign: --address needs --engine ray", file=sys.stderr)
@@ -137,11 +144,11 @@ def _arguments(args: argparse.Namespace) -> tuple[list[str], list[str]] | None:
     return [str(p) for p in paths], classes
 
 
-def _draw(scenarios: list[str], runs: int, seed: int, classes: list[str]) -> Any:
+def _draw(scenarios: list[str], runs: int, seed: int, classes: list[str], repeat: int) -> Any:
     from sim.campaign import draw_cases
 
     try:
-        return draw_cases(scenarios, runs, seed, classes)
+        return draw_cases(scenarios, runs, seed, classes, repeat)
     except ValueError as error:
         print(error, file=sys.stderr)
         return None
@@ -190,6 +197,7 @@ def format_table(table: dict[str, Any]) -> str:
     from sim.oracles import ORACLES
 
     short = {
+        "nondeterminism": "nondet",
         "exception": "exc",
         "incomplete": "inc",
         "false_completion": "false",
