@@ -2,8 +2,10 @@
 
 `GoTo` plans once over the static obstacles (a grid A* with the robot's clearance,
 line-of-sight shortcuts) and follows the waypoints; a goal in another connected part
-of the free space fails as "unreachable", which the agent reports as UNACHIEVABLE
-(§5.5.3). `PushBox` pushes from behind the box relative to its goal, several robots
+of the free space, or one a crashed robot's body covers, fails as "unreachable", which
+the agent reports as UNACHIEVABLE (§5.5.3); a goal it stops getting closer to for
+other reasons fails as "stalled", and the robot abandons the task. `PushBox` pushes
+from behind the box relative to its goal, several robots
 at lateral offsets together (§7.3). `SpiralSearch` follows the Archimedean spiral
 r = a + b·θ until the object is found or the deadline passes (§5.4).
 """
@@ -34,6 +36,17 @@ STALL_WINDOW = 5.0
 
 STALL_PROGRESS = 0.5
 """Progress, in robot radii of remaining path, that counts as getting closer."""
+
+PUSH_STALL_WINDOW = 20.0
+"""Seconds of pushing without the box getting `PUSH_PROGRESS` nearer its goal after
+which `PushBox` lets go and approaches the box afresh."""
+
+PUSH_PROGRESS = 0.1
+"""Progress, in robot radii, that counts for `PUSH_STALL_WINDOW`: a box that creeps on
+(against another, say) keeps its pushers; one that does not move at all does not."""
+
+PUSH_STALLS = 5
+"""Fresh approaches after which `PushBox` gives up as stalled (its robot abandons)."""
 
 PUSH_CONE = math.radians(15.0)
 """How far off the normal of the face it touches a robot pushes: inside the cone that
@@ -320,7 +333,7 @@ class GoTo:
             self._mark, self._since = remaining, world.time
         elif world.time - self._since >= STALL_WINDOW:
             if self._replanned:
-                return FAILED("stalled")
+                return FAILED("unreachable" if self._goal_blocked(world) else "stalled")
             self._replanned = True
             self.waypoints = self._plan(world, here, around_boxes=True)
             if self.waypoints is None:
@@ -340,6 +353,12 @@ class GoTo:
             speed = approach_speed(world, self.robot, distance(here, target))
         head_for(world, self.robot, target, speed)
         return RUNNING
+
+    def _goal_blocked(self, world: World) -> bool:
+        """Whether the goal itself lies in the static geometry grown by the robot's
+        clearance (a crashed robot's body on it, say): no robot can ever get there."""
+        grid = planner(world, _clearance(world.robots[self.robot].radius))
+        return not grid._is_free(self.point)
 
     def _remaining(self, here: Point) -> float:
         """Length of the path left: to the next waypoint, then along the rest."""
@@ -394,6 +413,25 @@ class PushBox:
         self.tolerance = tolerance
         self.approach: GoTo | None = None
         self.pushing = False
+        self._best = math.inf
+        self._since: float | None = None
+        self._stalls = 0
+
+    def _stalled(self, world: World, gap: float, radius: float) -> bool:
+        """Whether a push that has stopped bringing the box nearer its goal for
+        `PUSH_STALL_WINDOW` s should start over: the robot lets go and approaches the
+        box afresh (from behind it as it lies now)."""
+        if not self.pushing:
+            self._since = None
+            return False
+        if self._since is None or gap < self._best - PUSH_PROGRESS * radius:
+            self._best, self._since = gap, world.time
+            return False
+        if world.time - self._since < PUSH_STALL_WINDOW:
+            return False
+        self._stalls += 1
+        self.pushing, self.approach, self._since = False, None, None
+        return True
 
     def _against_occupant(self, world: World) -> bool:
         """Whether the box touches another box that already lies at the goal: the spot
@@ -444,6 +482,8 @@ class PushBox:
             self.pushing = False
         if not self.pushing and in_place:
             self.pushing, self.approach = True, None
+        if self._stalled(world, gap, robot.radius) and self._stalls >= PUSH_STALLS:
+            return FAILED("stalled")
         if self.pushing:
             steer = -lateral / max(robot.radius, 1e-9)
             _, normal = back_face(box.size, angle, (dx, dy), lateral + self.offset)

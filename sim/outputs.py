@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import tempfile
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -33,7 +34,7 @@ def prepare(path: str | Path, overrides: Overrides) -> Scenario:
     if overrides.loss is not None:
         scenario = scenario.with_loss(overrides.loss)
     if overrides.time_limit is not None:
-        scenario = replace(scenario, time_limit=overrides.time_limit)
+        scenario = replace(scenario, time_limit=overrides.time_limit).validate()
     if overrides.faults:
         scenario = scenario.with_faults(
             FaultSchedule(tuple(parse_fault(spec) for spec in overrides.faults))
@@ -46,6 +47,18 @@ def write_jsonl(path: Path, records: list[dict[str, Any]]) -> None:
     with open(path, "w", encoding="utf-8") as out:
         for record in records:
             out.write(json.dumps(record, sort_keys=True, separators=(",", ":")) + "\n")
+
+
+def writable_problem(out: Path) -> str | None:
+    """Why output folder `out` cannot be written (None: it can), checked before a run by
+    creating it and a probe file in it."""
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=out):
+            pass
+    except OSError as error:
+        return f"cannot write there: {error.strerror or error}"
+    return None
 
 
 def run_to(

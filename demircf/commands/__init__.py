@@ -6,6 +6,7 @@ from collections.abc import Callable
 from typing import Any
 
 from demircf.commands import (
+    campaign,
     check_trace,
     coverage,
     generate,
@@ -20,6 +21,7 @@ from demircf.commands import (
 COMMANDS: list[Callable[[Any], None]] = [
     run.register,
     sweep.register,
+    campaign.register,
     tsp.register,
     mission.register,
     generate.register,
