@@ -24,6 +24,8 @@ from demircf.routing import construct_route, improve, route_length
 from demircf.tsplib import load_tsplib
 
 DEFAULT_DATA = Path(__file__).resolve().parents[2] / "shared" / "data" / "tsplib"
+REPAIR_KICKS = 1000
+"""Double-bridge kicks of the iterated repair (`demircf tsp --improve`'s default)."""
 TOLERANCE_PERCENT = 0.5
 """Largest accepted gap between our plain FAC length and the thesis's, in percent."""
 
@@ -45,6 +47,7 @@ class Row:
     thesis_fac: float
     fac: float
     fac_improved: float
+    fac_repaired: float
     cc: float
     optimum: float
 
@@ -59,6 +62,7 @@ class Row:
             "thesis_fac_dev": percent_above(self.thesis_fac, self.optimum),
             "fac_dev": percent_above(self.fac, self.optimum),
             "fac_improved_dev": percent_above(self.fac_improved, self.optimum),
+            "fac_repaired_dev": percent_above(self.fac_repaired, self.optimum),
             "cc_dev": percent_above(self.cc, self.optimum),
         }
 
@@ -73,7 +77,7 @@ def percent_above(value: float, reference: float) -> float:
 
 
 def measure(data: Path) -> list[Row]:
-    """Route every Table 5.1 instance with FAC, FAC + improve and CC."""
+    """Route every Table 5.1 instance with FAC, FAC + improve, FAC + repair and CC."""
     rows = []
     for name, thesis_fac, optimum in THESIS_TABLE_5_1:
         points = load_tsplib(data / f"{name}.tsp").points
@@ -85,6 +89,7 @@ def measure(data: Path) -> list[Row]:
                 thesis_fac=thesis_fac,
                 fac=route_length(points, fac_route),
                 fac_improved=route_length(points, improve(points, fac_route)),
+                fac_repaired=route_length(points, improve(points, fac_route, kicks=REPAIR_KICKS)),
                 cc=route_length(points, construct_route(points, "cc")),
                 optimum=optimum,
             )
@@ -96,10 +101,11 @@ def render(rows: Sequence[Row]) -> str:
     """Table 5.1 as aligned text: the lengths, then their deviations from the optimum."""
     lengths = (
         f"{'instance':<10}{'n':>4}{'thesis FAC':>12}{'our FAC':>11}{'vs thesis':>11}"
-        f"{'our FAC+improve':>17}{'our CC':>11}{'optimum':>11}"
+        f"{'our FAC+improve':>17}{'our FAC+repair':>16}{'our CC':>11}{'optimum':>11}"
     )
     deviations = (
-        f"{'instance':<10}{'thesis FAC':>12}{'our FAC':>11}{'our FAC+improve':>17}{'our CC':>11}"
+        f"{'instance':<10}{'thesis FAC':>12}{'our FAC':>11}{'our FAC+improve':>17}"
+        f"{'our FAC+repair':>16}{'our CC':>11}"
     )
     lines = [
         f"Table 5.1: one robot, open loop from node 1, Euclidean distances, alpha = {FAC_ALPHA}",
@@ -111,7 +117,8 @@ def render(rows: Sequence[Row]) -> str:
     for row in rows:
         lines.append(
             f"{row.instance:<10}{row.n:>4}{row.thesis_fac:>12.2f}{row.fac:>11.2f}"
-            f"{_signed(row.fac_vs_thesis):>11}{row.fac_improved:>17.2f}{row.cc:>11.2f}"
+            f"{_signed(row.fac_vs_thesis):>11}{row.fac_improved:>17.2f}"
+            f"{row.fac_repaired:>16.2f}{row.cc:>11.2f}"
             f"{row.optimum:>11.2f}"
         )
     lines += ["", "deviation from the thesis's optimum", deviations, "-" * len(deviations)]
@@ -119,13 +126,16 @@ def render(rows: Sequence[Row]) -> str:
         dev = row.deviations()
         lines.append(
             f"{row.instance:<10}{_signed(dev['thesis_fac_dev']):>12}{_signed(dev['fac_dev']):>11}"
-            f"{_signed(dev['fac_improved_dev']):>17}{_signed(dev['cc_dev']):>11}"
+            f"{_signed(dev['fac_improved_dev']):>17}{_signed(dev['fac_repaired_dev']):>16}"
+            f"{_signed(dev['cc_dev']):>11}"
         )
     lines += [
         "",
         "thesis FAC and optimum: Table 5.1 (which truncates its deviations to 6.5, 7.37, "
         "10.94, 15.24).",
         "our FAC+improve: our FAC route repaired by 2-opt and Or-opt to a local optimum.",
+        f"our FAC+repair: the same, iterated with {REPAIR_KICKS} double-bridge kicks "
+        "(demircf tsp --improve).",
     ]
     return "\n".join(lines)
 
@@ -148,6 +158,7 @@ def write_plot(rows: Sequence[Row], path: Path) -> bool:
         "thesis FAC": "thesis_fac_dev",
         "our FAC": "fac_dev",
         "our FAC + improve": "fac_improved_dev",
+        "our FAC + repair": "fac_repaired_dev",
         "our CC": "cc_dev",
     }
     width = 0.8 / len(series)

@@ -7,7 +7,8 @@ CC (Eq. 5.3) or FAC (Eq. 5.4) cost, visits it and repeats from there (Algorithm 
 again whenever its world knowledge changes). It does not return to the start.
 
 `improve` repairs such a route by 2-opt and Or-opt moves on the open path until no move
-shortens it. Table 5.1 applies no such repair (§5.5.1); the thesis points to these
+shortens it, and optionally iterates that repair from double-bridge kicks (iterated local
+search, the perturbation of iterated Lin-Kernighan). Table 5.1 applies no such repair (§5.5.1); the thesis points to these
 exchanges as the way to improve its results further (§5.5.2).
 """
 
@@ -32,6 +33,9 @@ HEURISTICS: tuple[Heuristic, ...] = get_args(Heuristic)
 
 OR_OPT_MAX_SEGMENT = 3
 """Longest run of consecutive targets an Or-opt move relocates."""
+
+KICK_SPAN = 10
+"""Longest run of targets a double-bridge kick of `improve` moves."""
 
 _EPS = 1e-9
 """A move must shorten the route by more than this to count as an improvement."""
@@ -70,59 +74,117 @@ def route_length(points: ArrayLike, route: Sequence[int]) -> float:
     return float(np.hypot(steps[:, 0], steps[:, 1]).sum())
 
 
-def improve(points: ArrayLike, route: Sequence[int]) -> list[int]:
+def improve(points: ArrayLike, route: Sequence[int], kicks: int = 0, seed: int = 0) -> list[int]:
     """Shorten an open route by 2-opt and Or-opt moves until neither finds a gain.
 
     The first target stays first (the robot is standing on it); the last target is free.
     The result is a local optimum for both neighbourhoods and never longer than `route`.
+    With `kicks` > 0 the search is iterated (§5.5.2's "2-OR exchange" made stronger): the
+    best route so far is perturbed by a random double-bridge move, a 4-opt move that
+    2-opt and Or-opt cannot undo in one step, and repaired again; a repaired route that
+    is no longer replaces the best. `seed` seeds the perturbations: same seed, same route.
     """
     apart = pairwise_distances(points)
-    improved = list(route)
-    while _two_opt_pass(apart, improved) or _or_opt_pass(apart, improved):
-        pass
-    return improved
+    best = local_search(apart, list(route))
+    if len(best) < 5 or kicks <= 0:
+        return best
+    best_length = _length(apart, best)
+    rng = np.random.default_rng(seed)
+    for _ in range(kicks):
+        candidate = local_search(apart, _double_bridge(best, rng))
+        length = _length(apart, candidate)
+        if length <= best_length - _EPS or (length <= best_length + _EPS and candidate != best):
+            best, best_length = candidate, min(length, best_length)
+    return best
 
 
-def _two_opt_pass(apart: NDArray[np.float64], route: list[int]) -> bool:
-    """Reverse every sub-path route[i..j] whose reversal shortens the route; in place."""
-    changed = False
-    last = len(route) - 1
-    for i in range(1, last):
-        for j in range(i + 1, last + 1):
-            before, first, end = route[i - 1], route[i], route[j]
-            removed = apart[before, first]
-            added = apart[before, end]
-            if j < last:
-                after = route[j + 1]
-                removed += apart[end, after]
-                added += apart[first, after]
-            if added < removed - _EPS:
-                route[i : j + 1] = route[j : i - 1 : -1]
-                changed = True
-    return changed
+def local_search(apart: NDArray[np.float64], route: list[int]) -> list[int]:
+    """Apply the best 2-opt move, else the best Or-opt move, until none shortens `route`.
 
-
-def _or_opt_pass(apart: NDArray[np.float64], route: list[int]) -> bool:
-    """Move one run of up to three targets, possibly reversed, if that shortens the route.
-
-    Applies the first improving move found and returns True, or returns False when there
-    is none; `route` is changed in place.
+    `apart` is the distance matrix; the first element of `route` stays first.
     """
+    while _best_two_opt(apart, route) or _best_or_opt(apart, route):
+        pass
+    return route
+
+
+def _length(apart: NDArray[np.float64], route: Sequence[int]) -> float:
+    index = np.asarray(route)
+    return float(apart[index[:-1], index[1:]].sum())
+
+
+def _double_bridge(route: Sequence[int], rng: np.random.Generator) -> list[int]:
+    """A B C D -> A C B D, B and C short runs after the fixed first target.
+
+    B and C hold at most `KICK_SPAN` targets each, so that a kick stays local and the
+    repair keeps most of the route (the segment-reversal-free kick of iterated LK).
+    """
+    n = len(route)
+    a = int(rng.integers(1, n - 2))
+    b = int(rng.integers(a + 1, min(a + KICK_SPAN, n - 1) + 1))
+    c = int(rng.integers(b + 1, min(b + KICK_SPAN, n) + 1))
+    return [*route[:a], *route[b:c], *route[a:b], *route[c:]]
+
+
+def _best_two_opt(apart: NDArray[np.float64], route: list[int]) -> bool:
+    """Reverse the sub-path route[i..j] (1 <= i < j) that shortens the route most; in place.
+
+    Returns False when no reversal shortens it.
+    """
+    n = len(route)
+    if n < 3:
+        return False
+    r = np.asarray(route)
+    i = np.arange(1, n)[:, None]
+    j = np.arange(1, n)[None, :]
+    before, first, end = r[i - 1], r[i], r[j]
+    nxt = np.minimum(j + 1, n - 1)
+    has_next = j < n - 1
+    after = r[nxt]
+    gain = apart[before, first] - apart[before, end]
+    gain = gain + np.where(has_next, apart[end, after] - apart[first, after], 0.0)
+    gain = np.where(j > i, gain, -np.inf)
+    flat = int(np.argmax(gain))
+    if gain.flat[flat] <= _EPS:
+        return False
+    bi, bj = divmod(flat, n - 1)
+    lo, hi = bi + 1, bj + 1
+    route[lo : hi + 1] = route[lo : hi + 1][::-1]
+    return True
+
+
+def _best_or_opt(apart: NDArray[np.float64], route: list[int]) -> bool:
+    """Move the run of up to three targets, possibly reversed, whose move gains most.
+
+    Returns False when no such move shortens the route; `route` is changed in place.
+    """
+    n = len(route)
+    best_gain, best_move = _EPS, None
+    r = np.asarray(route)
     for length in range(1, OR_OPT_MAX_SEGMENT + 1):
-        for i in range(1, len(route) - length + 1):
-            segment = route[i : i + length]
-            rest = route[:i] + route[i + length :]
-            gain = apart[rest[i - 1], segment[0]]
+        for i in range(1, n - length + 1):
+            head, tail = r[i], r[i + length - 1]
+            rest = np.concatenate([r[:i], r[i + length :]])
+            removed = apart[rest[i - 1], head]
             if i < len(rest):
-                gain += apart[segment[-1], rest[i]] - apart[rest[i - 1], rest[i]]
-            for k in range(1, len(rest) + 1):
-                for piece in (segment, segment[::-1]):
-                    if k == i and piece is segment:
-                        continue
-                    cost = apart[rest[k - 1], piece[0]]
-                    if k < len(rest):
-                        cost += apart[piece[-1], rest[k]] - apart[rest[k - 1], rest[k]]
-                    if cost < gain - _EPS:
-                        route[:] = rest[:k] + piece + rest[k:]
-                        return True
-    return False
+                removed += apart[tail, rest[i]] - apart[rest[i - 1], rest[i]]
+            left = rest
+            right = np.append(rest[1:], -1)
+            closing = right >= 0
+            safe_right = np.where(closing, right, 0)
+            base = np.where(closing, apart[left, safe_right], 0.0)
+            forward = apart[left, head] + np.where(closing, apart[tail, safe_right], 0.0) - base
+            backward = apart[left, tail] + np.where(closing, apart[head, safe_right], 0.0) - base
+            forward[i - 1] = np.inf  # putting the run back where it was
+            for added, reverse in ((forward, False), (backward, True)):
+                k = int(np.argmin(added))
+                gain = removed - added[k]
+                if gain > best_gain:
+                    best_gain, best_move = gain, (i, length, k + 1, reverse)
+    if best_move is None:
+        return False
+    i, length, k, reverse = best_move
+    segment = route[i : i + length]
+    rest = route[:i] + route[i + length :]
+    route[:] = rest[:k] + (segment[::-1] if reverse else segment) + rest[k:]
+    return True

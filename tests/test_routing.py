@@ -226,3 +226,21 @@ def test_a_malformed_file_gives_no_traceback_from_the_installed_command(tmp_path
     assert done.returncode == 2
     assert "Traceback" not in done.stderr
     assert "has 4 nodes but DIMENSION is 5" in done.stderr
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_kicks_never_lose_to_the_plain_repair_and_repeat_with_the_seed(seed: int) -> None:
+    points = random_points(seed, n=30)
+    route = construct_route(points, "fac")
+    plain = route_length(points, improve(points, route))
+    kicked = improve(points, route, kicks=40, seed=seed)
+    assert kicked[0] == route[0] and sorted(kicked) == list(range(30))
+    assert route_length(points, kicked) <= plain + 1e-9
+    assert improve(points, route, kicks=40, seed=seed) == kicked
+
+
+def test_kicks_find_a_shorter_route_than_one_local_optimum() -> None:
+    points = random_points(7, n=60)
+    route = construct_route(points, "cc")
+    plain = route_length(points, improve(points, route))
+    assert route_length(points, improve(points, route, kicks=200, seed=1)) < plain - 1e-6

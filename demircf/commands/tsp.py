@@ -11,6 +11,9 @@ from demircf.costs import FAC_ALPHA
 from demircf.routing import HEURISTICS, construct_route, improve, route_length
 from demircf.tsplib import load_tsplib
 
+DEFAULT_KICKS = 1000
+"""Kicks of `demircf tsp --improve`: enough for 1 % of the optimum on Table 5.1's instances."""
+
 
 def _alpha(text: str) -> float:
     """argparse type for --alpha: a number in [0, 1]."""
@@ -20,6 +23,17 @@ def _alpha(text: str) -> float:
         raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
     if not 0.0 <= value <= 1.0:
         raise argparse.ArgumentTypeError(f"must lie in [0, 1], got {text}")
+    return value
+
+
+def _count(text: str) -> int:
+    """argparse type for --kicks and --seed: a non-negative integer."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must not be negative, got {text}")
     return value
 
 
@@ -52,6 +66,18 @@ def register(sub: Any) -> None:
         "--improve", action="store_true", help="then shorten the route by 2-opt and Or-opt"
     )
     parser.add_argument(
+        "--kicks",
+        type=_count,
+        default=DEFAULT_KICKS,
+        help=(
+            "with --improve: double-bridge kicks of the iterated repair, 0 for plain "
+            f"2-opt/Or-opt to a local optimum; default {DEFAULT_KICKS}"
+        ),
+    )
+    parser.add_argument(
+        "--seed", type=_count, default=0, help="seed of the kicks (same seed, same route)"
+    )
+    parser.add_argument(
         "--json",
         action="store_true",
         help="print {instance, n, heuristic, alpha, length, route} as JSON (route: node ids)",
@@ -72,7 +98,7 @@ def run(args: argparse.Namespace) -> int:
     alpha = FAC_ALPHA if args.alpha is None else args.alpha
     route = construct_route(instance.points, args.heuristic, alpha)
     if args.improve:
-        route = improve(instance.points, route)
+        route = improve(instance.points, route, kicks=args.kicks, seed=args.seed)
     length = route_length(instance.points, route)
     if args.json:
         record = {
@@ -86,7 +112,10 @@ def run(args: argparse.Namespace) -> int:
         print(json.dumps(record))
     else:
         method = "CC" if args.heuristic == "cc" else f"FAC (alpha = {alpha:g})"
-        repair = ", improved by 2-opt/Or-opt" if args.improve else ""
+        repair = ""
+        if args.improve:
+            kicks = f" with {args.kicks} kicks" if args.kicks else ""
+            repair = f", improved by 2-opt/Or-opt{kicks}"
         print(
             f"{instance.name}: {instance.n} nodes, {method}{repair}: open-loop length {length:.2f}"
         )
