@@ -669,17 +669,28 @@ class RobotAgent:
             self._coal_since = self.now
         if belief.state is TaskState.SELF_INEXEC and result.state is TaskState.ACHIEVED:
             self.consumed += self.specs[task].relinfo.reqcs or 0.0
+        entered = belief.state is not result.state
         belief.state = result.state
         belief.owner = new_owner
-        self._arm(belief, result.timers)
+        self._arm(belief, result.timers, entered)
         return result
 
     def guards(self, task: int, sender: str, msg: Message | None) -> Guards:
         """The guard binding for (this robot, `task`, `sender`, `msg`)."""
         return Guards(self, task, sender, msg)
 
-    def _arm(self, belief: TaskBelief, timers: tuple[TaskTimer, ...]) -> None:
-        belief.timer = timers[0] if timers else None
+    def _arm(self, belief: TaskBelief, timers: tuple[TaskTimer, ...], entered: bool) -> None:
+        """Arm the timer of the state `belief` is in after a step.
+
+        The auction deadline is armed once, when the auction opens (`entered`): a
+        self-loop of self_auctioned (an AUCTION or BID received) keeps it, as the spec's
+        `AuctionDeadlinePassed` depends only on the copies of this auction in flight.
+        Re-arming it on every copy let an auction that keeps receiving them never close.
+        """
+        timer = timers[0] if timers else None
+        if timer is TaskTimer.AUCTION_DEADLINE and not entered and belief.timer is timer:
+            return
+        belief.timer = timer
         if belief.timer is TaskTimer.AUCTION_DEADLINE:
             belief.expires = self.now + self.timing.auction_deadline
         elif belief.timer is TaskTimer.HOLDER_TIMEOUT:

@@ -8,8 +8,9 @@ again whenever its world knowledge changes). It does not return to the start.
 
 `improve` repairs such a route by 2-opt and Or-opt moves on the open path until no move
 shortens it, and optionally iterates that repair from double-bridge kicks (iterated local
-search, the perturbation of iterated Lin-Kernighan). Table 5.1 applies no such repair (§5.5.1); the thesis points to these
-exchanges as the way to improve its results further (§5.5.2).
+search, the perturbation of iterated Lin-Kernighan). Table 5.1 applies no such repair
+(§5.5.1); the thesis points to these exchanges as the way to improve its results further
+(§5.5.2).
 """
 
 from __future__ import annotations
@@ -91,7 +92,7 @@ def improve(points: ArrayLike, route: Sequence[int], kicks: int = 0, seed: int =
     best_length = _length(apart, best)
     rng = np.random.default_rng(seed)
     for _ in range(kicks):
-        candidate = local_search(apart, _double_bridge(best, rng))
+        candidate = local_search(apart, double_bridge(best, rng))
         length = _length(apart, candidate)
         if length <= best_length - _EPS or (length <= best_length + _EPS and candidate != best):
             best, best_length = candidate, min(length, best_length)
@@ -113,8 +114,8 @@ def _length(apart: NDArray[np.float64], route: Sequence[int]) -> float:
     return float(apart[index[:-1], index[1:]].sum())
 
 
-def _double_bridge(route: Sequence[int], rng: np.random.Generator) -> list[int]:
-    """A B C D -> A C B D, B and C short runs after the fixed first target.
+def double_bridge(route: Sequence[int], rng: np.random.Generator) -> list[int]:
+    """A B C D -> A C B D, B and C short runs after the fixed first target (5 or more).
 
     B and C hold at most `KICK_SPAN` targets each, so that a kick stays local and the
     repair keeps most of the route (the segment-reversal-free kick of iterated LK).
@@ -184,7 +185,7 @@ def _best_or_opt(apart: NDArray[np.float64], route: list[int]) -> bool:
     if best_move is None:
         return False
     i, length, k, reverse = best_move
-    segment = route[i : i + length]
-    rest = route[:i] + route[i + length :]
-    route[:] = rest[:k] + (segment[::-1] if reverse else segment) + rest[k:]
+    run = route[i : i + length]
+    kept = route[:i] + route[i + length :]
+    route[:] = kept[:k] + (run[::-1] if reverse else run) + kept[k:]
     return True

@@ -2,48 +2,38 @@
 
 `run_team` gives every robot of a mission a `RobotAgent`, connects them through a seeded
 `demircf.network.Network` and steps time in ticks: copies due by then are delivered, then
-every live robot ticks with what the stand-in lets it perceive. A task completes after
-its cost in ticks (the Closest Cost of Eq. 5.3 over the robot's speed, at least one)
-while reqno robots execute it. Same mission, seed and faults → same run. The Box2D
-simulator replaces the stand-in later.
+every live robot ticks with what the stand-in lets it perceive. A robot needs, for a task
+it starts, the distance from where it stands then to the task over its speed, in ticks
+(at least one); the stand-in moves it there and counts its path. Each robot's costs,
+rough schedule and selection come from a `demircf.rough.RoughPlanner` under the bid rule
+and objective of the run, reading robots' latest positions from the stand-in. Same
+mission, seed and faults → same run. The Box2D simulator replaces the stand-in later.
 """
 
 from __future__ import annotations
 
 import math
 import random
-from collections.abc import Callable, Iterable, Set
-from dataclasses import dataclass
+from collections.abc import Iterable, Set
+from dataclasses import dataclass, field
 
 from demircf.agent import RobotAgent, Timing
-from demircf.costs import closest_cost
 from demircf.invariants import agree, believed_achieved
 from demircf.messages import Message
 from demircf.mission import Mission, Robot, Task
 from demircf.network import Fault, LinkModel, Network
+from demircf.objectives import Objective
 from demircf.priority import DEFAULT_RULE, Rule
+from demircf.rough import BidRule, RoughPlanner
 from demircf.selection import DptssSelector
-from demircf.standin import StandIn
+from demircf.standin import Point, StandIn
 
 
-def travel_cost(robot: Robot, task: Task) -> float:
-    """CC (Eq. 5.3) from the robot's start to the task's location; 1 without a location."""
+def work_ticks(robot: Robot, here: Point, task: Task, tick: float) -> int:
+    """Ticks `robot`, standing at `here`, needs to reach `task`: distance over speed."""
     location = task.relinfo.location
-    if location is None:
-        return 1.0
-    return float(closest_cost(robot.start, [location])[0])
-
-
-def work_ticks(robot: Robot, task: Task, tick: float) -> int:
-    """Ticks the stand-in needs for `robot` to achieve `task`: its cost over its speed."""
-    return max(1, math.ceil(travel_cost(robot, task) / robot.speed / tick))
-
-
-def _own_cost(robot: Robot) -> Callable[[Task], float]:
-    def cost(task: Task) -> float:
-        return travel_cost(robot, task)
-
-    return cost
+    distance = 1.0 if location is None else math.dist(here, location)
+    return max(1, math.ceil(distance / robot.speed / tick))
 
 
 @dataclass(frozen=True)
@@ -56,6 +46,9 @@ class Summary:
         time: the mission time at the end.
         messages: copies the agents sent.
         delivered: copies delivered.
+        paths: the length each robot drove.
+        visits: the robot that achieved each achieved task.
+        finished: the time each achieved task was achieved.
     """
 
     achieved: frozenset[int]
@@ -63,6 +56,19 @@ class Summary:
     time: float
     messages: int
     delivered: int
+    paths: dict[str, float] = field(default_factory=dict)
+    visits: dict[int, str] = field(default_factory=dict)
+    finished: dict[int, float] = field(default_factory=dict)
+
+    @property
+    def total_path(self) -> float:
+        """The team's total path length (the objective of Algorithm 5)."""
+        return sum(self.paths.values())
+
+    @property
+    def makespan(self) -> float:
+        """When the last achieved task was achieved (the objective of Algorithm 6)."""
+        return max(self.finished.values(), default=0.0)
 
 
 def run_team(
@@ -76,24 +82,37 @@ def run_team(
     max_time: float = 1000.0,
     untraversable: Set[int] = frozenset(),
     rule: Rule = DEFAULT_RULE,
+    bid: BidRule = BidRule.CC,
+    objective: Objective = Objective.PATH,
 ) -> Summary:
     """Run the mission to the end (every task achieved and agreed on) or to `max_time`.
 
-    `crashes` maps a robot to the time it fails (fail-stop); `rule` is the DPTSS priority
-    rule of every robot (§4.5.1.2).
+    `crashes` maps a robot to the time it fails (fail-stop); `bid` and `objective` set
+    every robot's rough schedule and costs (`demircf.rough`). Tasks with a location are
+    selected by Algorithm 4 over the rough schedule; a mission with a task without one
+    is selected by DPTSS with the priority `rule` (§4.5.1.2), costs by `bid` all the same.
     """
     timing = timing or Timing(beacon=5.0)
     robots = {robot.id: robot for robot in mission.robots}
-    agents = {
-        name: RobotAgent(robot, mission, _own_cost(robot), timing, DptssSelector(rule), seed)
-        for name, robot in robots.items()
-    }
-    network: Network[Message] = Network(robots, random.Random(seed), link, faults)
     world = StandIn(
         {task.id: task for task in mission.tasks},
-        lambda name, task: work_ticks(robots[name], task, tick),
+        lambda name, task: work_ticks(robots[name], world.position(name), task, tick),
         untraversable,
+        {name: robot.start for name, robot in robots.items()},
     )
+
+    def positions() -> dict[str, Point]:
+        return {name: world.position(name) for name in robots}
+
+    visiting = all(task.relinfo.location is not None for task in mission.tasks)
+    agents: dict[str, RobotAgent] = {}
+    for name, robot in robots.items():
+        planner = RoughPlanner(name, bid, objective, positions)
+        selector = planner if visiting else DptssSelector(rule)
+        agents[name] = RobotAgent(robot, mission, planner.cost, timing, selector, seed)
+        planner.bind(agents[name])
+    network: Network[Message] = Network(robots, random.Random(seed), link, faults)
+    finished: dict[int, float] = {}
     crashes = crashes or {}
     alive = set(robots)
     now = 0.0
@@ -110,14 +129,20 @@ def run_team(
             out += agent.tick(now, world.perceive(name, agents, alive))
             for msg in out:
                 network.post(name, msg.dst, msg)
+        for task in world.done - finished.keys():
+            finished[task] = now
         goal = frozenset(world.specs) - world.untraversable
         if goal <= world.done and all(goal <= believed_achieved(agents[r]) for r in alive):
             break
         now += tick
+    world.settle()
     return Summary(
         achieved=frozenset(world.done),
         agreed=agree(agents, alive),
         time=now,
         messages=sum(agent.counters.sent for agent in agents.values()),
         delivered=sum(agent.counters.received for agent in agents.values()),
+        paths=dict(world.paths),
+        visits=dict(world.visits),
+        finished=finished,
     )

@@ -1,0 +1,461 @@
+"""Rough schedules of robots visiting targets (thesis §5.2.1: Eq. 5.1, Algorithms 3 and 4).
+
+A `RoughPlanner` is one robot's view of the Multiple Traveling Robot Problem: from the
+targets it believes unvisited and the latest positions of the robots it believes
+active, it forms its rough schedule T_Rj and costs targets under one of three bid rules:
+
+* ``cc`` and ``fac``, the thesis's rule (Algorithm 3): T_Rj holds the targets the robot
+  is closer to than any other active robot (Eq. 5.1), costed with CC (Eq. 5.3) or FAC
+  (Eq. 5.4) from the robot's latest position. A bid is the same cost of the announced
+  target (FAC over T_Rj and that target).
+* ``insertion``, a stronger rule: the robot allocates every unvisited target to the
+  robots it knows by sequential single-item insertion (SSI, Lagoudakis et al. 2005),
+  repairs the routes by 2-opt/Or-opt and, for the path objective, by moving targets
+  between routes; T_Rj is its own route, in route order. A bid is the cost of inserting
+  the target into that route (for the auctioneer's own target, what leaving it out
+  saves): the increase of the route's length for the path objective, the route's
+  completion length with the target for the time objective (§5.2.1.3).
+
+Either way the planner is also the robot's `Selector`, Algorithm 4: it announces the top
+of T_Rj and stays idle when T_Rj is empty.
+
+Robots other than this one are placed where the robot believes they will be next: at
+the target they hold (auction or execute), else at their latest position. The
+positions come from a callable (the robots' location beacons; the stand-in's truth in a
+headless run). Team plans are memoized on their inputs, so robots that believe the same
+things share one computation.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping, Sequence
+from enum import StrEnum
+from functools import lru_cache
+from typing import Protocol
+
+import numpy as np
+from numpy.typing import NDArray
+
+from demircf.costs import farthest_addition_cost, pairwise_distances, rough_target_set
+from demircf.mission import Task
+from demircf.objectives import Objective
+from demircf.routing import double_bridge, local_search
+from generated.robot_fsm import RobotState
+from generated.task_fsm import TaskState
+
+Point = tuple[float, float]
+Positions = Callable[[], Mapping[str, Point]]
+"""The latest position of every robot."""
+
+_OPEN = frozenset({TaskState.AVAILABLE, TaskState.UNCERTAIN})
+_HELD = frozenset({TaskState.OTHERS_AUCTIONED, TaskState.OTHERS_INEXEC})
+_MINE = frozenset(
+    {
+        TaskState.SELF_AUCTIONED,
+        TaskState.AWARDED,
+        TaskState.SELF_INEXEC_WAIT_SYNC,
+        TaskState.SELF_INEXEC,
+    }
+)
+_AWARDED = _MINE - {TaskState.SELF_AUCTIONED}
+_EPS = 1e-9
+
+
+class BidRule(StrEnum):
+    """How a robot forms its rough schedule and bids (§5.2.1)."""
+
+    CC = "cc"
+    """Eq. 5.1 region, CC costs (Eq. 5.3)."""
+    FAC = "fac"
+    """Eq. 5.1 region, FAC costs (Eq. 5.4)."""
+    INSERTION = "insertion"
+    """Own route of an SSI team allocation; insertion bids."""
+
+
+class Beliefs(Protocol):
+    """What the planner reads of its robot's agent (`demircf.agent.RobotAgent`)."""
+
+    @property
+    def me(self) -> str:
+        """The robot's id."""
+        ...
+
+    @property
+    def specs(self) -> Mapping[int, Task]:
+        """Every task the robot knows."""
+        ...
+
+    @property
+    def tasks(self) -> Mapping[int, object]:
+        """The robot's task models (with `state` and `owner`)."""
+        ...
+
+    @property
+    def robots(self) -> Mapping[str, object]:
+        """The robot's models of the other robots (with `state`)."""
+        ...
+
+    def candidates(self) -> Sequence[int]:
+        """Tasks the robot may announce now."""
+        ...
+
+
+class RoughPlanner:
+    """One robot's rough schedule, costs (its `CostModel`) and selection (its `Selector`).
+
+    Args:
+        me: the robot's id.
+        rule: the bid rule.
+        objective: path (Algorithm 5's objective) or time (Algorithm 6's).
+        positions: the latest position of every robot.
+    """
+
+    def __init__(self, me: str, rule: BidRule, objective: Objective, positions: Positions):
+        self.me = me
+        self.rule = BidRule(rule)
+        self.objective = Objective(objective)
+        self.positions = positions
+        self.agent: Beliefs | None = None
+
+    def bind(self, agent: Beliefs) -> None:
+        """Read `agent`'s beliefs from now on (the agent is built with this planner)."""
+        self.agent = agent
+
+    # ---- the Selector: Algorithm 4 ----
+
+    def __call__(self, agent: object) -> int | None:
+        """Algorithm 4: the top of the rough schedule among the candidates, else idle."""
+        beliefs = self._beliefs()
+        allowed = set(beliefs.candidates())
+        return next((task for task in self.schedule() if task in allowed), None)
+
+    # ---- the CostModel ----
+
+    def cost(self, task: Task) -> float:
+        """The robot's cost (its bid) for `task`; 1 for a task without a location."""
+        location = task.relinfo.location
+        if location is None:
+            return 1.0
+        here = self.positions()[self.me]
+        if self.rule is BidRule.CC or self._state(task.id) in _AWARDED:
+            return math.dist(here, location)
+        if self.rule is BidRule.FAC:
+            region = self._region()
+            points = [self._location(t) for t in region if t != task.id] + [location]
+            return float(farthest_addition_cost(here, points)[-1])
+        return self._insertion(task.id, location)
+
+    # ---- the rough schedule: Algorithm 3 ----
+
+    def schedule(self) -> list[int]:
+        """T_Rj, cheapest first (CC, FAC) or in route order (insertion)."""
+        if self.rule is BidRule.INSERTION:
+            return list(self._plan()[self.me])
+        region = self._region()
+        if not region:
+            return []
+        here = self.positions()[self.me]
+        points = [self._location(t) for t in region]
+        if self.rule is BidRule.CC:
+            costs = np.hypot(*(np.asarray(points) - np.asarray(here)).T)
+        else:
+            costs = farthest_addition_cost(here, points)
+        order = np.lexsort((np.asarray(region), costs))
+        return [region[i] for i in order]
+
+    def _region(self) -> list[int]:
+        """Eq. 5.1 over T_U: the unvisited targets nearer to this robot than to any other
+        active robot (at its latest position)."""
+        unvisited = self._unvisited()
+        if not unvisited:
+            return []
+        positions = self.positions()
+        others = [positions[r] for r in self._active_others() if r in positions]
+        points = [self._location(t) for t in unvisited]
+        chosen = rough_target_set(positions[self.me], np.asarray(others).reshape(-1, 2), points)
+        return [unvisited[i] for i in chosen]
+
+    # ---- the insertion rule ----
+
+    def _insertion(self, task: int, location: Point) -> float:
+        plan = self._plan()
+        route = [t for t in plan[self.me] if t != task]
+        here = self.positions()[self.me]
+        points = np.asarray([here, *(self._location(t) for t in route)])
+        step = np.hypot(*(points[1:] - points[:-1]).T) if len(route) else np.zeros(0)
+        to_new = np.hypot(*(points - np.asarray(location)).T)
+        added = np.append(to_new[:-1] + to_new[1:] - step, to_new[-1])
+        if self.objective is Objective.PATH:
+            return float(added.min())
+        return float(step.sum() + added.min())
+
+    def _plan(self) -> Mapping[str, tuple[int, ...]]:
+        """The team allocation this robot believes in (memoized on its inputs).
+
+        A robot holding a target, this one included once it is awarded it, is placed at
+        that target, which leaves the plan's targets; the target this robot auctions
+        stays in them.
+        """
+        beliefs = self._beliefs()
+        positions = self.positions()
+        starts: dict[str, Point] = {self.me: positions[self.me]}
+        for robot in self._active_others():
+            if robot in positions:
+                starts[robot] = positions[robot]
+        targets: list[tuple[int, Point]] = []
+        for task, belief in beliefs.tasks.items():
+            location = beliefs.specs[task].relinfo.location
+            state = getattr(belief, "state", None)
+            if location is None:
+                continue
+            owner = getattr(belief, "owner", None)
+            if state in _HELD and owner in starts and owner != self.me:
+                starts[owner] = location
+            elif state in _AWARDED:
+                starts[self.me] = location
+            elif state in _OPEN or state is TaskState.SELF_AUCTIONED:
+                targets.append((task, location))
+        robots = tuple(sorted(starts.items()))
+        routes = team_plan(robots, tuple(sorted(targets)), self.objective)
+        return dict(zip((r for r, _ in robots), routes, strict=True))
+
+    # ---- beliefs ----
+
+    def _beliefs(self) -> Beliefs:
+        if self.agent is None:
+            raise RuntimeError("RoughPlanner.bind(agent) was not called")
+        return self.agent
+
+    def _state(self, task: int) -> object:
+        return getattr(self._beliefs().tasks.get(task), "state", None)
+
+    def _location(self, task: int) -> Point:
+        location = self._beliefs().specs[task].relinfo.location
+        assert location is not None
+        return location
+
+    def _unvisited(self) -> list[int]:
+        """T_U: targets neither finished nor held by another robot, in id order."""
+        beliefs = self._beliefs()
+        return sorted(
+            task
+            for task, belief in beliefs.tasks.items()
+            if getattr(belief, "state", None) in _OPEN | _MINE
+            and beliefs.specs[task].relinfo.location is not None
+        )
+
+    def _active_others(self) -> list[str]:
+        """The other robots not believed failed."""
+        return sorted(
+            robot
+            for robot, belief in self._beliefs().robots.items()
+            if getattr(belief, "state", None) is not RobotState.FAILED
+        )
+
+
+PLAN_KICKS = 30
+"""Perturbations of the iterated repair of a team plan (`team_plan`)."""
+
+
+@lru_cache(maxsize=4096)
+def team_plan(
+    robots: tuple[tuple[str, Point], ...],
+    targets: tuple[tuple[int, Point], ...],
+    objective: Objective,
+) -> tuple[tuple[int, ...], ...]:
+    """Open routes of `robots` (id, start) over `targets` (id, point): SSI, then repair.
+
+    Sequential single-item insertion (Lagoudakis et al. 2005): while a target is left,
+    the pair (robot, target) with the best bid is taken, the target inserted into that
+    robot's route where it costs least; the bid is the insertion cost for `PATH` and the
+    route's resulting length for `TIME` (MiniMax). The routes are then repaired
+    (`repair_routes`). Returns one route of target ids per robot.
+    """
+    points = np.asarray([p for _, p in robots] + [p for _, p in targets], dtype=float)
+    apart = pairwise_distances(points.reshape(-1, 2))
+    n_robots = len(robots)
+    routes = [[r] for r in range(n_robots)]
+    left = list(range(n_robots, n_robots + len(targets)))
+    while left:
+        best: tuple[float, int, int, int] | None = None
+        for r, route in enumerate(routes):
+            added, where = _insertions(apart, route, left)
+            bid = added if objective is Objective.PATH else added + _length(apart, route)
+            k = int(np.argmin(bid))
+            if best is None or bid[k] < best[0] - _EPS:
+                best = (float(bid[k]), r, left[k], int(where[k]))
+        assert best is not None
+        _, r, target, position = best
+        routes[r].insert(position, target)
+        left.remove(target)
+    routes = repair_routes(apart, routes, objective, PLAN_KICKS)
+    return tuple(tuple(targets[i - n_robots][0] for i in route[1:]) for route in routes)
+
+
+def team_cost(apart: NDArray[np.float64], routes: Sequence[Sequence[int]], objective: Objective):
+    """Sum of the route lengths (`PATH`), or the longest with the sum as tie-break (`TIME`)."""
+    lengths = [_length(apart, route) for route in routes]
+    total = sum(lengths)
+    return (total, 0.0) if objective is Objective.PATH else (max(lengths), total)
+
+
+def repair_routes(
+    apart: NDArray[np.float64],
+    routes: list[list[int]],
+    objective: Objective,
+    kicks: int,
+    seed: int = 0,
+) -> list[list[int]]:
+    """Repair open routes (each starts at its robot's node, which stays first).
+
+    Local search to a local optimum of: 2-opt and Or-opt within each route, relocation
+    of one target to another route, and 2-opt* (two routes swap their tails). Then
+    `kicks` times: a random double-bridge or a random relocation of a few targets, local
+    search again, kept when the team cost (`team_cost`) is not worse. Deterministic for a
+    seed.
+    """
+    best = _descend(apart, [list(r) for r in routes], objective)
+    best_cost = team_cost(apart, best, objective)
+    rng = np.random.default_rng(seed)
+    movable = sum(len(r) - 1 for r in best)
+    if movable < 3:
+        return best
+    for _ in range(kicks):
+        candidate = _descend(apart, _kick(best, rng), objective)
+        cost = team_cost(apart, candidate, objective)
+        if cost <= (best_cost[0] + _EPS, best_cost[1] + _EPS):
+            best, best_cost = candidate, cost
+    return best
+
+
+def _kick(routes: list[list[int]], rng: np.random.Generator) -> list[list[int]]:
+    """A double-bridge move in a random route of five targets or more, or (half of the
+    time, or without such a route) two or three random targets moved to random places."""
+    kicked = [list(r) for r in routes]
+    long = [i for i, r in enumerate(kicked) if len(r) > 5]
+    if long and rng.random() < 0.5:
+        a = long[int(rng.integers(len(long)))]
+        kicked[a] = double_bridge(kicked[a], rng)
+        return kicked
+    for _ in range(int(rng.integers(2, 4))):
+        sources = [i for i, r in enumerate(kicked) if len(r) > 1]
+        a = sources[int(rng.integers(len(sources)))]
+        node = kicked[a].pop(int(rng.integers(1, len(kicked[a]))))
+        b = int(rng.integers(len(kicked)))
+        kicked[b].insert(int(rng.integers(1, len(kicked[b]) + 1)), node)
+    return kicked
+
+
+def _descend(
+    apart: NDArray[np.float64], routes: list[list[int]], objective: Objective
+) -> list[list[int]]:
+    """Apply improving moves until none is left (see `repair_routes`)."""
+    routes = [local_search(apart, r) for r in routes]
+    while _relocate(apart, routes, objective) or _two_opt_star(apart, routes, objective):
+        pass
+    return routes
+
+
+def _length(apart: NDArray[np.float64], route: Sequence[int]) -> float:
+    index = np.asarray(route)
+    return float(apart[index[:-1], index[1:]].sum())
+
+
+def _insertions(
+    apart: NDArray[np.float64], route: Sequence[int], nodes: Sequence[int]
+) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
+    """For every node: the least added length of inserting it into `route` after its
+    first element, and the position it goes to."""
+    r = np.asarray(route)
+    n = np.asarray(nodes)
+    between = apart[r[:-1]][:, n] + apart[r[1:]][:, n] - apart[r[:-1], r[1:]][:, None]
+    options = np.vstack([between, apart[r[-1], n][None, :]])
+    where = np.argmin(options, axis=0)
+    return options[where, np.arange(len(n))], where + 1
+
+
+def _removals(apart: NDArray[np.float64], route: Sequence[int]) -> NDArray[np.float64]:
+    """What leaving out each target of `route` (all but the first node) saves."""
+    r = np.asarray(route)
+    prev, node = r[:-1], r[1:]
+    saved = apart[prev, node].copy()
+    saved[:-1] += apart[node[:-1], r[2:]] - apart[prev[:-1], r[2:]]
+    return saved
+
+
+def _flat(
+    apart: NDArray[np.float64], routes: Sequence[Sequence[int]]
+) -> tuple[NDArray[np.intp], NDArray[np.intp], NDArray[np.intp], NDArray[np.intp]]:
+    """Every position of every route: its node, its successor (-1 for none), its route
+    and its index in the route."""
+    nodes = np.concatenate([np.asarray(r, dtype=np.intp) for r in routes])
+    succ = np.concatenate([np.asarray([*r[1:], -1], dtype=np.intp) for r in routes])
+    owner = np.concatenate([np.full(len(r), k, dtype=np.intp) for k, r in enumerate(routes)])
+    index = np.concatenate([np.arange(len(r), dtype=np.intp) for r in routes])
+    return nodes, succ, owner, index
+
+
+def _relocate(apart: NDArray[np.float64], routes: list[list[int]], objective: Objective) -> bool:
+    """Move the one target whose move to another route improves the team cost most."""
+    nodes, succ, owner, index = _flat(apart, routes)
+    lengths = np.asarray([_length(apart, r) for r in routes])
+    movable = index > 0
+    prev = np.roll(nodes, 1)
+    saved = apart[prev, nodes] + _edge(apart, nodes, succ) - _edge(apart, prev, succ)
+    # inserting node n after position e (between nodes[e] and succ[e])
+    added = (
+        apart[nodes][:, nodes] + _edge_grid(apart, nodes, succ) - _edge(apart, nodes, succ)[None, :]
+    )
+    if objective is Objective.PATH:
+        gain = saved[:, None] - added
+    else:
+        old = np.maximum(lengths[owner][:, None], lengths[owner][None, :])
+        new = np.maximum((lengths[owner] - saved)[:, None], lengths[owner][None, :] + added)
+        gain = old - new
+    gain[~movable, :] = -np.inf
+    gain[owner[:, None] == owner[None, :]] = -np.inf
+    n, e = np.unravel_index(int(np.argmax(gain)), gain.shape)
+    if not gain[n, e] > 1e-7:
+        return False
+    a, i, b, j = int(owner[n]), int(index[n]), int(owner[e]), int(index[e])
+    node = routes[a].pop(i)
+    routes[b].insert(j + 1, node)
+    routes[a] = local_search(apart, routes[a])
+    routes[b] = local_search(apart, routes[b])
+    return True
+
+
+def _two_opt_star(
+    apart: NDArray[np.float64], routes: list[list[int]], objective: Objective
+) -> bool:
+    """Swap the tails of the two routes whose swap shortens the total most (`PATH`)."""
+    if objective is not Objective.PATH or len(routes) < 2:
+        return False
+    nodes, succ, owner, index = _flat(apart, routes)
+    here = _edge(apart, nodes, succ)
+    gain = (
+        here[:, None]
+        + here[None, :]
+        - _edge_grid(apart, nodes, succ)
+        - _edge_grid(apart, nodes, succ).T
+    )
+    gain[owner[:, None] >= owner[None, :]] = -np.inf
+    p, q = np.unravel_index(int(np.argmax(gain)), gain.shape)
+    if not gain[p, q] > 1e-7:
+        return False
+    a, i, b, j = int(owner[p]), int(index[p]), int(owner[q]), int(index[q])
+    ta, tb = routes[a][i + 1 :], routes[b][j + 1 :]
+    routes[a] = local_search(apart, routes[a][: i + 1] + tb)
+    routes[b] = local_search(apart, routes[b][: j + 1] + ta)
+    return True
+
+
+def _edge(apart: NDArray[np.float64], u: NDArray[np.intp], v: NDArray[np.intp]):
+    """Length of the edges u[k] -> v[k], 0 where v[k] is -1 (no successor)."""
+    return np.where(v >= 0, apart[u, np.maximum(v, 0)], 0.0)
+
+
+def _edge_grid(apart: NDArray[np.float64], u: NDArray[np.intp], v: NDArray[np.intp]):
+    """Length of the edges u[i] -> v[j] as a grid, 0 where v[j] is -1."""
+    return np.where(v[None, :] >= 0, apart[u][:, np.maximum(v, 0)], 0.0)
