@@ -65,6 +65,22 @@ def test_auction_awards_the_cheapest_bidder_at_the_deadline() -> None:
     assert agents["R3"].state(0) is S.OTHERS_AUCTIONED
 
 
+def test_copies_for_an_open_auction_do_not_push_its_deadline_back() -> None:
+    """Issue 10's livelock: an AUCTION or BID reaching the auctioneer while its auction is
+    open is a self-loop of self_auctioned; it must not re-arm the deadline."""
+    agents = team({"R1": {0: 1}, "R2": {0: 5}, "R3": {0: 3}}, {0: 1})
+    auction(agents, "R1", 0)
+    r1 = agents["R1"]
+    deadline = r1.tasks[0].expires
+    for now, sender in ((0.5, "R2"), (1.0, "R3"), (1.5, "R2"), (1.9, "R3")):
+        r1.receive(now, agents[sender]._copy(MsgType.BID, "R1", 0))
+        r1.receive(now, agents[sender]._copy(MsgType.AUCTION, "R1", 0))
+        assert r1.state(0) is S.SELF_AUCTIONED
+        assert r1.tasks[0].expires == deadline == 2.0
+    close(agents, "R1", 2.0)
+    assert r1.state(0) is S.SELF_INEXEC  # won at the first deadline, then started
+
+
 def test_auction_cancelled_below_reqno() -> None:
     agents = team({"R1": {0: 1}, "R2": {0: 2}}, {0: 2})
     agents["R1"].quiet_until = math.inf
