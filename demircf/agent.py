@@ -184,12 +184,7 @@ class RobotAgent:
         self._own_cost = cost
         self._rng = random.Random(f"{seed}:{robot.id}")
         self.mission = Mission(
-            mission.tasks,
-            mission.robots,
-            mission.capabilities,
-            name=mission.name,
-            description=mission.description,
-            world=mission.world,
+            mission.tasks, mission.robots, mission.capabilities, **mission.options()
         )
         self.specs: dict[int, Task] = {}
         self.revisions: dict[int, int] = {}

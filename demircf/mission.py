@@ -22,7 +22,9 @@ import math
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from enum import StrEnum
-from typing import Final
+from typing import Any, Final
+
+from demircf.objectives import BidRule, Objective
 
 Point = tuple[float, float]
 """A position ``(x, y)`` in metres."""
@@ -305,6 +307,9 @@ class Mission:
         name: a short name for the mission.
         description: free text.
         world: the rectangle positions must lie in, or None for no bound.
+        objective: what the team optimizes (§5.2.1.3): total path or time.
+        bid: the bid rule of target-visiting missions (`demircf.rough`), or None for the
+            runner's own costs.
     """
 
     def __init__(
@@ -316,6 +321,8 @@ class Mission:
         name: str = "",
         description: str = "",
         world: World | None = None,
+        objective: Objective = Objective.PATH,
+        bid: BidRule | None = None,
     ) -> None:
         task_list = tuple(tasks)
         robot_list = tuple(robots)
@@ -327,6 +334,8 @@ class Mission:
         self._name = name
         self._description = description
         self._world = world
+        self._objective = Objective(objective)
+        self._bid = None if bid is None else BidRule(bid)
         _raise_problems(self._capabilities, robot_list, task_list, world)
         self._robots = {robot.id: robot for robot in robot_list}
         self._tasks = {task.id: task for task in task_list}
@@ -350,6 +359,38 @@ class Mission:
     def world(self) -> World | None:
         """The rectangle all positions lie in, or None when positions are not bounded."""
         return self._world
+
+    @property
+    def objective(self) -> Objective:
+        """What the team optimizes: total path (Algorithm 5) or time (Algorithm 6)."""
+        return self._objective
+
+    @property
+    def bid(self) -> BidRule | None:
+        """The bid rule of a target-visiting mission, None for the runner's own costs."""
+        return self._bid
+
+    def options(self) -> dict[str, Any]:
+        """The keyword arguments that rebuild this mission's name, description, world,
+        objective and bid rule, for a copy with other tasks or robots."""
+        return {
+            "name": self._name,
+            "description": self._description,
+            "world": self._world,
+            "objective": self._objective,
+            "bid": self._bid,
+        }
+
+    def with_strategy(
+        self, objective: Objective | None = None, bid: BidRule | None = None
+    ) -> Mission:
+        """The same mission with another objective and/or bid rule (None keeps them)."""
+        options = self.options()
+        if objective is not None:
+            options["objective"] = objective
+        if bid is not None:
+            options["bid"] = bid
+        return Mission(self.tasks, self.robots, self.capabilities, **options)
 
     @property
     def tasks(self) -> tuple[Task, ...]:

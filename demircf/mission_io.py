@@ -40,6 +40,7 @@ from demircf.mission import (
     Task,
     World,
 )
+from demircf.objectives import BidRule, Objective
 
 __all__ = [
     "Format",
@@ -125,6 +126,8 @@ def mission_from_data(data: Any) -> Mission:
         name=data.get("name", ""),
         description=data.get("description", ""),
         world=_world(data["world"]) if "world" in data else None,
+        objective=Objective(data.get("objective", Objective.PATH)),
+        bid=BidRule(data["bid"]) if "bid" in data else None,
     )
 
 
@@ -142,6 +145,10 @@ def mission_to_data(mission: Mission) -> dict[str, Any]:
         data["description"] = mission.description
     if mission.world is not None:
         data["world"] = {"width": mission.world.width, "height": mission.world.height}
+    if mission.objective is not Objective.PATH:
+        data["objective"] = mission.objective.value
+    if mission.bid is not None:
+        data["bid"] = mission.bid.value
     data["capabilities"] = list(mission.capabilities)
     data["robots"] = [_robot_data(robot, caps(robot.capabilities)) for robot in mission.robots]
     data["tasks"] = [_task_data(task, caps(task.reqcap)) for task in mission.tasks]

@@ -30,6 +30,17 @@ class Objective(StrEnum):
     """Minimize the time until every task is done (Algorithm 6)."""
 
 
+class BidRule(StrEnum):
+    """How a robot forms its rough schedule and bids (§5.2.1; `demircf.rough`)."""
+
+    CC = "cc"
+    """Eq. 5.1 region, CC costs (Eq. 5.3)."""
+    FAC = "fac"
+    """Eq. 5.1 region, FAC costs (Eq. 5.4)."""
+    INSERTION = "insertion"
+    """Own route of an SSI team allocation; insertion bids."""
+
+
 def schedule_path_length(start: ArrayLike, route: ArrayLike) -> float:
     """Length of the open path from `start` through the `route` points in order."""
     points = np.vstack([as_point(start), as_points(route)])

@@ -30,7 +30,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping, Sequence
-from enum import StrEnum
 from functools import lru_cache
 from typing import Protocol
 
@@ -39,8 +38,10 @@ from numpy.typing import NDArray
 
 from demircf.costs import farthest_addition_cost, pairwise_distances, rough_target_set
 from demircf.mission import Task
-from demircf.objectives import Objective
+from demircf.objectives import BidRule, Objective
 from demircf.routing import double_bridge, local_search
+
+__all__ = ["BidRule", "Objective", "RoughPlanner", "insert_sequentially", "team_plan"]
 from generated.robot_fsm import RobotState
 from generated.task_fsm import TaskState
 
@@ -60,17 +61,6 @@ _MINE = frozenset(
 )
 _AWARDED = _MINE - {TaskState.SELF_AUCTIONED}
 _EPS = 1e-9
-
-
-class BidRule(StrEnum):
-    """How a robot forms its rough schedule and bids (§5.2.1)."""
-
-    CC = "cc"
-    """Eq. 5.1 region, CC costs (Eq. 5.3)."""
-    FAC = "fac"
-    """Eq. 5.1 region, FAC costs (Eq. 5.4)."""
-    INSERTION = "insertion"
-    """Own route of an SSI team allocation; insertion bids."""
 
 
 class Beliefs(Protocol):
@@ -275,8 +265,18 @@ def team_plan(
     points = np.asarray([p for _, p in robots] + [p for _, p in targets], dtype=float)
     apart = pairwise_distances(points.reshape(-1, 2))
     n_robots = len(robots)
+    routes = insert_sequentially(apart, n_robots, objective)
+    routes = repair_routes(apart, routes, objective, PLAN_KICKS)
+    return tuple(tuple(targets[i - n_robots][0] for i in route[1:]) for route in routes)
+
+
+def insert_sequentially(
+    apart: NDArray[np.float64], n_robots: int, objective: Objective
+) -> list[list[int]]:
+    """SSI over a distance matrix whose first `n_robots` nodes are the robots' starts and
+    the rest targets: one route of node indices per robot, each starting at its robot."""
     routes = [[r] for r in range(n_robots)]
-    left = list(range(n_robots, n_robots + len(targets)))
+    left = list(range(n_robots, len(apart)))
     while left:
         best: tuple[float, int, int, int] | None = None
         for r, route in enumerate(routes):
@@ -289,8 +289,7 @@ def team_plan(
         _, r, target, position = best
         routes[r].insert(position, target)
         left.remove(target)
-    routes = repair_routes(apart, routes, objective, PLAN_KICKS)
-    return tuple(tuple(targets[i - n_robots][0] for i in route[1:]) for route in routes)
+    return routes
 
 
 def team_cost(apart: NDArray[np.float64], routes: Sequence[Sequence[int]], objective: Objective):

@@ -82,17 +82,22 @@ def run_team(
     max_time: float = 1000.0,
     untraversable: Set[int] = frozenset(),
     rule: Rule = DEFAULT_RULE,
-    bid: BidRule = BidRule.CC,
-    objective: Objective = Objective.PATH,
+    bid: BidRule | None = None,
+    objective: Objective | None = None,
+    until_agreed: bool = True,
 ) -> Summary:
     """Run the mission to the end (every task achieved and agreed on) or to `max_time`.
 
-    `crashes` maps a robot to the time it fails (fail-stop); `bid` and `objective` set
-    every robot's rough schedule and costs (`demircf.rough`). Tasks with a location are
+    `crashes` maps a robot to the time it fails (fail-stop); `bid` and `objective` (by
+    default the mission's; CC without one) set every robot's rough schedule and costs
+    (`demircf.rough`). Tasks with a location are
     selected by Algorithm 4 over the rough schedule; a mission with a task without one
     is selected by DPTSS with the priority `rule` (§4.5.1.2), costs by `bid` all the same.
+    Without `until_agreed` the run ends as soon as every task is really achieved.
     """
     timing = timing or Timing(beacon=5.0)
+    bid = bid or mission.bid or BidRule.CC
+    objective = objective or mission.objective
     robots = {robot.id: robot for robot in mission.robots}
     world = StandIn(
         {task.id: task for task in mission.tasks},
@@ -132,7 +137,9 @@ def run_team(
         for task in world.done - finished.keys():
             finished[task] = now
         goal = frozenset(world.specs) - world.untraversable
-        if goal <= world.done and all(goal <= believed_achieved(agents[r]) for r in alive):
+        if goal <= world.done and (
+            not until_agreed or all(goal <= believed_achieved(agents[r]) for r in alive)
+        ):
             break
         now += tick
     world.settle()

@@ -8,6 +8,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
+from demircf.objectives import BidRule, Objective
 from sim.faults import FaultSchedule, parse_fault
 from sim.runner import Result, run_scenario
 from sim.scenario import Scenario, load_scenario
@@ -22,6 +23,8 @@ class Overrides:
     loss: float | None = None
     faults: Sequence[str] = ()
     time_limit: float | None = None
+    objective: str | None = None
+    bid: str | None = None
 
 
 def prepare(path: str | Path, overrides: Overrides) -> Scenario:
@@ -34,6 +37,12 @@ def prepare(path: str | Path, overrides: Overrides) -> Scenario:
         scenario = scenario.with_loss(overrides.loss)
     if overrides.time_limit is not None:
         scenario = replace(scenario, time_limit=overrides.time_limit)
+    if overrides.objective is not None or overrides.bid is not None:
+        mission = scenario.mission.with_strategy(
+            None if overrides.objective is None else Objective(overrides.objective),
+            None if overrides.bid is None else BidRule(overrides.bid),
+        )
+        scenario = replace(scenario, mission=mission)
     if overrides.faults:
         scenario = scenario.with_faults(
             FaultSchedule(tuple(parse_fault(spec) for spec in overrides.faults))

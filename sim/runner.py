@@ -30,6 +30,7 @@ from demircf.costs import closest_cost, intercept_expected_time
 from demircf.messages import Message
 from demircf.mission import Mission, RelInfo, Robot, Task
 from demircf.network import Partition
+from demircf.rough import RoughPlanner
 from generated.task_fsm import TaskState
 from sim.controllers import Controller, Outcome
 from sim.faults import Arrive, Blackout, Crash, Loss, OnlineTask, Split, Trap
@@ -145,16 +146,28 @@ class Run:
             [self.specs[t] for t in sorted(self.released)],
             present,
             scenario.mission.capabilities,
-            name=scenario.mission.name,
-            world=scenario.mission.world,
+            **{**scenario.mission.options(), "description": ""},
         )
-        agent = TracedAgent(robot, mission, self._cost(robot.id), scenario.timing, seed=self.seed)
+        if mission.bid is None:
+            agent = TracedAgent(
+                robot, mission, self._cost(robot.id), scenario.timing, seed=self.seed
+            )
+        else:
+            planner = RoughPlanner(robot.id, mission.bid, mission.objective, self._positions)
+            agent = TracedAgent(
+                robot, mission, planner.cost, scenario.timing, planner, seed=self.seed
+            )
+            planner.bind(agent)
         agent.attach_log(self.trace)
         self.agents[robot.id] = agent
         self.alive.add(robot.id)
         self.radio.attach(robot.id)
         self.pending[robot.id] = []
         self.heard[robot.id] = set(self.released)
+
+    def _positions(self) -> dict[str, tuple[float, float]]:
+        """The latest position of every live robot (what their beacons tell)."""
+        return {robot: self.world.position(robot) for robot in self.alive}
 
     def _cost(self, robot: str) -> Callable[[Task], float]:
         """Closest Cost (Eq. 5.3) from where the robot is now; pushing adds the box's way."""

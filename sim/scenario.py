@@ -175,14 +175,7 @@ class Scenario:
 
 
 def _rebuild(mission: Mission, robots: list[Robot]) -> Mission:
-    return Mission(
-        mission.tasks,
-        robots,
-        mission.capabilities,
-        name=mission.name,
-        description=mission.description,
-        world=mission.world,
-    )
+    return Mission(mission.tasks, robots, mission.capabilities, **mission.options())
 
 
 @functools.cache

@@ -21,6 +21,19 @@ def add_scenario_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--loss", type=float, help="the radio's per-copy loss probability")
     parser.add_argument("--fault", action="append", default=[], metavar="SPEC", help=FAULT_HELP)
     parser.add_argument("--time-limit", type=float, help="simulated seconds at most")
+    parser.add_argument(
+        "--objective",
+        choices=["path", "time"],
+        help="what the team optimizes (the mission's objective by default; §5.2.1.3)",
+    )
+    parser.add_argument(
+        "--bid",
+        choices=["cc", "fac", "insertion"],
+        help=(
+            "bid rule for missions whose tasks all have a location: cc/fac (Eq. 5.1 rough "
+            "schedules, Algorithms 3-4) or insertion (SSI team plan); the mission's by default"
+        ),
+    )
 
 
 def register(sub: Any) -> None:
@@ -48,7 +61,9 @@ def overrides(args: argparse.Namespace) -> Any:
     """The scenario overrides the shared options ask for."""
     from sim.outputs import Overrides
 
-    return Overrides(args.robots, args.loss, tuple(args.fault), args.time_limit)
+    return Overrides(
+        args.robots, args.loss, tuple(args.fault), args.time_limit, args.objective, args.bid
+    )
 
 
 def load(args: argparse.Namespace, command: str) -> Any:
