@@ -1,0 +1,827 @@
+"""Reproduce the MTRP experiments of thesis §5.5.2-5.5.3 (Fig. 5.11-5.15) against exact optima.
+
+Random instances (`bench.mtrp_instances`: R robots and T targets on a 100 x 100 grid,
+open paths, total path length) are solved exactly with HiGHS (cached in a JSON file)
+and by every method below; each method's total path is reported as a percentage above
+the optimum per (R, T) cell (Fig. 5.12), beside the longest route (the makespan in
+distance units) and the run time (Fig. 5.11).
+
+Methods: PRIM-ORG and PRIM-SD (Prim allocation), SSI with insertion bids, OR-Tools
+routing under a time limit (path and min-makespan), and DEMiR-CF headless
+(`demircf.team.run_team`: real agents, auctions and the generated FSMs over the
+in-memory network) with the CC, FAC and insertion bid rules under the path objective and
+the insertion rule under the time objective. `--sim N` adds N instances per cell run
+through the Box2D simulator (CC costs, as the simulator's robots have them).
+
+Also: the robot-count sweep of Fig. 5.14 (10 fixed targets, more robots), Fig. 5.13's
+allocation pictures for one 15 x 50 instance, and Fig. 5.15 (precautions on and off
+over a lossy link: messages sent and total path). Everything goes to markdown and PNGs
+in `--out` (docs/results by default), and to `--json`.
+
+    .venv/bin/python bench/mtrp.py [--quick] [--instances N] [--seed S] [--sim N]
+                                   [--methods M ...] [--out DIR] [--json FILE]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import statistics
+import sys
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+from tqdm import tqdm
+
+from bench.mtrp_baselines import ortools, prim, ssi
+from bench.mtrp_instances import (
+    Instance,
+    OptimumCache,
+    generate,
+    path_cost,
+    route_lengths,
+)
+from demircf.agent import Timing
+from demircf.network import LinkModel
+from demircf.objectives import Objective
+from demircf.rough import BidRule
+from demircf.team import Summary, run_team
+
+ROBOTS = (1, 2, 3, 5, 10, 15)
+TARGETS = (10, 20, 30, 40, 50)
+SWEEP_ROBOTS = (1, 2, 3, 4, 5, 6, 8, 10, 12, 15)
+PREC_ROBOTS = (2, 3, 5, 10)
+PREC_LOSS = 0.2
+"""Per-copy loss of the link in the precaution experiment (Fig. 5.15)."""
+SPEED = 5.0
+"""Robot speed in grid units per second in the headless runs."""
+NO_PREC = Timing(
+    beacon=None,
+    holder_timeout=math.inf,
+    silence=math.inf,
+    heartbeat=math.inf,
+    rebroadcast=math.inf,
+    query=math.inf,
+)
+"""Table 4.5's timers and §4.8.2's periodic messages off (the FSM rows stay: spec)."""
+USE_PREC = Timing(beacon=5.0)
+
+RESULTS = Path(__file__).resolve().parents[1] / "docs" / "results"
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """One method on one instance."""
+
+    method: str
+    key: str
+    robots: int
+    targets: int
+    path: float
+    makespan: float
+    seconds: float
+    ok: bool
+    messages: int = 0
+    routes: list[list[int]] = field(default_factory=list)
+
+
+Solver = Callable[[Instance, int], tuple[list[list[int]], float, bool, int]]
+"""(instance, seed) -> routes, total path, every target visited once, messages."""
+
+
+def _centralized(solve: Callable[[Instance], list[list[int]]]) -> Solver:
+    def run(instance: Instance, seed: int) -> tuple[list[list[int]], float, bool, int]:
+        routes = solve(instance)
+        visited = sorted(t for route in routes for t in route)
+        return routes, path_cost(instance, routes), visited == list(range(instance.targets)), 0
+
+    return run
+
+
+def routes_of(summary: Summary, instance: Instance) -> list[list[int]]:
+    """Each robot's visits in the order it made them."""
+    routes: list[list[int]] = [[] for _ in range(instance.robots)]
+    for task, robot in sorted(summary.visits.items(), key=lambda kv: summary.finished[kv[0]]):
+        routes[int(robot[1:]) - 1].append(task)
+    return routes
+
+
+def headless(
+    bid: BidRule,
+    objective: Objective,
+    timing: Timing = USE_PREC,
+    link: LinkModel | None = None,
+    until_agreed: bool = True,
+) -> Solver:
+    """DEMiR-CF over the in-memory network with the kinematic stand-in; the run ends when
+    every target is visited and, with `until_agreed`, every robot knows it."""
+
+    def run(instance: Instance, seed: int) -> tuple[list[list[int]], float, bool, int]:
+        summary = run_team(
+            instance.mission(SPEED),
+            seed=seed,
+            link=link,
+            timing=timing,
+            bid=bid,
+            objective=objective,
+            max_time=20_000.0,
+            until_agreed=until_agreed,
+        )
+        ok = summary.achieved == frozenset(range(instance.targets))
+        ok = ok and (summary.agreed or not until_agreed)
+        return routes_of(summary, instance), summary.total_path, ok, summary.messages
+
+    return run
+
+
+def simulated(bid: BidRule | None) -> Solver:
+    """The instance in the Box2D simulator, scaled into the thesis's 5 m x 5 m world;
+    `bid` None for the simulator's own CC costs."""
+
+    def run(instance: Instance, seed: int) -> tuple[list[list[int]], float, bool, int]:
+        from bench.mtrp_sim import run_in_simulator
+
+        return run_in_simulator(instance, seed, bid)
+
+    return run
+
+
+SIM_METHODS = {"Box2D CC": simulated(None), "Box2D insertion": simulated(BidRule.INSERTION)}
+
+
+def methods(ortools_seconds: float) -> dict[str, Solver]:
+    """Every method by name, in table order."""
+    return {
+        "PRIM-ORG": _centralized(lambda i: prim(i, smallest_first=False)),
+        "PRIM-SD": _centralized(lambda i: prim(i, smallest_first=True)),
+        "SSI": _centralized(lambda i: ssi(i, Objective.PATH)),
+        "OR-Tools": _centralized(lambda i: ortools(i, Objective.PATH, ortools_seconds)),
+        "DEMiR-CF CC": headless(BidRule.CC, Objective.PATH),
+        "DEMiR-CF FAC": headless(BidRule.FAC, Objective.PATH),
+        "DEMiR-CF insertion": headless(BidRule.INSERTION, Objective.PATH),
+        "SSI MiniMax": _centralized(lambda i: ssi(i, Objective.TIME)),
+        "OR-Tools min-makespan": _centralized(
+            lambda i: ortools(i, Objective.TIME, ortools_seconds)
+        ),
+        "DEMiR-CF insertion, time": headless(BidRule.INSERTION, Objective.TIME),
+    }
+
+
+TIME_METHODS = ("SSI MiniMax", "OR-Tools min-makespan", "DEMiR-CF insertion, time")
+
+
+def measure(instance: Instance, name: str, solve: Solver, seed: int) -> Outcome:
+    """Run one method on one instance."""
+    started = time.perf_counter()
+    routes, path, ok, messages = solve(instance, seed)
+    seconds = time.perf_counter() - started
+    return Outcome(
+        name,
+        instance.key,
+        instance.robots,
+        instance.targets,
+        path,
+        max(route_lengths(instance, routes)),
+        seconds,
+        ok,
+        messages,
+        routes,
+    )
+
+
+def above(value: float, optimum: float) -> float:
+    """Percent above the optimum."""
+    return 100.0 * (value - optimum) / optimum if optimum > 0 else 0.0
+
+
+def _mean_std(values: Sequence[float]) -> str:
+    if not values:
+        return "-"
+    spread = statistics.pstdev(values) if len(values) > 1 else 0.0
+    return f"{statistics.fmean(values):.1f} ± {spread:.1f}"
+
+
+def grid_tables(
+    outcomes: Sequence[Outcome],
+    optima: dict[str, float],
+    robots: Sequence[int],
+    targets: Sequence[int],
+    names: Sequence[str],
+) -> list[str]:
+    """Fig. 5.12 as markdown: per method, mean ± std % above the optimum per (R, T)."""
+    lines: list[str] = []
+    for name in names:
+        mine = [o for o in outcomes if o.method == name]
+        if not mine:
+            continue
+        failed = sum(1 for o in mine if not o.ok)
+        overall = [above(o.path, optima[o.key]) for o in mine]
+        lines += [
+            f"#### {name}",
+            "",
+            f"mean {statistics.fmean(overall):.2f} % above the optimum over {len(mine)} runs"
+            + (f"; **{failed} runs did not visit every target once**" if failed else ""),
+            "",
+            "| R \\ T | " + " | ".join(str(t) for t in targets) + " |",
+            "|---|" + "---|" * len(targets),
+        ]
+        for r in robots:
+            cells = []
+            for t in targets:
+                values = [
+                    above(o.path, optima[o.key]) for o in mine if (o.robots, o.targets) == (r, t)
+                ]
+                cells.append(_mean_std(values))
+            lines.append(f"| {r} | " + " | ".join(cells) + " |")
+        lines.append("")
+    return lines
+
+
+def summary_table(
+    outcomes: Sequence[Outcome],
+    optima: dict[str, float],
+    names: Sequence[str],
+    makespans: dict[str, float],
+) -> list[str]:
+    """One line per method: mean % above the optimum, worst cell, makespan, run time."""
+    lines = [
+        "| method | runs | all visited once | mean % above optimum | max % | "
+        "longest route vs OR-Tools min-makespan | mean run time (s) |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for name in names:
+        mine = [o for o in outcomes if o.method == name]
+        if not mine:
+            continue
+        devs = [above(o.path, optima[o.key]) for o in mine]
+        spans = [above(o.makespan, makespans[o.key]) for o in mine if o.key in makespans]
+        span = f"{statistics.fmean(spans):+.1f} %" if spans else "-"
+        lines.append(
+            f"| {name} | {len(mine)} | {sum(o.ok for o in mine)} | "
+            f"{statistics.fmean(devs):.2f} | {max(devs):.1f} | {span} | "
+            f"{statistics.fmean(o.seconds for o in mine):.3f} |"
+        )
+    return lines
+
+
+def cell_wins(
+    outcomes: Sequence[Outcome], optima: dict[str, float], ours: str, others: Sequence[str]
+) -> list[str]:
+    """The (R, T) cells where `ours` is not below every method of `others`."""
+    means: dict[tuple[str, int, int], list[float]] = {}
+    for o in outcomes:
+        means.setdefault((o.method, o.robots, o.targets), []).append(above(o.path, optima[o.key]))
+    lost = []
+    for (method, r, t), values in sorted(means.items()):
+        if method != ours:
+            continue
+        mine = statistics.fmean(values)
+        for other in others:
+            theirs = means.get((other, r, t))
+            if theirs is not None and mine >= statistics.fmean(theirs) and mine > 0:
+                lost.append(
+                    f"R={r}, T={t}: {mine:.2f} % vs {other} {statistics.fmean(theirs):.2f} %"
+                )
+    return lost
+
+
+# ---- plots ----
+
+
+def _pyplot() -> Any:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def plot_grid(
+    outcomes: Sequence[Outcome],
+    optima: dict[str, float],
+    robots: Sequence[int],
+    targets: Sequence[int],
+    names: Sequence[str],
+    path: Path,
+) -> None:
+    """Fig. 5.12: % above the optimum against T, one panel per R, one line per method."""
+    plt = _pyplot()
+    columns = min(3, len(robots))
+    rows = math.ceil(len(robots) / columns)
+    figure, axes = plt.subplots(rows, columns, figsize=(5 * columns, 3.6 * rows), squeeze=False)
+    for panel, r in zip(axes.flat, robots, strict=False):
+        for name in names:
+            xs, ys, es = [], [], []
+            for t in targets:
+                values = [
+                    above(o.path, optima[o.key])
+                    for o in outcomes
+                    if o.method == name and (o.robots, o.targets) == (r, t)
+                ]
+                if values:
+                    xs.append(t)
+                    ys.append(statistics.fmean(values))
+                    es.append(statistics.pstdev(values) if len(values) > 1 else 0.0)
+            if xs:
+                panel.errorbar(xs, ys, yerr=es, marker="o", capsize=3, label=name)
+        panel.set_title(f"{r} robot{'s' * (r > 1)}")
+        panel.set_xlabel("targets")
+        panel.set_ylabel("% above the optimum")
+        panel.grid(alpha=0.3)
+    for panel in list(axes.flat)[len(robots) :]:
+        panel.axis("off")
+    axes.flat[0].legend(fontsize=7)
+    figure.suptitle("MTRP total path above the exact optimum (cf. thesis Fig. 5.12)")
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+
+
+def plot_runtime(
+    outcomes: Sequence[Outcome], solve_times: dict[str, float], names: Sequence[str], path: Path
+) -> None:
+    """Fig. 5.11: run time against T for one robot, the IP included."""
+    plt = _pyplot()
+    figure, axes = plt.subplots(figsize=(7, 4.2))
+    series = {name: [o for o in outcomes if o.method == name and o.robots == 1] for name in names}
+    for name, mine in series.items():
+        ts = sorted({o.targets for o in mine})
+        if ts:
+            axes.plot(
+                ts,
+                [statistics.fmean(o.seconds for o in mine if o.targets == t) for t in ts],
+                marker="o",
+                label=name,
+            )
+    ip: dict[int, list[float]] = {}
+    for key, seconds in solve_times.items():
+        if key.count("-") != 2:
+            continue
+        r, t, _ = key.split("-")
+        if r == "r1":
+            ip.setdefault(int(t[1:]), []).append(seconds)
+    if ip:
+        ts = sorted(ip)
+        axes.plot(ts, [statistics.fmean(ip[t]) for t in ts], "k--", marker="s", label="IP (HiGHS)")
+    axes.set_yscale("log")
+    axes.set_xlabel("targets (one robot)")
+    axes.set_ylabel("run time (s)")
+    axes.set_title("Run time, single robot (cf. thesis Fig. 5.11)")
+    axes.legend(fontsize=7)
+    axes.grid(alpha=0.3)
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+
+
+def plot_allocations(instance: Instance, panels: dict[str, list[list[int]]], path: Path) -> None:
+    """Fig. 5.13: the routes of each approach on one instance."""
+    plt = _pyplot()
+    figure, axes = plt.subplots(1, len(panels), figsize=(4.2 * len(panels), 4.4), squeeze=False)
+    colours = plt.get_cmap("tab20")
+    for panel, (name, routes) in zip(axes.flat, panels.items(), strict=True):
+        panel.scatter(*instance.points.T, s=12, c="k", zorder=3)
+        for k, (start, route) in enumerate(zip(instance.starts, routes, strict=True)):
+            line = [start, *(instance.points[t] for t in route)]
+            xs, ys = zip(*line, strict=True)
+            panel.plot(xs, ys, "-", color=colours(k % 20), lw=1.4)
+            panel.plot(*start, "^", color=colours(k % 20), ms=7)
+        panel.set_title(f"{name}\n{path_cost(instance, routes):.1f}", fontsize=9)
+        panel.set_xlim(0, 100)
+        panel.set_ylim(0, 100)
+        panel.set_aspect("equal")
+        panel.set_xticks([])
+        panel.set_yticks([])
+    figure.suptitle(f"Allocations for {instance.key} (cf. thesis Fig. 5.13)")
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+
+
+def plot_sweep(rows: Sequence[dict[str, Any]], path: Path) -> None:
+    """Fig. 5.14: total path against the number of robots, 10 fixed targets."""
+    plt = _pyplot()
+    figure, axes = plt.subplots(figsize=(7, 4.2))
+    names = sorted({k for row in rows for k in row if k not in ("robots",)})
+    for name in names:
+        axes.plot(
+            [row["robots"] for row in rows], [row[name] for row in rows], marker="o", label=name
+        )
+    axes.set_xlabel("robots")
+    axes.set_ylabel("total path (grid units)")
+    axes.set_title("10 fixed targets, more robots (cf. thesis Fig. 5.14)")
+    axes.legend(fontsize=8)
+    axes.grid(alpha=0.3)
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+
+
+def plot_precautions(rows: Sequence[dict[str, Any]], path: Path) -> None:
+    """Fig. 5.15: messages sent and total path, precautions off and on."""
+    plt = _pyplot()
+    figure, (left, right) = plt.subplots(1, 2, figsize=(10, 4))
+    robots = [row["robots"] for row in rows]
+    for mode in ("NO_PREC", "USE_PREC"):
+        left.plot(robots, [row[f"{mode} messages"] for row in rows], marker="o", label=mode)
+        right.plot(robots, [row[f"{mode} path"] for row in rows], marker="o", label=mode)
+    left.set_ylabel("messages sent")
+    right.set_ylabel("total path (grid units)")
+    for axes in (left, right):
+        axes.set_xlabel("robots")
+        axes.grid(alpha=0.3)
+        axes.legend()
+    figure.suptitle(f"Precautions off and on, link loss {PREC_LOSS} (cf. thesis Fig. 5.15)")
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+
+
+# ---- the experiments ----
+
+
+@dataclass
+class Plan:
+    """What one invocation runs."""
+
+    robots: Sequence[int]
+    targets: Sequence[int]
+    instances: int
+    sweep_robots: Sequence[int]
+    sweep_instances: int
+    prec_robots: Sequence[int]
+    ortools_seconds: float
+    sim: int
+    names: Sequence[str]
+    seed: int
+
+
+def sweep_instance(robots: int, index: int, seed: int) -> Instance:
+    """Fig. 5.14's setting: the same 10 targets for every team, robots placed at random."""
+    fixed = generate(15, 10, 0, seed).points
+    starts = generate(robots, 10, 1000 + index, seed).starts
+    return Instance(robots, 10, index, starts, fixed, family="sweep")
+
+
+def run_all(plan: Plan, cache: OptimumCache, progress: bool) -> dict[str, Any]:
+    """Run every experiment of `plan`; the raw outcomes and the derived rows."""
+    solvers = methods(plan.ortools_seconds)
+    grid = [
+        generate(r, t, i, plan.seed)
+        for r in plan.robots
+        for t in plan.targets
+        for i in range(plan.instances)
+    ]
+    sweep = [
+        sweep_instance(r, i, plan.seed)
+        for r in plan.sweep_robots
+        for i in range(plan.sweep_instances)
+    ]
+    prec = [s for s in sweep if s.robots in plan.prec_robots]
+    jobs: list[tuple[Instance, str, Solver]] = [
+        (instance, name, solvers[name]) for instance in grid for name in plan.names
+    ]
+    sweep_methods = {n: solvers[n] for n in ("DEMiR-CF CC", "DEMiR-CF insertion")}
+    jobs += [(instance, name, solve) for instance in sweep for name, solve in sweep_methods.items()]
+    lossy = LinkModel(loss=PREC_LOSS)
+    for mode, timing in (("NO_PREC", NO_PREC), ("USE_PREC", USE_PREC)):
+        solve = headless(BidRule.CC, Objective.PATH, timing, lossy, until_agreed=False)
+        jobs += [(instance, f"{mode} CC", solve) for instance in prec]
+    if plan.sim:
+        cells = {(i.robots, i.targets) for i in grid}
+        jobs += [
+            (generate(r, t, i, plan.seed), name, solve)
+            for r, t in sorted(cells)
+            for i in range(min(plan.sim, plan.instances))
+            for name, solve in SIM_METHODS.items()
+        ]
+    every = grid + sweep
+    optima: dict[str, float] = {}
+    solve_times: dict[str, float] = {}
+    bar = tqdm(total=len(every) + len(jobs), disable=not progress, unit="run", desc="mtrp")
+    for instance in every:
+        bar.set_postfix_str(f"optimum {instance.key}")
+        found = cache.get(instance)
+        optima[instance.key] = found.value
+        solve_times[instance.key] = found.seconds
+        bar.update()
+    outcomes = []
+    for instance, name, solve in jobs:
+        bar.set_postfix_str(f"{name} {instance.key}")
+        outcomes.append(measure(instance, name, solve, plan.seed))
+        bar.update()
+    bar.close()
+    return {
+        "grid": grid,
+        "sweep": sweep,
+        "optima": optima,
+        "solve_times": solve_times,
+        "outcomes": outcomes,
+    }
+
+
+def sweep_rows(result: dict[str, Any], plan: Plan) -> list[dict[str, Any]]:
+    """Fig. 5.14: mean total path per team size, the optimum and two bid rules."""
+    rows = []
+    for r in plan.sweep_robots:
+        keys = [s.key for s in result["sweep"] if s.robots == r]
+        row: dict[str, Any] = {
+            "robots": r,
+            "optimum": statistics.fmean(result["optima"][k] for k in keys),
+        }
+        for name in ("DEMiR-CF CC", "DEMiR-CF insertion"):
+            mine = [o.path for o in result["outcomes"] if o.method == name and o.key in keys]
+            row[name] = statistics.fmean(mine)
+        rows.append(row)
+    return rows
+
+
+def prec_rows(result: dict[str, Any], plan: Plan) -> list[dict[str, Any]]:
+    """Fig. 5.15: mean messages and total path, precautions off and on."""
+    rows = []
+    for r in plan.prec_robots:
+        row: dict[str, Any] = {"robots": r}
+        for mode in ("NO_PREC", "USE_PREC"):
+            mine = [o for o in result["outcomes"] if o.method == f"{mode} CC" and o.robots == r]
+            row[f"{mode} messages"] = statistics.fmean(o.messages for o in mine)
+            row[f"{mode} path"] = statistics.fmean(o.path for o in mine)
+            row[f"{mode} ok"] = sum(o.ok for o in mine)
+            row["runs"] = len(mine)
+        rows.append(row)
+    return rows
+
+
+def report(result: dict[str, Any], plan: Plan, out: Path, command: str) -> str:
+    """Write the markdown and the plots; return the markdown."""
+    out.mkdir(parents=True, exist_ok=True)
+    outcomes: list[Outcome] = result["outcomes"]
+    optima: dict[str, float] = result["optima"]
+    grid_keys = {i.key for i in result["grid"]}
+    on_grid = [o for o in outcomes if o.key in grid_keys]
+    path_names = [n for n in plan.names if n not in TIME_METHODS]
+    if plan.sim:
+        path_names += list(SIM_METHODS)
+    spans = {o.key: o.makespan for o in on_grid if o.method == "OR-Tools min-makespan"}
+    lines = [
+        "# MTRP against exact optima (thesis §5.5.2, Fig. 5.11-5.15)",
+        "",
+        f"Reproduce with `{command}`. Instances: {plan.instances} per (R, T) cell on a "
+        f"100 x 100 grid, seed {plan.seed}; optima by HiGHS with subtour cuts (all proven). "
+        f"OR-Tools: guided local search for {plan.ortools_seconds:g} s. DEMiR-CF: headless "
+        f"run_team, robot speed {SPEED:g}, reliable link unless said otherwise.",
+        "",
+        "## Summary",
+        "",
+        *summary_table(on_grid, optima, [*plan.names, *(SIM_METHODS if plan.sim else [])], spans),
+        "",
+        "Longest route: the largest single-robot path, compared per instance with OR-Tools' "
+        "min-makespan solution (positive: longer).",
+        "",
+    ]
+    if "DEMiR-CF insertion" in plan.names:
+        lost = cell_wins(on_grid, optima, "DEMiR-CF insertion", ("SSI", "PRIM-SD"))
+        lines += [
+            "Cells where DEMiR-CF insertion is not below both SSI and PRIM-SD: "
+            + ("none." if not lost else "; ".join(lost)),
+            "",
+        ]
+    lines += [
+        "## Fig. 5.12: % above the optimum, mean ± std per cell (path objective)",
+        "",
+        *grid_tables(on_grid, optima, plan.robots, plan.targets, path_names),
+        "## Time objective: longest route, % above OR-Tools min-makespan per cell",
+        "",
+    ]
+    for name in TIME_METHODS:
+        if name not in plan.names or name == "OR-Tools min-makespan":
+            continue
+        lines += [
+            f"#### {name}",
+            "",
+            "| R \\ T | " + " | ".join(map(str, plan.targets)) + " |",
+            "|---|" + "---|" * len(plan.targets),
+        ]
+        for r in plan.robots:
+            cells = []
+            for t in plan.targets:
+                values = [
+                    above(o.makespan, spans[o.key])
+                    for o in on_grid
+                    if o.method == name and (o.robots, o.targets) == (r, t) and o.key in spans
+                ]
+                cells.append(_mean_std(values))
+            lines.append(f"| {r} | " + " | ".join(cells) + " |")
+        lines.append("")
+    lines += [
+        "## Fig. 5.11: mean run time (s), one robot",
+        "",
+        "| method | " + " | ".join(f"T={t}" for t in plan.targets) + " |",
+        "|---|" + "---|" * len(plan.targets),
+    ]
+    ip_row = []
+    for t in plan.targets:
+        times = [v for k, v in result["solve_times"].items() if k.startswith(f"r1-t{t}-")]
+        ip_row.append(f"{statistics.fmean(times):.3f}" if times else "-")
+    lines.append("| IP (HiGHS) | " + " | ".join(ip_row) + " |")
+    for name in plan.names:
+        cells = []
+        for t in plan.targets:
+            times = [
+                o.seconds for o in on_grid if o.method == name and (o.robots, o.targets) == (1, t)
+            ]
+            cells.append(f"{statistics.fmean(times):.3f}" if times else "-")
+        lines.append(f"| {name} | " + " | ".join(cells) + " |")
+    sweep = sweep_rows(result, plan)
+    lines += [
+        "",
+        f"## Fig. 5.14: 10 fixed targets, more robots ({plan.sweep_instances} placements each)",
+        "",
+        "| robots | optimum | DEMiR-CF CC | DEMiR-CF insertion |",
+        "|---|---|---|---|",
+    ]
+    for row in sweep:
+        lines.append(
+            f"| {row['robots']} | {row['optimum']:.1f} | {row['DEMiR-CF CC']:.1f} | "
+            f"{row['DEMiR-CF insertion']:.1f} |"
+        )
+    prec = prec_rows(result, plan)
+    lines += [
+        "",
+        f"## Fig. 5.15: precautions off and on (CC, link loss {PREC_LOSS})",
+        "",
+        "NO_PREC: Table 4.5's timers and §4.8.2's periodic messages (heartbeats, "
+        "ACHIEVED re-broadcasts, beacons) off; the FSM rows, warnings included, stay, as "
+        "the spec has them.",
+        "",
+        "| robots | runs | NO_PREC messages | USE_PREC messages | NO_PREC path | USE_PREC path "
+        "| NO_PREC finished | USE_PREC finished |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for row in prec:
+        lines.append(
+            f"| {row['robots']} | {row['runs']} | {row['NO_PREC messages']:.0f} | "
+            f"{row['USE_PREC messages']:.0f} | {row['NO_PREC path']:.1f} | "
+            f"{row['USE_PREC path']:.1f} | "
+            f"{row['NO_PREC ok']} | {row['USE_PREC ok']} |"
+        )
+    big = max(result["grid"], key=lambda i: (i.robots * i.targets, i.targets, -i.index))
+    panels = {"optimum": cache_routes(result, big)}
+    for name in ("PRIM-SD", "SSI", "OR-Tools", "DEMiR-CF CC", "DEMiR-CF insertion"):
+        found = next((o for o in outcomes if o.method == name and o.key == big.key), None)
+        if found is not None:
+            panels[name] = found.routes
+    plot_grid(on_grid, optima, plan.robots, plan.targets, path_names, out / "mtrp_fig5_12.png")
+    plot_runtime(on_grid, result["solve_times"], plan.names, out / "mtrp_fig5_11.png")
+    plot_allocations(big, panels, out / "mtrp_fig5_13.png")
+    plot_sweep(sweep, out / "mtrp_fig5_14.png")
+    plot_precautions(prec, out / "mtrp_fig5_15.png")
+    lines += ["", "## Plots", ""]
+    for name, what in (
+        ("mtrp_fig5_12.png", "Fig. 5.12"),
+        ("mtrp_fig5_11.png", "Fig. 5.11"),
+        ("mtrp_fig5_13.png", f"Fig. 5.13 ({big.key})"),
+        ("mtrp_fig5_14.png", "Fig. 5.14"),
+        ("mtrp_fig5_15.png", "Fig. 5.15"),
+    ):
+        lines.append(f"![{what}]({name})")
+    text = "\n".join(lines) + "\n"
+    (out / "mtrp.md").write_text(text, encoding="utf-8")
+    return text
+
+
+def cache_routes(result: dict[str, Any], instance: Instance) -> list[list[int]]:
+    """The optimal routes of `instance` (from the cache the run filled)."""
+    return result["cache"].get(instance).routes
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Command-line options."""
+    parser = argparse.ArgumentParser(
+        description="MTRP experiments of thesis §5.5.2 (Fig. 5.11-5.15) against exact optima.",
+    )
+    parser.add_argument(
+        "--quick",
+        action="store_true",
+        help="a small run for tests: R in {1, 3}, T in {10, 20}, 2 instances",
+    )
+    parser.add_argument(
+        "--instances", type=_positive, default=10, help="instances per (R, T) cell (default 10)"
+    )
+    parser.add_argument(
+        "--robots", type=_positive, nargs="+", help=f"team sizes (default {ROBOTS})"
+    )
+    parser.add_argument(
+        "--targets", type=_positive, nargs="+", help=f"target counts (default {TARGETS})"
+    )
+    parser.add_argument("--seed", type=int, default=0, help="instance and run seed (default 0)")
+    parser.add_argument(
+        "--methods",
+        nargs="+",
+        metavar="M",
+        help="methods to run (default all): " + ", ".join(methods(1.0)),
+    )
+    parser.add_argument(
+        "--ortools-seconds",
+        type=float,
+        default=2.0,
+        help="OR-Tools time limit per instance (default 2)",
+    )
+    parser.add_argument(
+        "--sweep-instances",
+        type=_positive,
+        default=None,
+        help="robot placements per team size in Fig. 5.14/5.15 (default --instances)",
+    )
+    parser.add_argument(
+        "--sim",
+        type=int,
+        default=0,
+        metavar="N",
+        help="also run N instances per cell through the Box2D simulator",
+    )
+    parser.add_argument(
+        "--cache",
+        type=Path,
+        default=None,
+        help="JSON file of optima (default OUT/mtrp_optima.json)",
+    )
+    parser.add_argument(
+        "--out",
+        type=Path,
+        default=None,
+        help="folder for mtrp.md and the PNGs (default docs/results, out/mtrp-quick with --quick)",
+    )
+    parser.add_argument(
+        "--json", type=Path, metavar="FILE", help="also write every outcome as JSON"
+    )
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    return parser
+
+
+def _positive(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {text}")
+    return value
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the experiments, print the markdown, write the files."""
+    args = build_parser().parse_args(argv)
+    known = methods(args.ortools_seconds)
+    names = list(args.methods or known)
+    unknown = [n for n in names if n not in known]
+    if unknown:
+        print(
+            f"bench/mtrp.py: unknown method(s) {unknown}; choose from {list(known)}",
+            file=sys.stderr,
+        )
+        return 2
+    quick = args.quick
+    instances = 2 if quick and args.instances == 10 else args.instances
+    plan = Plan(
+        robots=args.robots or ((1, 3) if quick else ROBOTS),
+        targets=args.targets or ((10, 20) if quick else TARGETS),
+        instances=instances,
+        sweep_robots=(1, 3, 5) if quick else SWEEP_ROBOTS,
+        sweep_instances=args.sweep_instances or (1 if quick else instances),
+        prec_robots=(3, 5) if quick else PREC_ROBOTS,
+        ortools_seconds=min(args.ortools_seconds, 0.3) if quick else args.ortools_seconds,
+        sim=args.sim,
+        names=names,
+        seed=args.seed,
+    )
+    out = args.out or (Path("out/mtrp-quick") if quick else RESULTS)
+    try:
+        cache = OptimumCache(args.cache or out / "mtrp_optima.json", args.seed)
+    except (ValueError, KeyError, json.JSONDecodeError) as err:
+        print(f"bench/mtrp.py: {err}", file=sys.stderr)
+        return 2
+    result = run_all(plan, cache, progress=not args.no_progress)
+    result["cache"] = cache
+    command = "python bench/mtrp.py " + " ".join(argv if argv is not None else sys.argv[1:])
+    print(report(result, plan, out, command.strip()))
+    if args.json:
+        records = [
+            {
+                **asdict(o),
+                "optimum": result["optima"][o.key],
+                "above_optimum": above(o.path, result["optima"][o.key]),
+            }
+            for o in result["outcomes"]
+        ]
+        args.json.write_text(json.dumps(records, indent=1) + "\n", encoding="utf-8")
+    failed = [o for o in result["outcomes"] if not o.ok]
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
