@@ -808,7 +808,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     result = run_all(plan, cache, progress=not args.no_progress)
     result["cache"] = cache
     command = "python bench/mtrp.py " + " ".join(argv if argv is not None else sys.argv[1:])
-    print(report(result, plan, out, command.strip()))
+    print(report(result, plan, out, command.strip()), end="")
     if args.json:
         records = [
             {

@@ -15,6 +15,8 @@ from __future__ import annotations
 
 import json
 import math
+import os
+import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -118,8 +120,7 @@ def optimum(instance: Instance, time_limit: float = 600.0) -> Optimum:
     for i in range(r, r + t):
         arcs.append((i, -1))
         costs.append(0.0)
-    h = highspy.Highs()
-    h.setOptionValue("output_flag", False)
+    h = _quiet_highs()
     h.setOptionValue("random_seed", 0)
     n = len(arcs)
     inf = highspy.kHighsInf
@@ -172,6 +173,21 @@ def optimum(instance: Instance, time_limit: float = 600.0) -> Optimum:
             _row(h, inside, -inf, len(members) - 1.0)
             cuts += 1
             loose = [j for j in loose if j not in members]
+
+
+def _quiet_highs() -> highspy.Highs:
+    """A HiGHS instance that prints nothing (its banner goes to the C stdout)."""
+    sys.stdout.flush()
+    saved = os.dup(1)
+    try:
+        with open(os.devnull, "w") as sink:
+            os.dup2(sink.fileno(), 1)
+            h = highspy.Highs()
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
+    h.setOptionValue("output_flag", False)
+    return h
 
 
 def _row(h: highspy.Highs, columns: list[int], lower: float, upper: float) -> None:
