@@ -45,10 +45,10 @@ from bench.mtrp_instances import (
     path_cost,
     route_lengths,
 )
-from demircf.agent import Timing
+from demircf.agent import RobotAgent, Timing
 from demircf.network import LinkModel
 from demircf.objectives import Objective
-from demircf.rough import BidRule
+from demircf.rough import BidRule, RoughPlanner, team_plan
 from demircf.team import Summary, run_team
 
 ROBOTS = (1, 2, 3, 5, 10, 15)
@@ -445,6 +445,28 @@ def plot_precautions(rows: Sequence[dict[str, Any]], path: Path) -> None:
 # ---- the experiments ----
 
 
+def decision_times(seed: int, targets: int = 100, robots: int = 10) -> dict[str, float]:
+    """Milliseconds of one Algorithm 4 decision (rough schedule and choice) of a free robot
+    at the start of a `robots` x `targets` instance, per bid rule, median of repeats.
+    For the insertion rule the team plan is computed anew each time (memo cleared)."""
+    instance = generate(robots, targets, 0, seed)
+    mission = instance.mission(SPEED)
+    times: dict[str, float] = {}
+    positions = {r.id: r.start for r in mission.robots}
+    for rule in BidRule:
+        planner = RoughPlanner("R1", rule, Objective.PATH, lambda: positions)
+        agent = RobotAgent(mission.robot("R1"), mission, planner.cost, USE_PREC, planner, seed)
+        planner.bind(agent)
+        samples = []
+        for _ in range(3 if rule is BidRule.INSERTION else 50):
+            team_plan.cache_clear()
+            started = time.perf_counter()
+            planner(agent)
+            samples.append(time.perf_counter() - started)
+        times[rule.value] = 1000.0 * statistics.median(samples)
+    return times
+
+
 @dataclass
 class Plan:
     """What one invocation runs."""
@@ -669,6 +691,18 @@ def report(result: dict[str, Any], plan: Plan, out: Path, command: str) -> str:
             f"{row['USE_PREC path']:.1f} | "
             f"{row['NO_PREC ok']} | {row['USE_PREC ok']} |"
         )
+    decisions = decision_times(plan.seed)
+    lines += [
+        "",
+        "## One decision at 100 targets, 10 robots (Algorithm 4, a free robot)",
+        "",
+        "| bid rule | ms (median) |",
+        "|---|---|",
+        *(f"| {rule} | {ms:.2f} |" for rule, ms in decisions.items()),
+        "",
+        "insertion: SSI over the 100 targets and the repair of the team plan, computed anew.",
+    ]
+    result["decisions"] = decisions
     big = max(result["grid"], key=lambda i: (i.robots * i.targets, i.targets, -i.index))
     panels = {"optimum": cache_routes(result, big)}
     for name in ("PRIM-SD", "SSI", "OR-Tools", "DEMiR-CF CC", "DEMiR-CF insertion"):
