@@ -490,8 +490,11 @@ def sweep_instance(robots: int, index: int, seed: int) -> Instance:
     return Instance(robots, 10, index, starts, fixed, family="sweep")
 
 
-def run_all(plan: Plan, cache: OptimumCache, progress: bool) -> dict[str, Any]:
-    """Run every experiment of `plan`; the raw outcomes and the derived rows."""
+def run_all(
+    plan: Plan, cache: OptimumCache, progress: bool, replay: list[Outcome] | None = None
+) -> dict[str, Any]:
+    """Run every experiment of `plan`, or take the outcomes of `replay` (an earlier
+    run's --json) instead of running the methods; optima come from `cache`."""
     solvers = methods(plan.ortools_seconds)
     grid = [
         generate(r, t, i, plan.seed)
@@ -532,7 +535,9 @@ def run_all(plan: Plan, cache: OptimumCache, progress: bool) -> dict[str, Any]:
         optima[instance.key] = found.value
         solve_times[instance.key] = found.seconds
         bar.update()
-    outcomes = []
+    if replay is not None:
+        jobs = []
+    outcomes = list(replay or [])
     for instance, name, solve in jobs:
         bar.set_postfix_str(f"{name} {instance.key}")
         outcomes.append(measure(instance, name, solve, plan.seed))
@@ -794,6 +799,13 @@ def build_parser() -> argparse.ArgumentParser:
         "--json", type=Path, metavar="FILE", help="also write every outcome as JSON"
     )
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    parser.add_argument(
+        "--replay",
+        type=Path,
+        metavar="FILE",
+        help="rebuild the report from an earlier run's --json (same other options) "
+        "without running the methods again",
+    )
     return parser
 
 
@@ -839,9 +851,25 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (ValueError, KeyError, json.JSONDecodeError) as err:
         print(f"bench/mtrp.py: {err}", file=sys.stderr)
         return 2
-    result = run_all(plan, cache, progress=not args.no_progress)
+    replay = None
+    if args.replay:
+        try:
+            records = json.loads(args.replay.read_text(encoding="utf-8"))
+            fields = Outcome.__dataclass_fields__
+            replay = [Outcome(**{k: v for k, v in r.items() if k in fields}) for r in records]
+        except (OSError, ValueError, TypeError) as err:
+            print(
+                f"bench/mtrp.py: {args.replay}: not a --json file of this bench: {err}",
+                file=sys.stderr,
+            )
+            return 2
+    result = run_all(plan, cache, progress=not args.no_progress, replay=replay)
     result["cache"] = cache
-    command = "python bench/mtrp.py " + " ".join(argv if argv is not None else sys.argv[1:])
+    given = list(argv if argv is not None else sys.argv[1:])
+    if "--replay" in given:
+        at = given.index("--replay")
+        del given[at : at + 2]
+    command = "python bench/mtrp.py " + " ".join(given)
     print(report(result, plan, out, command.strip()), end="")
     if args.json:
         records = [
