@@ -382,9 +382,15 @@ def plot_runtime(
 def plot_allocations(instance: Instance, panels: dict[str, list[list[int]]], path: Path) -> None:
     """Fig. 5.13: the routes of each approach on one instance."""
     plt = _pyplot()
-    figure, axes = plt.subplots(1, len(panels), figsize=(4.2 * len(panels), 4.4), squeeze=False)
+    columns = min(3, len(panels))
+    rows = math.ceil(len(panels) / columns)
+    figure, axes = plt.subplots(
+        rows, columns, figsize=(4.2 * columns, 4.5 * rows + 0.4), squeeze=False
+    )
     colours = plt.get_cmap("tab20")
-    for panel, (name, routes) in zip(axes.flat, panels.items(), strict=True):
+    for panel in list(axes.flat)[len(panels) :]:
+        panel.axis("off")
+    for panel, (name, routes) in zip(axes.flat, panels.items(), strict=False):
         panel.scatter(*instance.points.T, s=12, c="k", zorder=3)
         for k, (start, route) in enumerate(zip(instance.starts, routes, strict=True)):
             line = [start, *(instance.points[t] for t in route)]
