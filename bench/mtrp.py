@@ -150,6 +150,8 @@ def simulated(bid: BidRule | None) -> Solver:
     return run
 
 
+SIM_CELL_SIZE = 60
+"""`--sim` runs the cells of at most this many robots x targets (Box2D is slow)."""
 SIM_METHODS = {"Box2D CC": simulated(None), "Box2D insertion": simulated(BidRule.INSERTION)}
 
 
@@ -497,10 +499,15 @@ def sweep_instance(robots: int, index: int, seed: int) -> Instance:
 
 
 def run_all(
-    plan: Plan, cache: OptimumCache, progress: bool, replay: list[Outcome] | None = None
+    plan: Plan,
+    cache: OptimumCache,
+    progress: bool,
+    replay: list[Outcome] | None = None,
+    save: Callable[[list[Outcome]], None] | None = None,
 ) -> dict[str, Any]:
     """Run every experiment of `plan`, or take the outcomes of `replay` (an earlier
-    run's --json) instead of running the methods; optima come from `cache`."""
+    run's --json) instead of running the methods; optima come from `cache`. `save` is
+    called with the outcomes so far after each run."""
     solvers = methods(plan.ortools_seconds)
     grid = [
         generate(r, t, i, plan.seed)
@@ -524,7 +531,7 @@ def run_all(
         solve = headless(BidRule.CC, Objective.PATH, timing, lossy, until_agreed=False)
         jobs += [(instance, f"{mode} CC", solve) for instance in prec]
     if plan.sim:
-        cells = {(i.robots, i.targets) for i in grid}
+        cells = {(i.robots, i.targets) for i in grid if i.robots * i.targets <= SIM_CELL_SIZE}
         jobs += [
             (generate(r, t, i, plan.seed), name, solve)
             for r, t in sorted(cells)
@@ -547,6 +554,8 @@ def run_all(
     for instance, name, solve in jobs:
         bar.set_postfix_str(f"{name} {instance.key}")
         outcomes.append(measure(instance, name, solve, plan.seed))
+        if save is not None:
+            save(outcomes)
         bar.update()
     bar.close()
     return {
@@ -739,6 +748,14 @@ def report(result: dict[str, Any], plan: Plan, out: Path, command: str) -> str:
     return text
 
 
+def records(outcomes: Sequence[Outcome], optimum: Callable[[str], float]) -> list[dict[str, Any]]:
+    """The outcomes as JSON records, with the optimum and the % above it."""
+    return [
+        {**asdict(o), "optimum": optimum(o.key), "above_optimum": above(o.path, optimum(o.key))}
+        for o in outcomes
+    ]
+
+
 def cache_routes(result: dict[str, Any], instance: Instance) -> list[list[int]]:
     """The optimal routes of `instance` (from the cache the run filled)."""
     return result["cache"].get(instance).routes
@@ -787,7 +804,8 @@ def build_parser() -> argparse.ArgumentParser:
         type=int,
         default=0,
         metavar="N",
-        help="also run N instances per cell through the Box2D simulator",
+        help="also run N instances per cell of at most "
+        f"{SIM_CELL_SIZE} robots x targets through the Box2D simulator",
     )
     parser.add_argument(
         "--cache",
@@ -869,7 +887,13 @@ def main(argv: Sequence[str] | None = None) -> int:
                 file=sys.stderr,
             )
             return 2
-    result = run_all(plan, cache, progress=not args.no_progress, replay=replay)
+
+    def save(outcomes: list[Outcome]) -> None:
+        if args.json:
+            args.json.write_text(json.dumps(records(outcomes, optima_of)) + "\n", encoding="utf-8")
+
+    optima_of = cache.value
+    result = run_all(plan, cache, not args.no_progress, replay, save if args.json else None)
     result["cache"] = cache
     given = list(argv if argv is not None else sys.argv[1:])
     if "--replay" in given:
@@ -878,15 +902,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     command = "python bench/mtrp.py " + " ".join(given)
     print(report(result, plan, out, command.strip()), end="")
     if args.json:
-        records = [
-            {
-                **asdict(o),
-                "optimum": result["optima"][o.key],
-                "above_optimum": above(o.path, result["optima"][o.key]),
-            }
-            for o in result["outcomes"]
-        ]
-        args.json.write_text(json.dumps(records, indent=1) + "\n", encoding="utf-8")
+        save(result["outcomes"])
     failed = [o for o in result["outcomes"] if not o.ok]
     return 1 if failed else 0
 

@@ -207,6 +207,10 @@ class OptimumCache:
                 raise ValueError(f"{path}: cache of seed {stored.get('seed')}, not {seed}")
             self.data = stored["optima"]
 
+    def value(self, key: str) -> float:
+        """The cached optimum of the instance named `key`."""
+        return float(self.data[key]["value"])
+
     def get(self, instance: Instance) -> Optimum:
         """The cached optimum of `instance`, solving and saving it first if missing."""
         found = self.data.get(instance.key)
