@@ -878,9 +878,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     replay = None
     if args.replay:
         try:
-            records = json.loads(args.replay.read_text(encoding="utf-8"))
+            stored = json.loads(args.replay.read_text(encoding="utf-8"))
             fields = Outcome.__dataclass_fields__
-            replay = [Outcome(**{k: v for k, v in r.items() if k in fields}) for r in records]
+            replay = [Outcome(**{k: v for k, v in r.items() if k in fields}) for r in stored]
         except (OSError, ValueError, TypeError) as err:
             print(
                 f"bench/mtrp.py: {args.replay}: not a --json file of this bench: {err}",
