@@ -79,6 +79,11 @@ def test_a_quick_run_writes_the_report_plots_and_json(
     for run in runs:
         assert run["ok"], run
         assert run["above_optimum"] >= -1e-6
+    again = tmp_path / "again"
+    replayed = ["--replay", str(records), "--out", str(again)]
+    assert main([*argv[:3], *replayed, *argv[7:]]) == 0
+    first = text.split("## Fig. 5.11")[0].split("## Summary")[1]
+    assert first in capsys.readouterr().out
 
 
 def test_an_unknown_method_exits_2(capsys: pytest.CaptureFixture[str]) -> None:
