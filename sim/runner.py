@@ -33,6 +33,7 @@ from demircf.costs import closest_cost, intercept_expected_time
 from demircf.messages import Message
 from demircf.mission import Mission, MissionError, RelInfo, Robot, Task
 from demircf.network import Partition
+from demircf.rough import RoughPlanner
 from demircf.trace import Line, TraceRecorder, header
 from generated.task_fsm import TaskState
 from sim.controllers import Controller, Outcome
@@ -158,7 +159,16 @@ class Run:
             # Feasible only once the late robots arrive: the agent plans with the whole
             # team, as the scenario's mission does (`sim.scenario.scenario_warnings`).
             mission = self._mission(tasks, scenario.mission.robots)
-        agent = RobotAgent(robot, mission, self._cost(robot.id), scenario.timing, seed=self.seed)
+        if mission.bid is None:
+            agent = RobotAgent(
+                robot, mission, self._cost(robot.id), scenario.timing, seed=self.seed
+            )
+        else:
+            planner = RoughPlanner(robot.id, mission.bid, mission.objective, self._positions)
+            agent = RobotAgent(
+                robot, mission, planner.cost, scenario.timing, planner, seed=self.seed
+            )
+            planner.bind(agent)
         agent.add_hook(self.recorder.hook(robot.id))
         self.agents[robot.id] = agent
         self.alive.add(robot.id)
@@ -168,7 +178,13 @@ class Run:
 
     def _mission(self, tasks: list[Task], robots: Sequence[Robot]) -> Mission:
         mission = self.scenario.mission
-        return Mission(tasks, robots, mission.capabilities, name=mission.name, world=mission.world)
+        return Mission(
+            tasks, robots, mission.capabilities, **{**mission.options(), "description": ""}
+        )
+
+    def _positions(self) -> dict[str, tuple[float, float]]:
+        """The latest position of every live robot (what their beacons tell)."""
+        return {robot: self.world.position(robot) for robot in self.alive}
 
     def _cost(self, robot: str) -> Callable[[Task], float]:
         """Closest Cost (Eq. 5.3) from where the robot is now; pushing adds the box's way."""
