@@ -407,17 +407,17 @@ def execute(case: Case) -> Outcome:
     outcome.wall_time_s = float(summary["wall_time_s"])
     outcome.tasks_total = int(summary["tasks_total"])
     outcome.tasks_achieved = int(summary["tasks_achieved"])
-    outcome.findings = judge(case.feasibility, summary, result.trace, watch)
+    outcome.findings = judge(case.feasibility, summary, result.lines, watch)
     if case.repeat:
         again = Run(prepare(case.scenario, case.overrides()), case.seed).run()
-        if digest(again.trace) != digest(result.trace):
+        if digest([*again.lines, *again.trace]) != digest([*result.lines, *result.trace]):
             detail = "the same scenario, seed and faults gave another trace"
             outcome.findings.append(Finding("nondeterminism", detail))
     return outcome
 
 
 def digest(trace: Sequence[dict[str, Any]]) -> str:
-    """A fingerprint of a trace, as `sim.tracing.write_jsonl` would write it."""
+    """A fingerprint of a run's spec trace and events, one sorted JSON object a line."""
     text = "\n".join(json.dumps(r, sort_keys=True, separators=(",", ":")) for r in trace)
     return hashlib.sha256(text.encode()).hexdigest()
 

@@ -9,8 +9,8 @@
   achieved is achieved, one exclusive role, hard dependencies before execution,
   capable executors, joint achievement, synchronization before joint execution, and
   achieved is absorbing.
-- ``replay``: a belief change of the trace is no row of the generated tables
-  (`sim.tracing.replay_problems`).
+- ``replay``: a belief change of the spec trace is no row of the generated tables
+  (`demircf.trace.table_problems`).
 - ``nondeterminism``: a run repeated with the same scenario, seed and faults gave
   another trace (checked on the campaign's first ``--repeat`` runs).
 """
@@ -23,8 +23,8 @@ from typing import Any
 
 from demircf.invariants import Monitor
 from demircf.standin import StandIn
+from demircf.trace import Line, table_problems
 from sim.runner import Run
-from sim.tracing import Record, replay_problems
 
 ORACLES = ("exception", "incomplete", "false_completion", "safety", "replay", "nondeterminism")
 """The oracle names, in the order tables show them."""
@@ -67,7 +67,7 @@ class Watch:
 
 
 def judge(
-    feasibility: str, summary: dict[str, Any], trace: Sequence[Record], watch: Watch
+    feasibility: str, summary: dict[str, Any], lines: Sequence[Line], watch: Watch
 ) -> list[Finding]:
     """The findings of every oracle but ``exception`` on a finished run."""
     found: list[Finding] = []
@@ -83,6 +83,6 @@ def judge(
     found += [Finding("safety", v) for v in watch.violations]
     if watch.count > len(watch.violations):
         found.append(Finding("safety", f"{watch.count} violations in all"))
-    problems = replay_problems(trace)
+    problems = table_problems(lines)
     found += [Finding("replay", p) for p in problems[:KEEP]]
     return found

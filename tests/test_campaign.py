@@ -81,7 +81,12 @@ def test_the_replay_oracle_sees_a_forged_transition() -> None:
     outcome = execute(Case(0, S1, "trap", 1, ("trap:R1@5+30",)))
     assert outcome.completed and not outcome.findings
     result = Run(prepare(S1, Overrides(faults=("trap:R1@5+30",))), 1).run()
-    forged = [dict(r, to="achieved") if r["ev"] == "task" else r for r in result.trace]
+    forged = [
+        {**line, "steps": [dict(st, to="achieved") for st in line["steps"]]}
+        if line.get("steps")
+        else line
+        for line in result.lines
+    ]
     watch = Watch(Run(prepare(S1, Overrides()), 1))
     assert "replay" in {f.oracle for f in judge("feasible", result.summary, forged, watch)}
 
