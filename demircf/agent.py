@@ -454,7 +454,9 @@ class RobotAgent:
         self.now = max(self.now, now)
         if task not in self.tasks:
             return []
-        if not self._local(task, LocalTaskEvent.ABANDON).ignored:
+        with self._action("RobotAbandonTask", task):
+            given_up = not self._local(task, LocalTaskEvent.ABANDON).ignored
+        if given_up:
             wait = self.timing.holder_timeout if back_off is None else back_off
             self.shunned[task] = self.now + wait
         return self._flush()
