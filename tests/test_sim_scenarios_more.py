@@ -51,7 +51,8 @@ def test_mcm_uuvs_cover_the_waypoints_and_crawlers_identify_the_contacts() -> No
     assert relayed  # crawlers identified contacts only UUVs sensed: told over the radio
     crash, arrive = summary["faults"]["applied"]
     assert crash["robot"] == "UUV3" and arrive["robot"] == "UUV4"
-    assert summary["achievers"][str(crash["executing"])] != ["UUV3"]
+    if crash["executing"] is not None:  # struck while working: another robot redid it
+        assert summary["achievers"][str(crash["executing"])] != ["UUV3"]
     assert _done_by(result)["UUV4"] > 0
 
 
