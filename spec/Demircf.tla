@@ -611,7 +611,8 @@ Fairness ==
          /\ WF_vars(RobotFindUnachievable(r, t)) /\ WF_vars(RobotTimeoutStaleTask(r, t))
          /\ WF_vars(RobotRebroadcastAchieved(r, t)) /\ WF_vars(RobotBroadcastExecuting(r, t))
          /\ WF_vars(RobotQueryLeader(r, t))
-    /\ \A r, s \in Robots, t \in Tasks, ty \in ModelledMsgTypes : WF_vars(RobotReceiveCopy(r, s, t, ty))
+    /\ \A r \in Robots : \A s \in Others(r), t \in Tasks, ty \in ModelledMsgTypes :
+         WF_vars(RobotReceiveCopy(r, s, t, ty))
     /\ \A r, q \in Robots : WF_vars(RobotSuspectCrashed(r, q))
 
 -----------------------------------------------------------------------------
