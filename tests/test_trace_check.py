@@ -120,10 +120,34 @@ def test_skipping_the_warning_for_an_achieved_task_is_rejected(tmp_path: Path) -
     assert record["msg"]["type"] == "AUCTION"
 
 
+# R2 announces t0 (reqno 2), R3 bids and crashes, R2 suspects it, then the deadline.
+SUSPECTED_BIDDER = [
+    ["tick", 1],
+    ["deliver", 1],
+    ["deliver", 1],
+    ["crash", 2],
+    ["suspect", 1, 2],
+    ["fire", 1, 0],
+]
+
+
+def _suspected_bidder(agent: type[RobotAgent], path: Path) -> None:
+    base = Schedule.load(CORPUS / "failed_bidder_awarded.json")
+    run(Schedule(base.scenario, SUSPECTED_BIDDER), agent, trace=path)
+
+
+@needs_tlc
+def test_closing_over_live_bids_only_is_a_behaviour_of_the_spec(tmp_path: Path) -> None:
+    path = tmp_path / "trace.jsonl"
+    _suspected_bidder(RobotAgent, path)
+    result = check_trace(path)
+    assert result.ok, result.describe()
+
+
 @needs_tlc
 def test_awarding_a_suspected_bidder_is_rejected(tmp_path: Path) -> None:
     path = tmp_path / "trace.jsonl"
-    run(Schedule.load(CORPUS / "failed_bidder_awarded.json"), AwardsSuspectedBidder, trace=path)
+    _suspected_bidder(AwardsSuspectedBidder, path)
     record = _rejected_at(check_trace(path), path)
     assert record["action"] == "RobotCloseAuction"
 
