@@ -351,9 +351,14 @@ AuctionOutcome(r, t) ==
 \* ACTION: the auctioneer clears its auction at the deadline (§4.6.1): cancel below
 \* reqno bids, else award the cheapest reqno bidders, the cheapest of them leading.
 RobotCloseAuction(r, t) ==
-    /\ alive[r] /\ tstate[r][t] = "self_auctioned" /\ AuctionDeadlinePassed(r, t)
+    /\ alive[r] /\ tstate[r][t] = "self_auctioned"
+    /\ \/ AuctionDeadlinePassed(r, t) /\ UNCHANGED faults
+       \* A deadline shorter than a slow copy's delay: an early close, within the
+       \* budget of early timeouts (found by trace validation of fuzzed runs).
+       \/ ~AuctionDeadlinePassed(r, t) /\ faults.early < MaxEarlyTimeouts
+          /\ faults' = [faults EXCEPT !.early = @ + 1]
     /\ RobotLocalStep(r, t, AuctionOutcome(r, t))
-    /\ UNCHANGED <<worldVars, rstate, faults>>
+    /\ UNCHANGED <<worldVars, rstate>>
 
 \* ACTION: conflicting auctions of different tasks: an auctioneer that has an AUCTION in
 \* flight to it for another task it can do withdraws its own auction, so that it is free
@@ -501,11 +506,14 @@ RobotRebroadcastAchieved(r, t) ==
          /\ msgs' = msgs \cup {Msg("ACHIEVED", r, q, t, {})}
     /\ UNCHANGED <<worldVars, beliefVars, ownVars, faults>>
 
-\* ACTION: periodic EXECUTING (§4.8.2) to a robot that believes the task free or r failed.
+\* ACTION: periodic EXECUTING (§4.8.2) to a robot that believes the task free or still in
+\* auction, or r failed (trace validation: the heartbeat reaches a bidder whose first
+\* EXECUTING was lost).
 RobotBroadcastExecuting(r, t) ==
     /\ alive[r] /\ tstate[r][t] \in {"self_inexec_wait_sync", "self_inexec"}
     /\ \E q \in Others(r) :
-         /\ alive[q] /\ (tstate[q][t] \in {"available", "uncertain"} \/ rstate[q][r] = "failed")
+         /\ alive[q]
+         /\ tstate[q][t] \in {"available", "uncertain", "others_auctioned"} \/ rstate[q][r] = "failed"
          /\ Msg("EXECUTING", r, q, t, {owner[r][t]}) \notin msgs
          /\ msgs' = msgs \cup {Msg("EXECUTING", r, q, t, {owner[r][t]})}
     /\ UNCHANGED <<worldVars, beliefVars, ownVars, faults>>
