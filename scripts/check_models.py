@@ -558,8 +558,11 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def expected_cost(job: Job, manifest: dict) -> float:
-    """A rough size of a job, to start the longest first and end the pool together:
-    its pin, else its model's pin, else its time limit; liveness counts ~30 times."""
+    """A rough size of a job, to start the longest first and end the pool together: a
+    model's pin (else its time limit), ~30 times that for liveness (TLC's liveness
+    checking is that much slower); reachability and mutant jobs usually stop early."""
+    if job.kind in ("reach", "mutant"):
+        return 1.0
     pins = {m["name"]: m.get("distinct_states") for m in manifest["models"]}
     size = job.pin_states or pins.get(job.model) or job.timeout * 1000
     return size * (30 if job.kind == "live" else 1)
