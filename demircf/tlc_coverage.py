@@ -152,13 +152,11 @@ class Coverage:
         """What makes coverage fail: unreached and unexempted actions or rows, and
         exemptions that name nothing or something that is reached after all."""
         out = [
-            f"action {a} is never enabled in any model "
-            "(list it in coverage.unreached_actions with a reason if that is intended)"
+            f"action {a}: never enabled in any model"
             for a in sorted(self.unreached_actions - exempt_actions.keys())
         ]
         out += [
-            f"row {r} of TaskTransitions is never taken in any model "
-            "(list it in coverage.unreached_rows with a reason if that is intended)"
+            f"row {r}: never taken in any model"
             for r in sorted(self.unreached_rows - exempt_rows.keys())
         ]
         for name in sorted(exempt_actions):

@@ -619,8 +619,12 @@ def report_coverage(
     problems = coverage.problems(
         exempt.get("unreached_actions", {}), exempt.get("unreached_rows", {})
     )
-    for p in problems:
-        print(f"FAIL coverage {p}")
+    if problems:
+        print(
+            "FAIL coverage: what no model reaches must be listed in the manifest's "
+            "coverage.unreached_actions / unreached_rows with a reason:"
+        )
+        print("".join(f"     {p}\n" for p in problems), end="")
     return problems
 
 

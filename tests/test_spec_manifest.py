@@ -273,7 +273,11 @@ def test_coverage_fails_on_what_is_unreached_and_not_excused() -> None:
     cov.add(res)
     assert cov.summary().startswith("row coverage: 1/2 rows of TaskTransitions taken (50.0%)")
     problems = cov.problems({}, {})
-    assert len(problems) == 3 and "action B is never enabled" in problems[0]
+    assert problems == [
+        "action B: never enabled in any model",
+        "action C: never enabled in any model",
+        "row s/f/g: never taken in any model",
+    ]
     assert cov.problems({"B": "why", "C": "why"}, {"s/f/g": "why"}) == []
     stale = cov.problems({"A": "x", "B": "x", "C": "x", "D": "x"}, {"s/f/g": "x", "q/q/q": "x"})
     assert stale == [
