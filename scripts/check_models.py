@@ -25,7 +25,8 @@ import re
 import shutil
 import sys
 import tempfile
-from concurrent.futures import ThreadPoolExecutor, as_completed
+import time
+from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 
@@ -568,6 +569,9 @@ def expected_cost(job: Job, manifest: dict) -> float:
     return size * (30 if job.kind == "live" else 1)
 
 
+HEARTBEAT_S = 60.0
+
+
 def run_jobs(
     pool: ThreadPoolExecutor,
     jobs: list[Job],
@@ -576,23 +580,40 @@ def run_jobs(
     outcomes: list[Outcome],
     coverage: Coverage,
 ) -> dict[tuple[str, str], TlcResult]:
-    """Run the jobs on the pool, printing each line as it ends, under a progress bar."""
+    """Run the jobs on the pool, printing each line as it ends, under a progress bar
+    (on a terminal) or, in a log, a line about what still runs every minute."""
     results: dict[tuple[str, str], TlcResult] = {}
     if jobs:
         print(f"TLC: {len(jobs)} runs, -workers {workers} each", flush=True)
+    started: dict[str, float] = {}
+
+    def timed(job: Job) -> tuple[Outcome, TlcResult | None]:
+        started[f"{job.kind} {job.name}"] = time.monotonic()
+        try:
+            return run_job(job, workers, actions)
+        finally:
+            started.pop(f"{job.kind} {job.name}", None)
+
     with tqdm(total=len(jobs), unit="run", disable=None, leave=False) as bar:
-        futures = [pool.submit(run_job, j, workers, actions) for j in jobs]
-        for fut in as_completed(futures):
-            out, res = fut.result()
-            outcomes.append(out)
-            if res is not None:
-                results[(out.kind, out.name)] = res
-                if out.kind == "model":
-                    coverage.add(res)
-            bar.write(line(out))
-            for d in out.details:
-                bar.write(f"     {d}")
-            bar.update()
+        pending = {pool.submit(timed, j) for j in jobs}
+        while pending:
+            done, pending = wait(pending, timeout=HEARTBEAT_S, return_when=FIRST_COMPLETED)
+            if not done and bar.disable:
+                now = time.monotonic()
+                running = ", ".join(f"{n} ({now - t:.0f} s)" for n, t in list(started.items()))
+                left = f"{len(pending)} of {len(jobs)} runs left"
+                print(f"  ... {left}; running: {running}", flush=True)
+            for fut in done:
+                out, res = fut.result()
+                outcomes.append(out)
+                if res is not None:
+                    results[(out.kind, out.name)] = res
+                    if out.kind == "model":
+                        coverage.add(res)
+                bar.write(line(out))
+                for d in out.details:
+                    bar.write(f"     {d}")
+                bar.update()
     return results
 
 
