@@ -49,7 +49,7 @@ CoverAction(name) == CoverOnce({_ACTION_REGISTER}, name, "{ACTION_TAG}")
 
 """
 
-_CHOICE = re.compile(r"CHOOSE \w+ \\in \w+ : TRUE")
+_CHOICE = re.compile(r"CHOOSE \w+ \\in [^:]+ : TRUE")
 _NOTHING = "CoverExploreNothing"
 
 
