@@ -466,6 +466,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--workers", default="1", help="TLC -workers of each run (default 1; 'auto': all cores)"
     )
+    parser.add_argument(
+        "--timeout-scale",
+        type=float,
+        default=1.0,
+        help="multiply every job's time limit (e.g. 2 on a machine shared with other runs)",
+    )
     parser.add_argument("--json", type=Path, help="also write the results to this JSON file")
     parser.add_argument(
         "--update-pins",
@@ -501,6 +507,10 @@ def main(argv: list[str] | None = None) -> int:
         for j in jobs
         if j.kind in kinds and (not args.name or any(n in j.name for n in args.name))
     ]
+    if args.timeout_scale <= 0:
+        print("error: --timeout-scale must be positive", file=sys.stderr)
+        return 1
+    jobs = [replace(j, timeout=j.timeout * args.timeout_scale) for j in jobs]
     jobs.sort(key=lambda j: -expected_cost(j, manifest))
     outcomes: list[Outcome] = []
     coverage = Coverage()
