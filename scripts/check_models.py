@@ -25,7 +25,8 @@ import re
 import shutil
 import sys
 import tempfile
-from concurrent.futures import ThreadPoolExecutor, as_completed
+import time
+from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 
@@ -468,6 +469,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--workers", default="1", help="TLC -workers of each run (default 1; 'auto': all cores)"
     )
+    parser.add_argument(
+        "--timeout-scale",
+        type=float,
+        default=1.0,
+        help="multiply every job's time limit (e.g. 2 on a machine shared with other runs)",
+    )
     parser.add_argument("--json", type=Path, help="also write the results to this JSON file")
     parser.add_argument(
         "--update-pins",
@@ -503,6 +510,10 @@ def main(argv: list[str] | None = None) -> int:
         for j in jobs
         if j.kind in kinds and (not args.name or any(n in j.name for n in args.name))
     ]
+    if args.timeout_scale <= 0:
+        print("error: --timeout-scale must be positive", file=sys.stderr)
+        return 1
+    jobs = [replace(j, timeout=j.timeout * args.timeout_scale) for j in jobs]
     jobs.sort(key=lambda j: -expected_cost(j, manifest))
     outcomes: list[Outcome] = []
     coverage = Coverage()
@@ -561,11 +572,17 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def expected_cost(job: Job, manifest: dict) -> float:
-    """A rough size of a job, to start the longest first and end the pool together:
-    its pin, else its model's pin, else its time limit; liveness counts ~30 times."""
+    """A rough size of a job, to start the longest first and end the pool together: a
+    model's pin (else its time limit), ~30 times that for liveness (TLC's liveness
+    checking is that much slower); reachability and mutant jobs usually stop early."""
+    if job.kind in ("reach", "mutant"):
+        return 1.0
     pins = {m["name"]: m.get("distinct_states") for m in manifest["models"]}
     size = job.pin_states or pins.get(job.model) or job.timeout * 1000
     return size * (30 if job.kind == "live" else 1)
+
+
+HEARTBEAT_S = 60.0
 
 
 def run_jobs(
@@ -576,23 +593,40 @@ def run_jobs(
     outcomes: list[Outcome],
     coverage: Coverage,
 ) -> dict[tuple[str, str], TlcResult]:
-    """Run the jobs on the pool, printing each line as it ends, under a progress bar."""
+    """Run the jobs on the pool, printing each line as it ends, under a progress bar
+    (on a terminal) or, in a log, a line about what still runs every minute."""
     results: dict[tuple[str, str], TlcResult] = {}
     if jobs:
         print(f"TLC: {len(jobs)} runs, -workers {workers} each", flush=True)
+    started: dict[str, float] = {}
+
+    def timed(job: Job) -> tuple[Outcome, TlcResult | None]:
+        started[f"{job.kind} {job.name}"] = time.monotonic()
+        try:
+            return run_job(job, workers, actions)
+        finally:
+            started.pop(f"{job.kind} {job.name}", None)
+
     with tqdm(total=len(jobs), unit="run", disable=None, leave=False) as bar:
-        futures = [pool.submit(run_job, j, workers, actions) for j in jobs]
-        for fut in as_completed(futures):
-            out, res = fut.result()
-            outcomes.append(out)
-            if res is not None:
-                results[(out.kind, out.name)] = res
-                if out.kind == "model":
-                    coverage.add(res)
-            bar.write(line(out))
-            for d in out.details:
-                bar.write(f"     {d}")
-            bar.update()
+        pending = {pool.submit(timed, j) for j in jobs}
+        while pending:
+            done, pending = wait(pending, timeout=HEARTBEAT_S, return_when=FIRST_COMPLETED)
+            if not done and bar.disable:
+                now = time.monotonic()
+                running = ", ".join(f"{n} ({now - t:.0f} s)" for n, t in list(started.items()))
+                left = f"{len(pending)} of {len(jobs)} runs left"
+                print(f"  ... {left}; running: {running}", flush=True)
+            for fut in done:
+                out, res = fut.result()
+                outcomes.append(out)
+                if res is not None:
+                    results[(out.kind, out.name)] = res
+                    if out.kind == "model":
+                        coverage.add(res)
+                bar.write(line(out))
+                for d in out.details:
+                    bar.write(f"     {d}")
+                bar.update()
     return results
 
 
@@ -619,8 +653,12 @@ def report_coverage(
     problems = coverage.problems(
         exempt.get("unreached_actions", {}), exempt.get("unreached_rows", {})
     )
-    for p in problems:
-        print(f"FAIL coverage {p}")
+    if problems:
+        print(
+            "FAIL coverage: what no model reaches must be listed in the manifest's "
+            "coverage.unreached_actions / unreached_rows with a reason:"
+        )
+        print("".join(f"     {p}\n" for p in problems), end="")
     return problems
 
 
