@@ -519,7 +519,11 @@ class RobotAgent:
         return False
 
     def suspect(self, other: str) -> None:
-        """Believe `other` failed now; the tasks it held become uncertain."""
+        """Believe `other` failed now; the tasks it held become uncertain. A robot
+        already believed failed is not suspected again (spec `RobotSuspectRobot` needs
+        rstate # "failed"; found by trace validation of fuzz schedules)."""
+        if self.robots[other].state is RobotState.FAILED:
+            return
         with self._action("RobotSuspectRobot", other=other):
             events = {task: self._failure_event(other, task) for task in self.tasks}
             for task, event in events.items():

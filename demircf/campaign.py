@@ -67,7 +67,7 @@ def random_steps(rng: random.Random, count: int) -> list[list[int | str]]:
     return steps
 
 
-def random_schedule(seed: int, index: int) -> Schedule:
-    """Schedule `index` of the campaign of `seed`."""
-    rng = random.Random(f"campaign:{seed}:{index}")
-    return Schedule(random_scenario(rng), random_steps(rng, rng.randint(0, 60)))
+def random_schedule(seed: int, index: int, max_steps: int = 60) -> Schedule:
+    """Schedule `index` of the campaign of `seed`, with up to `max_steps` steps."""
+    rng = random.Random(f"campaign:{seed}:{index}:{max_steps}")
+    return Schedule(random_scenario(rng), random_steps(rng, rng.randint(0, max_steps)))

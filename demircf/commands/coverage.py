@@ -29,6 +29,7 @@ def register(sub: Any) -> None:
     parser.add_argument("--ci", action="store_true", help="run the CI scenarios and the corpus")
     parser.add_argument("--campaign", type=int, default=0, metavar="N", help="N random schedules")
     parser.add_argument("--seed", type=int, default=1, help="the campaign's seed (1)")
+    parser.add_argument("--steps", type=int, default=60, help="steps per schedule at most (60)")
     parser.add_argument("--out", type=Path, default=Path("out/coverage"), help="trace folder")
     parser.add_argument("--check", action="store_true", help="validate every trace with TLC")
     parser.add_argument("--json", action="store_true", help="print the counts as JSON")
@@ -60,8 +61,8 @@ def _record(args: argparse.Namespace) -> list[Path]:
     if args.campaign:
         (out / "campaign").mkdir(parents=True, exist_ok=True)
         for index in tqdm(range(args.campaign), desc="campaign", unit="run", disable=args.json):
-            trace = out / "campaign" / f"{args.seed}-{index}.jsonl"
-            run_schedule(random_schedule(args.seed, index), trace=trace)
+            trace = out / "campaign" / f"{args.seed}-{args.steps}-{index}.jsonl"
+            run_schedule(random_schedule(args.seed, index, args.steps), trace=trace)
             written.append(trace)
     return written
 
@@ -82,8 +83,8 @@ def run(args: argparse.Namespace) -> int:
     from demircf.trace import TraceError, read_trace
     from demircf.tracecheck import SPEC_DIR
 
-    if args.campaign < 0:
-        print("demircf coverage: --campaign must be at least 0", file=sys.stderr)
+    if args.campaign < 0 or args.steps < 0:
+        print("demircf coverage: --campaign and --steps must be at least 0", file=sys.stderr)
         return 2
     paths = _traces(args.paths) + _record(args)
     if not paths:
