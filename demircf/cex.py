@@ -194,7 +194,7 @@ def replay(path: Path, agent: AgentFactory = RobotAgent) -> Replay:
         return box.apply(step)
 
     for number, (name, context, after) in enumerate(_steps(doc, path), 1):
-        robot = context.get("r")
+        robot: str = context.get("r", "")
         found: list[str] = []
         if name in {"RobotReceive", "NetworkDropMessage"}:
             m = context["m"]
@@ -220,7 +220,7 @@ def replay(path: Path, agent: AgentFactory = RobotAgent) -> Replay:
         elif name in _SELECTS:
             index = box.names.index(robot)
             found = take(["advance", 1]) + take(["select", index, _task_id(context["t"])])
-        elif robot is not None:
+        elif robot:
             found = take(["advance", 1]) + take(["tick", box.names.index(robot)])
         if found and not result.violations:
             result.violations, result.at_step = found, number

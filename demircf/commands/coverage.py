@@ -108,10 +108,11 @@ def run(args: argparse.Namespace) -> int:
             verdict = check_trace(path)
             if not verdict.ok:
                 rejected.append(f"{path}: {verdict.describe()}")
-    report = {
+    hit_a, hit_r = len(actions) - len(missed_actions), len(rows) - len(missed_rows)
+    report: dict[str, Any] = {
         "traces": len(paths),
-        "actions": {"hit": len(actions) - len(missed_actions), "total": len(actions)},
-        "rows": {"hit": len(rows) - len(missed_rows), "total": len(rows)},
+        "actions": {"hit": hit_a, "total": len(actions)},
+        "rows": {"hit": hit_r, "total": len(rows)},
         "actions_never_hit": missed_actions,
         "rows_never_hit": [list(r) for r in missed_rows],
         "rejected": rejected if args.check else None,
@@ -119,7 +120,6 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(report, indent=1))
     else:
-        hit_a, hit_r = report["actions"]["hit"], report["rows"]["hit"]
         print(f"{len(paths)} traces")
         print(f"spec actions: {hit_a}/{len(actions)} ({percent(hit_a, len(actions)):.1f} %)")
         print(f"TaskTransitions rows: {hit_r}/{len(rows)} ({percent(hit_r, len(rows)):.1f} %)")
