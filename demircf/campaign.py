@@ -4,11 +4,14 @@
 draws (2-3 robots with capabilities, 1-3 tasks with hard dependencies and reqno up to
 2, a cost table, an untraversable task, up to 60 adversary steps), from a
 `random.Random`, so that campaign k of seed s is always the same schedule.
+`guided_campaign` mutates the schedules that took new task-table rows, as a
+coverage-guided fuzzer does.
 """
 
 from __future__ import annotations
 
 import random
+from collections.abc import Callable
 
 from demircf.schedule import Scenario, Schedule, TaskDef
 
@@ -71,3 +74,41 @@ def random_schedule(seed: int, index: int, max_steps: int = 60) -> Schedule:
     """Schedule `index` of the campaign of `seed`, with up to `max_steps` steps."""
     rng = random.Random(f"campaign:{seed}:{index}:{max_steps}")
     return Schedule(random_scenario(rng), random_steps(rng, rng.randint(0, max_steps)))
+
+
+def mutate(schedule: Schedule, rng: random.Random) -> Schedule:
+    """`schedule` with 1-4 edits: a step removed, or 1-5 random steps inserted."""
+    steps = [list(s) for s in schedule.steps]
+    for _ in range(rng.randint(1, 4)):
+        at = rng.randint(0, len(steps))
+        if steps and rng.random() < 0.5:
+            del steps[min(at, len(steps) - 1)]
+        else:
+            steps[at:at] = random_steps(rng, rng.randint(1, 5))
+    return Schedule(schedule.scenario, steps)
+
+
+def guided_campaign(
+    seed: int,
+    count: int,
+    rows_of: Callable[[Schedule, int], set[tuple[str, ...]]],
+) -> list[int]:
+    """A coverage-guided campaign of `count` schedules: mostly mutants of the
+    schedules that took a task-table row none before had taken, else fresh random ones
+    (of up to 80 steps). `rows_of(schedule, index)` runs schedule `index` and returns
+    the rows it took; the indices of the schedules that found new rows are returned."""
+    rng = random.Random(f"guided:{seed}")
+    pool: list[Schedule] = []
+    seen: set[tuple[str, ...]] = set()
+    kept: list[int] = []
+    for index in range(count):
+        if pool and rng.random() < 0.7:
+            schedule = mutate(rng.choice(pool), rng)
+        else:
+            schedule = random_schedule(seed, index, 80)
+        found = rows_of(schedule, index)
+        if found - seen:
+            seen |= found
+            pool.append(schedule)
+            kept.append(index)
+    return kept

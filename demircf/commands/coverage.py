@@ -20,7 +20,8 @@ def register(sub: Any) -> None:
             "Count, over trace files (docs/trace-format.md), the actions of spec/Demircf.tla "
             "and the rows of its TaskTransitions table that real runs took; print the "
             "percentages and what was never exercised. --ci runs every CI scenario (seed 1) "
-            "and the fuzz corpus first, --campaign N as many seeded random fault schedules; "
+            "and the fuzz corpus first, --campaign N as many seeded random fault schedules, "
+            "--guided N a coverage-guided campaign (its traces that took new rows are kept); "
             "their traces go to --out. --check also validates each trace with TLC. Exit 0, "
             "1 when --check rejects a trace, 2 on bad input."
         ),
@@ -30,6 +31,13 @@ def register(sub: Any) -> None:
     parser.add_argument("--campaign", type=int, default=0, metavar="N", help="N random schedules")
     parser.add_argument("--seed", type=int, default=1, help="the campaign's seed (1)")
     parser.add_argument("--steps", type=int, default=60, help="steps per schedule at most (60)")
+    parser.add_argument(
+        "--guided",
+        type=int,
+        default=0,
+        metavar="N",
+        help="N coverage-guided schedules (mutants of those that took new rows)",
+    )
     parser.add_argument("--out", type=Path, default=Path("out/coverage"), help="trace folder")
     parser.add_argument("--check", action="store_true", help="validate every trace with TLC")
     parser.add_argument("--json", action="store_true", help="print the counts as JSON")
@@ -64,7 +72,43 @@ def _record(args: argparse.Namespace) -> list[Path]:
             trace = out / "campaign" / f"{args.seed}-{args.steps}-{index}.jsonl"
             run_schedule(random_schedule(args.seed, index, args.steps), trace=trace)
             written.append(trace)
+    if args.guided:
+        written += _guided(args)
     return written
+
+
+def _guided(args: argparse.Namespace) -> list[Path]:
+    """The coverage-guided campaign; keeps the traces of schedules that took new rows."""
+    from demircf.campaign import guided_campaign
+    from demircf.schedule import Schedule
+    from demircf.schedule import run as run_schedule
+    from demircf.trace import NO_ROW, read_trace
+
+    folder: Path = args.out / "guided"
+    folder.mkdir(parents=True, exist_ok=True)
+    bar = tqdm(total=args.guided, desc="guided", unit="run", disable=args.json)
+
+    def rows_of(schedule: Schedule, index: int) -> set[tuple[str, ...]]:
+        trace = folder / f"{args.seed}-{index}.jsonl"
+        run_schedule(schedule, trace=trace)
+        bar.update()
+        return {
+            (s["from"], s["on"], s["guard"], s["to"])
+            for line in read_trace(trace)[1]
+            for s in line.get("steps", ())
+            if s["guard"] != NO_ROW
+        }
+
+    kept = set(guided_campaign(args.seed, args.guided, rows_of))
+    bar.close()
+    traces = []
+    for index in range(args.guided):
+        trace = folder / f"{args.seed}-{index}.jsonl"
+        if index in kept:
+            traces.append(trace)
+        else:
+            trace.unlink()
+    return traces
 
 
 def _traces(paths: list[Path]) -> list[Path]:
@@ -83,8 +127,10 @@ def run(args: argparse.Namespace) -> int:
     from demircf.trace import TraceError, read_trace
     from demircf.tracecheck import SPEC_DIR
 
-    if args.campaign < 0 or args.steps < 0:
-        print("demircf coverage: --campaign and --steps must be at least 0", file=sys.stderr)
+    if min(args.campaign, args.steps, args.guided) < 0:
+        print(
+            "demircf coverage: --campaign, --steps and --guided must be at least 0", file=sys.stderr
+        )
         return 2
     paths = _traces(args.paths) + _record(args)
     if not paths:

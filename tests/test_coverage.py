@@ -1,0 +1,45 @@
+"""`demircf coverage`: spec actions and task-table rows counted over recorded runs."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from demircf.cli import main
+from demircf.coverage import measure, row_keys, spec_actions
+from demircf.schedule import Schedule, run
+from demircf.trace import read_trace
+
+SPEC = Path(__file__).parent.parent / "spec" / "Demircf.tla"
+CORPUS = Path(__file__).parent / "corpus"
+
+
+def test_the_spec_actions_are_read_off_the_action_comments() -> None:
+    actions = spec_actions(SPEC)
+    assert len(actions) == len(set(actions)) >= 18
+    assert {"RobotReceive", "RobotCloseAuction", "NetworkDropMessage", "RobotCrash"} <= set(actions)
+
+
+def test_a_trace_counts_its_actions_and_the_rows_it_took(tmp_path: Path) -> None:
+    trace = tmp_path / "trace.jsonl"
+    run(Schedule.load(CORPUS / "join_swap_unsynced.json"), trace=trace)
+    cover = measure([read_trace(trace)[1]])
+    assert cover.actions["RobotSelectTask"] >= 1 and cover.actions["RobotReceive"] > 1
+    swap = ("self_inexec", "RecvJoinRequest", "JoinerCheaper", "self_inexec_wait_sync")
+    assert swap in row_keys() and cover.rows[swap] >= 1
+    assert set(cover.rows) <= set(row_keys())
+
+
+def test_coverage_command(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "cov"
+    assert main(["coverage", "--campaign", "4", "--guided", "4", "--out", str(out), "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["rows"]["total"] == len(row_keys())
+    assert 0 < report["rows"]["hit"] < report["rows"]["total"]
+    assert len(report["rows_never_hit"]) == report["rows"]["total"] - report["rows"]["hit"]
+    assert main(["coverage", str(out / "campaign"), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["traces"] == 4
+    assert main(["coverage"]) == 2
+    assert main(["coverage", "--campaign", "-1"]) == 2
