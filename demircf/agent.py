@@ -58,6 +58,7 @@ from generated.task_fsm import (
     INITIAL_TASK_STATE,
     LocalTaskEvent,
     OwnerUpdate,
+    TaskEffect,
     TaskEvent,
     TaskState,
     TaskStep,
@@ -223,6 +224,7 @@ class RobotAgent:
         self.counters = Counters()
         self._out: list[Message] = []
         self._hooks: list[Hook] = []
+        self._auction_opened: dict[int, float] = {}
 
     # ---- the Views of demircf.guards and demircf.selection ----
 
@@ -380,6 +382,8 @@ class RobotAgent:
         why = problem(msg, self.now, self.timing.max_age)
         if why is None and isinstance(msg, Message) and msg.dst != self.me:
             why = f"addressed to {msg.dst}"
+        if why is None and isinstance(msg, Message) and self._stale_bid(msg):
+            why = f"a BID from {msg.src} of an earlier auction of task {msg.task}"
         if why is not None or not isinstance(msg, Message):
             self.counters.rejected.append(why or "not a message")
             return []
@@ -387,6 +391,14 @@ class RobotAgent:
         with self._action("RobotReceive", msg.task, msg=msg):
             self._handle(msg)
         return self._flush()
+
+    def _stale_bid(self, msg: Message) -> bool:
+        """A BID sent before the robot opened its current auction of the task answers an
+        earlier one (late, or duplicated): the spec closes an auction only once no BID to
+        it is in flight (`AuctionDeadlinePassed`), so such a BID is lost, never counted
+        in a later auction (found by trace validation of fuzz schedules)."""
+        opened = self._auction_opened.get(msg.task)
+        return msg.type is MsgType.BID and opened is not None and msg.sent_at < opened
 
     def _handle(self, msg: Message) -> None:
         self._hear(msg)
@@ -742,6 +754,8 @@ class RobotAgent:
             for dst in self._recipients(emit.to, event, task, sender):
                 self._emit(self._copy(emit.msg_type, dst, task, self._arg(emit.msg_type, task)))
         new_owner = self._new_owner(result.owner, task, sender, msg)
+        if TaskEffect.OPEN_AUCTION in result.do:
+            self._auction_opened[task] = self.now
         arg = msg.arg if msg is not None else frozenset()
         before = self.book.coal
         self.book = self.book.after(

@@ -171,3 +171,42 @@ def test_check_trace_names_a_bad_file(tmp_path: Path, capsys: pytest.CaptureFixt
     bad.write_text("not json\n")
     assert main(["check-trace", str(bad)]) == 2
     assert "trace.jsonl:1: not JSON" in capsys.readouterr().err
+
+
+def _stale_bid_run(path: Path) -> RobotAgent:
+    """R1 auctions t0 and R2's BID is held back; the auction fails, R1 announces t0
+    again, and the old BID arrives in the new auction."""
+    scenario = Scenario(
+        robots={"R1": ("A",), "R2": ("A",)},
+        tasks=(TaskDef(0, ("A",), reqno=2),),
+        costs={"R1": {0: 1}, "R2": {0: 2}},
+    )
+    recorder = TraceRecorder()
+    box = Sandbox(scenario, recorder=recorder)
+    box.apply(["tick", 0])
+    box.apply(["deliver", 0])
+    (bid,) = [m for m in box.inflight if m.type is MsgType.BID]
+    box.inflight.remove(bid)
+    box.apply(["fire", 0, 0])
+    box.inflight.clear()
+    box.apply(["advance", 10])
+    box.apply(["tick", 0])
+    assert box.agents["R1"].tasks[0].state is TaskState.SELF_AUCTIONED
+    box.inflight = [bid]
+    box.apply(["deliver", 0])
+    mission = scenario.mission()
+    write_trace(path, header(mission.robots, mission.tasks, mission.capabilities), recorder.lines)
+    return box.agents["R1"]
+
+
+def test_a_bid_of_an_earlier_auction_is_not_counted(tmp_path: Path) -> None:
+    agent = _stale_bid_run(tmp_path / "trace.jsonl")
+    assert agent.book.bids == frozenset({"R1"})
+    assert any("earlier auction" in why for why in agent.counters.rejected)
+
+
+@needs_tlc
+def test_a_stale_bid_run_is_a_behaviour_of_the_spec(tmp_path: Path) -> None:
+    _stale_bid_run(tmp_path / "trace.jsonl")
+    result = check_trace(tmp_path / "trace.jsonl")
+    assert result.ok, result.describe()
