@@ -174,11 +174,18 @@ _STATE = re.compile(r'<<\s*"TRACE-STATE",(.*?)>>\s*$', re.S | re.M)
 _TUPLE = re.compile(r"<<([^<>]*)>>")
 
 
-def _prepare(work: Path, report_at: int, strict: bool) -> None:
-    for module in SPEC_DIR.glob("*.tla"):
+def copy_spec(work: Path, spec_dir: Path = SPEC_DIR) -> None:
+    """The spec's modules and the derived `TraceDemircfCore` in folder `work`, where
+    `TraceDemircf` parses (SANY) and runs (TLC)."""
+    for module in spec_dir.glob("*.tla"):
         shutil.copy(module, work / module.name)
-    demircf = (SPEC_DIR / "Demircf.tla").read_text(encoding="utf-8")
+    demircf = (spec_dir / "Demircf.tla").read_text(encoding="utf-8")
     (work / f"{CORE_MODULE}.tla").write_text(derive_core(demircf), encoding="utf-8")
+
+
+def _prepare(work: Path, report_at: int, strict: bool) -> None:
+    copy_spec(work)
+    demircf = (SPEC_DIR / "Demircf.tla").read_text(encoding="utf-8")
     cfg = cfg_text(constants(demircf), report_at, strict)
     (work / f"{TRACE_MODULE}.cfg").write_text(cfg, encoding="utf-8")
 

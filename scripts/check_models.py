@@ -35,6 +35,7 @@ from tqdm import tqdm
 
 from demircf.tlc import TlcResult, TlcSetupError, check_java, find_jar, run_sany, run_tlc
 from demircf.tlc_coverage import Coverage, CoverageSetupError, instrument, list_actions
+from demircf.tracecheck import copy_spec
 
 ROOT = Path(__file__).resolve().parents[1]
 SPEC_DIR = ROOT / "spec"
@@ -392,10 +393,14 @@ def run_job(job: Job, workers: str, actions: set[str] | None) -> tuple[Outcome, 
 
 
 def run_sany_all(spec_dir: Path = SPEC_DIR) -> list[Outcome]:
-    """SANY on every module of spec/, each as its own root."""
+    """SANY on every module of spec/, each as its own root, in a scratch copy that also
+    holds the module the trace spec derives from Demircf (`demircf.tracecheck`)."""
     outcomes = []
+    with tempfile.TemporaryDirectory(prefix="demircf-sany-") as tmp:
+        copy_spec(Path(tmp), spec_dir)
+        errors_of = {m.name: run_sany(Path(tmp) / m.name) for m in sorted(spec_dir.glob("*.tla"))}
     for module in sorted(spec_dir.glob("*.tla")):
-        errors = run_sany(module)
+        errors = errors_of[module.name]
         verdict = "parses" if not errors else errors[0]
         outcomes.append(
             Outcome(

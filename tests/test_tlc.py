@@ -17,6 +17,7 @@ import pytest
 
 from demircf.tlc import parse_coverage, parse_output, run_sany, run_tlc
 from demircf.tlc_coverage import list_actions
+from demircf.tracecheck import copy_spec
 from generated import task_fsm
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -97,8 +98,9 @@ def test_coverage_marks_are_read() -> None:
 
 
 @pytest.mark.parametrize("module", sorted(p.name for p in (ROOT / "spec").glob("*.tla")))
-def test_sany_parses_every_module_of_the_spec(tlc: Path, module: str) -> None:
-    assert run_sany(ROOT / "spec" / module) == []
+def test_sany_parses_every_module_of_the_spec(tlc: Path, module: str, tmp_path: Path) -> None:
+    copy_spec(tmp_path, ROOT / "spec")  # with TraceDemircf's derived core module
+    assert run_sany(tmp_path / module) == []
 
 
 @pytest.mark.parametrize(
