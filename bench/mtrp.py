@@ -204,7 +204,7 @@ def _mean_std(values: Sequence[float]) -> str:
     if not values:
         return "-"
     spread = statistics.pstdev(values) if len(values) > 1 else 0.0
-    return f"{statistics.fmean(values):.1f} ± {spread:.1f}"
+    return f"{round(statistics.fmean(values), 1) + 0.0:.1f} ± {spread:.1f}"
 
 
 def grid_tables(
@@ -260,7 +260,11 @@ def summary_table(
         if not mine:
             continue
         devs = [above(o.path, optima[o.key]) for o in mine]
-        spans = [above(o.makespan, makespans[o.key]) for o in mine if o.key in makespans]
+        spans = [
+            above(o.makespan, makespans[o.key])
+            for o in mine
+            if o.key in makespans and o.method not in SIM_METHODS
+        ]
         span = f"{statistics.fmean(spans):+.1f} %" if spans else "-"
         lines.append(
             f"| {name} | {len(mine)} | {sum(o.ok for o in mine)} | "
@@ -632,6 +636,27 @@ def report(result: dict[str, Any], plan: Plan, out: Path, command: str) -> str:
             + ("none." if not lost else "; ".join(lost)),
             "",
         ]
+    if plan.sim:
+        lines += [
+            "Box2D: the grid scaled into a 5 m x 5 m world; a target counts as visited "
+            "within the controller's reach of it, so a Box2D path can be shorter than the "
+            "optimum between the target points. Longest routes are not reported for Box2D "
+            "(the simulator's summary does not keep the visiting order).",
+            "",
+            "| Box2D method | runs | Box2D % above optimum | headless, same instances |",
+            "|---|---|---|---|",
+        ]
+        for name, twin in (("Box2D CC", "DEMiR-CF CC"), ("Box2D insertion", "DEMiR-CF insertion")):
+            sim = [o for o in on_grid if o.method == name]
+            keys = {o.key for o in sim}
+            same = [o for o in on_grid if o.method == twin and o.key in keys]
+            if sim and same:
+                lines.append(
+                    f"| {name} | {len(sim)} | "
+                    f"{statistics.fmean(above(o.path, optima[o.key]) for o in sim):.2f} | "
+                    f"{statistics.fmean(above(o.path, optima[o.key]) for o in same):.2f} |"
+                )
+        lines.append("")
     lines += [
         "## Fig. 5.12: % above the optimum, mean ± std per cell (path objective)",
         "",
@@ -698,7 +723,8 @@ def report(result: dict[str, Any], plan: Plan, out: Path, command: str) -> str:
         "",
         "NO_PREC: Table 4.5's timers and §4.8.2's periodic messages (heartbeats, "
         "ACHIEVED re-broadcasts, beacons) off; the FSM rows, warnings included, stay, as "
-        "the spec has them.",
+        "the spec has them. A run ends when every target is visited, or at 20000 s; "
+        "'finished' counts the runs that visited every target. Messages are copies sent.",
         "",
         "| robots | runs | NO_PREC messages | USE_PREC messages | NO_PREC path | USE_PREC path "
         "| NO_PREC finished | USE_PREC finished |",
@@ -765,6 +791,8 @@ def build_parser() -> argparse.ArgumentParser:
     """Command-line options."""
     parser = argparse.ArgumentParser(
         description="MTRP experiments of thesis §5.5.2 (Fig. 5.11-5.15) against exact optima.",
+        epilog="Exit status 1 if a run (NO_PREC ones aside) did not visit every target once "
+        "and, headless, end with every robot knowing it; 2 on bad input.",
     )
     parser.add_argument(
         "--quick",
@@ -903,7 +931,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     print(report(result, plan, out, command.strip()), end="")
     if args.json:
         save(result["outcomes"])
-    failed = [o for o in result["outcomes"] if not o.ok]
+    # NO_PREC runs that never visit every target are a finding of Fig. 5.15, not a failure.
+    failed = [o for o in result["outcomes"] if not o.ok and not o.method.startswith("NO_PREC")]
     return 1 if failed else 0
 
 
