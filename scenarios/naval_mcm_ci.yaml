@@ -72,7 +72,7 @@ bodies: {radius: 1.0, max_force: 4.0, mass: 1.0, sensor_range: 30}
 radio: {range_m: 150, loss: 0.0, latency: 0.02, baud: 38400, frame_bytes: 32, buffer_bytes: 8192}
 timing: {silence: 10, holder_timeout: 12, beacon: 2, rebroadcast: 10}
 faults:
-  - {kind: crash, robot: UUV3, at: 40}
+  - {kind: crash, robot: UUV3, at: 38}
   - {kind: arrive, robot: UUV4, at: 60}
 time_limit: 1200
 tick: 0.2
