@@ -918,6 +918,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     def save(outcomes: list[Outcome]) -> None:
         if args.json:
+            args.json.parent.mkdir(parents=True, exist_ok=True)
             args.json.write_text(json.dumps(records(outcomes, optima_of)) + "\n", encoding="utf-8")
 
     optima_of = cache.value
