@@ -27,6 +27,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import shlex
 import statistics
 import sys
 import time
@@ -928,7 +929,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if "--replay" in given:
         at = given.index("--replay")
         del given[at : at + 2]
-    command = "python bench/mtrp.py " + " ".join(given)
+    command = "python bench/mtrp.py " + shlex.join(given)
     print(report(result, plan, out, command.strip()), end="")
     if args.json:
         save(result["outcomes"])
