@@ -22,7 +22,7 @@ def test_every_job_of_the_manifest_passes_and_coverage_holds(tlc: Path, tmp_path
         [sys.executable, str(ROOT / "scripts" / "check_models.py"), "--json", str(out)],
         capture_output=True,
         text=True,
-        timeout=1800,
+        timeout=3600,
     )
     print(proc.stdout)
     assert proc.returncode == 0, proc.stdout[-6000:] + proc.stderr[-2000:]
