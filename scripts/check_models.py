@@ -368,9 +368,10 @@ def run_job(job: Job, workers: str, actions: set[str] | None) -> tuple[Outcome, 
         with tempfile.TemporaryDirectory(prefix="demircf-tlc-") as tmp:
             work = Path(tmp)
             cfg = prepare(job, work, actions=actions if job.kind == "model" else None)
-            # Liveness once, on the whole graph: TLC's periodic checks on the growing
-            # graph cost more than the final one on these models.
-            extra = ("-lncheck", "final") if job.kind == "live" else ()
+            # A liveness proof checks once, on the whole graph: TLC's periodic checks on
+            # the growing graph cost more than the final one.  A liveness mutant keeps
+            # them, so that its violation is found before the whole graph is built.
+            extra = ("-lncheck", "final") if job.kind == "live" and not job.expect else ()
             res = run_tlc(work / job.root, cfg, workers=workers, timeout=job.timeout, extra=extra)
     except (ManifestError, CoverageSetupError, TlcSetupError) as exc:
         return Outcome(job.kind, job.name, False, str(exc), "error", None, 0, 0, -1, 0.0), None

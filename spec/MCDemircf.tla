@@ -137,6 +137,9 @@ MC_f_RobotCaps == [r \in MC_f_Robots |-> {"BUMPER"}]
 MC_f_ReqNo == [t \in MC_d_Tasks |-> 2]
 MC_f_Cost == [r \in MC_f_Robots |-> [t \in MC_d_Tasks |-> CASE r = "r1" -> 2 [] r = "r2" -> 3 [] r = "r3" -> 1]]
 
+\* ---- model h: model d where only r1 can do the task (r2 learns of it only by messages) ----
+MC_h_RobotCaps == [r \in MC_d_Robots |-> IF r = "r1" THEN {"BUMPER"} ELSE {}]
+
 \* ---- model g: 3 robots, 1 task that needs all three ----
 MC_g_ReqNo == [t \in MC_d_Tasks |-> 3]
 =============================================================================
