@@ -27,7 +27,7 @@ from demircf.trace import TraceRecorder, header, write_trace
 from generated.task_fsm import TaskState
 
 FUZZ_TIMING = Timing(
-    auction_deadline=6.0,
+    auction_deadline=4.0,
     holder_timeout=12.0,
     silence=20.0,
     heartbeat=2.0,
