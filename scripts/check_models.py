@@ -471,6 +471,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--name", action="append", help="run only jobs whose name contains this text (repeatable)"
     )
+    parser.add_argument(
+        "--job", action="append", help="run only the job of exactly this name (repeatable)"
+    )
     parser.add_argument("--jobs", type=int, default=2, help="TLC runs at once (default 2)")
     parser.add_argument(
         "--workers", default="1", help="TLC -workers of each run (default 1; 'auto': all cores)"
@@ -514,7 +517,9 @@ def main(argv: list[str] | None = None) -> int:
     jobs = [
         j
         for j in jobs
-        if j.kind in kinds and (not args.name or any(n in j.name for n in args.name))
+        if j.kind in kinds
+        and (not args.name or any(n in j.name for n in args.name))
+        and (not args.job or j.name in args.job)
     ]
     if args.timeout_scale <= 0:
         print("error: --timeout-scale must be positive", file=sys.stderr)
@@ -531,7 +536,7 @@ def main(argv: list[str] | None = None) -> int:
             listing = pool.submit(
                 list_actions, SPEC_DIR, model.root, (SPEC_DIR / model.cfg).read_text()
             )
-        if "sany" in kinds and not args.name:
+        if "sany" in kinds and not args.name and not args.job:
             for o in run_sany_all():
                 print(line(o), flush=True)
                 print("".join(f"     {d}\n" for d in o.details[1:]), end="")
@@ -638,7 +643,7 @@ def run_jobs(
 
 def full_run(args: argparse.Namespace, kinds: set[str]) -> bool:
     """Coverage is judged only when every model ran."""
-    return not args.name and "model" in kinds and not args.no_coverage
+    return not args.name and not args.job and "model" in kinds and not args.no_coverage
 
 
 def report_coverage(

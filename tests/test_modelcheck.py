@@ -1,8 +1,16 @@
-"""The whole manifest under TLC, once, through scripts/check_models.py --json (slow)."""
+"""spec/manifest.json under TLC through scripts/check_models.py --json (slow).
+
+`make test` runs the CI set: the jobs whose run time and result have been measured on
+this machine (every one-task model with its pins, the liveness of model d, a mutant of
+every property it can reach, the reachability witnesses of the small models).  The whole
+manifest (`make check`, or DEMIRCF_FULL_CHECK=1 here) adds the larger models, which are
+not yet pinned, and judges the row coverage; see spec/README.md, "What make check proves".
+"""
 
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -14,6 +22,53 @@ ROOT = Path(__file__).resolve().parents[1]
 pytestmark = pytest.mark.modelcheck
 
 
+CI_JOBS = (
+    "d_one_task_exhaustive",
+    "d_loss",
+    "d_crash",
+    "d_dup",
+    "d_untraversable",
+    "d_abandon",
+    "d_abandon:NeverAbandonRecovered",
+    "d_untraversable:NeverUnachievableFound",
+    "owner_out_of_type",
+    "executor_never_yields",
+    "select_without_capability",
+    "achieved_announced_at_start",
+    "achieved_reopened_by_stale_executing",
+    "auction_while_busy",
+    "leader_starts_without_sync",
+    "d_liveness",
+    "d_liveness_pairwise_fairness",
+    "never_marks_silent_executor_uncertain",
+    "no_achieved_rebroadcast",
+    "no_sync_timeout",
+    "parallel_execution_unresolved",
+    "auction_won_never_closed",
+)
+
+
+def test_the_ci_jobs_of_the_manifest_pass(tlc: Path, tmp_path: Path) -> None:
+    """Each CI job runs and passes: models exhaustive with their pins, witnesses reached,
+    mutants caught by the property they name, liveness held."""
+    out = tmp_path / "check.json"
+    args = [f"--job={name}" for name in CI_JOBS]
+    proc = subprocess.run(
+        [sys.executable, str(ROOT / "scripts" / "check_models.py"), *args, "--json", str(out)],
+        capture_output=True,
+        text=True,
+        timeout=3600,
+    )
+    print(proc.stdout)
+    assert proc.returncode == 0, proc.stdout[-6000:] + proc.stderr[-2000:]
+    report = json.loads(out.read_text())
+    assert sorted(j["name"] for j in report["jobs"]) == sorted(CI_JOBS)
+    assert all(j["ok"] for j in report["jobs"]) and report["failed"] == 0
+
+
+@pytest.mark.skipif(
+    not os.environ.get("DEMIRCF_FULL_CHECK"), reason="the whole manifest: DEMIRCF_FULL_CHECK=1"
+)
 def test_every_job_of_the_manifest_passes_and_coverage_holds(tlc: Path, tmp_path: Path) -> None:
     """SANY, every model exhaustively with its pins, every reachability witness,
     mutant and liveness check, and the action/row coverage of spec/manifest.json."""
