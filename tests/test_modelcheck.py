@@ -48,11 +48,9 @@ CI_JOBS = (
 )
 
 
-def test_the_ci_jobs_of_the_manifest_pass(tlc: Path, tmp_path: Path) -> None:
-    """Each CI job runs and passes: models exhaustive with their pins, witnesses reached,
-    mutants caught by the property they name, liveness held."""
+def check(tmp_path: Path, *args: str) -> dict:
+    """Run scripts/check_models.py with `args`; assert it passed; its JSON report."""
     out = tmp_path / "check.json"
-    args = [f"--job={name}" for name in CI_JOBS]
     proc = subprocess.run(
         [sys.executable, str(ROOT / "scripts" / "check_models.py"), *args, "--json", str(out)],
         capture_output=True,
@@ -62,8 +60,15 @@ def test_the_ci_jobs_of_the_manifest_pass(tlc: Path, tmp_path: Path) -> None:
     print(proc.stdout)
     assert proc.returncode == 0, proc.stdout[-6000:] + proc.stderr[-2000:]
     report = json.loads(out.read_text())
-    assert sorted(j["name"] for j in report["jobs"]) == sorted(CI_JOBS)
     assert all(j["ok"] for j in report["jobs"]) and report["failed"] == 0
+    return report
+
+
+def test_the_ci_jobs_of_the_manifest_pass(tlc: Path, tmp_path: Path) -> None:
+    """Each CI job runs and passes: models exhaustive with their pins, witnesses reached,
+    mutants caught by the property they name, liveness held."""
+    report = check(tmp_path, *(f"--job={name}" for name in CI_JOBS))
+    assert sorted(j["name"] for j in report["jobs"]) == sorted(CI_JOBS)
 
 
 @pytest.mark.skipif(
@@ -72,16 +77,7 @@ def test_the_ci_jobs_of_the_manifest_pass(tlc: Path, tmp_path: Path) -> None:
 def test_every_job_of_the_manifest_passes_and_coverage_holds(tlc: Path, tmp_path: Path) -> None:
     """SANY, every model exhaustively with its pins, every reachability witness,
     mutant and liveness check, and the action/row coverage of spec/manifest.json."""
-    out = tmp_path / "check.json"
-    proc = subprocess.run(
-        [sys.executable, str(ROOT / "scripts" / "check_models.py"), "--json", str(out)],
-        capture_output=True,
-        text=True,
-        timeout=3600,
-    )
-    print(proc.stdout)
-    assert proc.returncode == 0, proc.stdout[-6000:] + proc.stderr[-2000:]
-    report = json.loads(out.read_text())
+    report = check(tmp_path)
     manifest = json.loads((ROOT / "spec" / "manifest.json").read_text())
     ran = {(j["kind"], j["name"]) for j in report["jobs"]}
     expected = {("model", m["name"]) for m in manifest["models"]}
@@ -90,5 +86,4 @@ def test_every_job_of_the_manifest_passes_and_coverage_holds(tlc: Path, tmp_path
     expected |= {("reach", f"{r['model']}:{r['invariant']}") for r in manifest["reachability"]}
     expected |= {("sany", p.name) for p in (ROOT / "spec").glob("*.tla")}
     assert ran == expected
-    assert all(j["ok"] for j in report["jobs"]) and report["failed"] == 0
     assert report["coverage"]["judged"] and report["coverage"]["problems"] == []
