@@ -17,7 +17,7 @@ import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from demircf.tlc import run_tlc
+from demircf.tlc import TlcResult, run_tlc
 from demircf.trace import Line, read_trace
 
 SPEC_DIR = Path(__file__).resolve().parent.parent / "spec"
@@ -190,13 +190,13 @@ def _prepare(work: Path, report_at: int, strict: bool) -> None:
     (work / f"{TRACE_MODULE}.cfg").write_text(cfg, encoding="utf-8")
 
 
-def _run(trace: Path, report_at: int, timeout: float, strict: bool) -> tuple[str, float, int]:
+def _run(trace: Path, report_at: int, timeout: float, strict: bool) -> TlcResult:
     with tempfile.TemporaryDirectory(prefix="demircf-trace-") as scratch:
         work = Path(scratch)
         _prepare(work, report_at, strict)
         with trace.open(encoding="utf-8") as lines:
             (work / "header.json").write_text(lines.readline(), encoding="utf-8")
-        res = run_tlc(
+        return run_tlc(
             work / f"{TRACE_MODULE}.tla",
             work / f"{TRACE_MODULE}.cfg",
             workers="1",
@@ -207,7 +207,6 @@ def _run(trace: Path, report_at: int, timeout: float, strict: bool) -> tuple[str
                 "DEMIRCF_TRACE_HEADER": str(work / "header.json"),
             },
         )
-    return res.output, res.seconds, res.distinct
 
 
 def _tlc_error(output: str) -> str | None:
@@ -222,18 +221,27 @@ def check_trace(trace: Path, timeout: float = 600.0, strict: bool = False) -> Ch
     """Validate `trace` (a ``trace.jsonl``) against the spec with TLC; `strict` holds
     periodic copies to the spec's receiver conditions (TraceDemircf `StrictPeriodic`)."""
     _, lines = read_trace(trace)
-    output, seconds, distinct = _run(trace, 0, timeout, strict)
+    first = _run(trace, 0, timeout, strict)
+    output, seconds, distinct = first.output, first.seconds, first.distinct
     reached = [int(x) for x in _REACHED.findall(output)]
     deepest = max(reached, default=0)
     error = _tlc_error(output)
     if not error and deepest == len(lines) + 1:
         return CheckResult(True, len(lines), seconds=seconds, distinct=distinct)
+    if not error and first.status == "timeout":
+        # An unfinished search has found no mismatch: the line it stopped at may
+        # still be matched by a behaviour it did not reach.
+        error = (
+            f"TLC stopped at its time limit ({timeout:.0f} s, {distinct} distinct states) "
+            f"while matching line {deepest + 1}; the search did not end, so no line is "
+            "known to diverge"
+        )
     if error or deepest == 0 or deepest > len(lines):
         error = error or output.strip()[-800:]
-        return CheckResult(False, len(lines), seconds=seconds, error=error)
-    second, more, _ = _run(trace, deepest, timeout, strict)
+        return CheckResult(False, len(lines), seconds=seconds, distinct=distinct, error=error)
+    report = _run(trace, deepest, timeout, strict)
     enabled: list[str] = []
-    found = _ENABLED.search(second)
+    found = _ENABLED.search(report.output)
     if found:
         enabled = [
             "(".join([parts[0], ", ".join(parts[1:])]) + ")"
@@ -241,7 +249,7 @@ def check_trace(trace: Path, timeout: float = 600.0, strict: bool = False) -> Ch
                 [p.strip().strip('"') for p in t.split(",")] for t in _TUPLE.findall(found.group(2))
             )
         ]
-    state = _STATE.search(second)
+    state = _STATE.search(report.output)
     return CheckResult(
         False,
         len(lines),
@@ -249,6 +257,6 @@ def check_trace(trace: Path, timeout: float = 600.0, strict: bool = False) -> Ch
         record=lines[deepest - 1],
         enabled=sorted(enabled),
         state=" ".join(state.group(1).split()) if state else "",
-        seconds=seconds + more,
+        seconds=seconds + report.seconds,
         distinct=distinct,
     )

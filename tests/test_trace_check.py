@@ -14,10 +14,12 @@ from pathlib import Path
 
 import pytest
 
+from demircf import tracecheck
 from demircf.agent import RobotAgent
 from demircf.cli import main
 from demircf.messages import Message
 from demircf.schedule import Sandbox, Scenario, Schedule, TaskDef, run
+from demircf.tlc import TlcResult
 from demircf.trace import TraceRecorder, header, read_trace, write_trace
 from demircf.tracecheck import CheckResult, check_trace, derive_core
 from generated.messages import MsgType
@@ -185,6 +187,21 @@ def test_check_trace_exit_codes(tmp_path: Path, capsys: pytest.CaptureFixture[st
     assert main(["check-trace", str(bad)]) == 1
     out = capsys.readouterr().out
     assert "is a behaviour of the spec" in out and "no behaviour of the spec matches R1" in out
+
+
+def test_a_search_stopped_by_its_time_limit_names_no_line(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = tmp_path / "trace.jsonl"
+    _achieved_then_announced(RobotAgent, path)
+    stopped = TlcResult("timeout", distinct=7, output='<<"TRACE-REACHED", 2>>\n')
+    monkeypatch.setattr(tracecheck, "_run", lambda *_: stopped)
+    result = check_trace(path, timeout=5)
+    assert not result.ok and result.line is None
+    assert result.error is not None and "time limit (5 s, 7 distinct states)" in result.error
+    assert "while matching line 3" in result.error
+    assert main(["check-trace", str(path)]) == 2
+    assert "no line is known to diverge" in capsys.readouterr().out
 
 
 def test_check_trace_names_a_bad_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
