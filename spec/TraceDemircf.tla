@@ -20,10 +20,14 @@
 (* it, the robot's bids, coalition and synced sets, and the copies it      *)
 (* sent.  What no robot logs is left to the search, kept deterministic by  *)
 (* the annotations of the trace: a copy never delivered is dropped         *)
-(* (NetworkDropMessage) right after the line that sent it; a copy          *)
-(* delivered twice stays in flight after its first delivery (duplication); *)
-(* copies still in flight when an auction closes are dropped first, as the *)
-(* spec closes an auction only when none is (AuctionDeadlinePassed).       *)
+(* (NetworkDropMessage) right after the line that sent it, and so is a     *)
+(* copy the spec sends to a late robot that the runtime did not send; a    *)
+(* copy delivered twice stays in flight after its first delivery           *)
+(* (duplication).  Every other copy is delivered by a later line: one      *)
+(* still in flight when its auction closes is late, and the close is an    *)
+(* early one (RobotCloseAuction within MaxEarlyTimeouts).  Any other       *)
+(* choice (dropping a late copy, then receiving it as an extra copy) would *)
+(* be a second behaviour for the same lines, and TLC would search both.    *)
 (*                                                                         *)
 (* Where the spec abstracts the runtime's periodic messages ("sent only to *)
 (* robots whose belief it would change"), a periodic copy the spec's       *)
@@ -210,13 +214,19 @@ LineAction(e) ==
     \/ e.action = "RobotCrash" /\ RobotCrash(r)
     \/ e.action \in PeriodicNames /\ PeriodicLine(e)
 
+\* The copies line e sends that are never delivered: those the trace marks lost, and
+\* those the spec sends to a late robot that the runtime, not knowing it yet, did not.
+Undelivered(e) ==
+    (IF "lost" \in DOMAIN e THEN Copies(e.lost) ELSE {})
+        \cup {c \in msgs' \ msgs : c.dst \in Late /\ c \notin Copies(e.sent)}
+
 \* Match line l; the copies it sent that are never delivered are dropped next.
 MatchLine ==
     /\ pending = {} /\ InTrace(l)
     /\ LineAction(Trace(l))
     /\ Matches(Trace(l))
     /\ l' = l + 1
-    /\ pending' = IF "lost" \in DOMAIN Trace(l) THEN Copies(Trace(l).lost) ELSE {}
+    /\ pending' = Undelivered(Trace(l))
     /\ Cost' = LineCost(l + 1, Cost)
 
 \* The copies the trace says were never delivered leave the network: one
@@ -228,26 +238,13 @@ DropLost ==
     /\ pending' = {}
     /\ UNCHANGED <<worldVars, beliefVars, ownVars, l, Cost>>
 
-\* Copies of an auction still in flight when its robot closes it (the runtime's
-\* deadline is a timer): late, or lost.  The spec closes once none is in flight.
-Blockers(r, t) ==
-    {m \in msgs : m.task = t /\ \/ m.type = "AUCTION" /\ m.src = r /\ alive[m.dst]
-                                \/ m.type = "BID" /\ m.dst = r}
-
-DropBlocker ==
-    /\ pending = {} /\ InTrace(l) /\ Trace(l).action = "RobotCloseAuction"
-    /\ LET B == Blockers(Trace(l).robot, Trace(l).task) IN
-       /\ B # {}
-       /\ NetworkDropMessage(CHOOSE m \in B : TRUE)
-    /\ UNCHANGED traceVars
-
 TraceInit ==
     /\ Init
     /\ l = 1
     /\ pending = {}
     /\ Cost = LineCost(1, DefaultCost)
 
-TraceNext == MatchLine \/ DropLost \/ DropBlocker
+TraceNext == MatchLine \/ DropLost
 
 -----------------------------------------------------------------------------
 (* What check-trace asks of TLC. *)

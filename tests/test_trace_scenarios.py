@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from bench.trace_validation import CI_SCENARIOS, SCENARIOS
-from demircf.tracecheck import check_trace
+from demircf.tracecheck import CheckResult, check_trace
 from sim.outputs import Overrides, prepare, run_to
 
 pytestmark = pytest.mark.skipif(
@@ -27,27 +27,21 @@ FAULTED = [
 """Runs with losses, a crash on top of losses, a partition and a blackout."""
 
 
-OPEN_DIVERGENCES = {
-    "naval_mcm_ci": "since the merge of the coalition timers and the armed-once auction deadline, "
-    "line 458 (CR1 RobotRebroadcastAchieved t12, t=40) matches no behaviour of the spec, after "
-    "TLC searched 1.9 M states for 19 minutes: an open divergence (see the closing note)",
-}
-"""CI scenarios whose trace is known not to validate, with what is known of why."""
+def assert_one_behaviour(result: CheckResult) -> None:
+    """TLC's search did not branch: each line is one matched state and at most one
+    state of dropped copies (TraceDemircf's MatchLine, DropLost), so that validation
+    time grows with the trace, not with its interleavings of what no robot logs."""
+    assert result.distinct <= 2 * result.lines + 1, (
+        f"{result.distinct} distinct states for {result.lines} lines: the search branches"
+    )
 
 
-@pytest.mark.parametrize(
-    "name",
-    [
-        pytest.param(n, marks=pytest.mark.skip(reason=OPEN_DIVERGENCES[n]))
-        if n in OPEN_DIVERGENCES
-        else n
-        for n in CI_SCENARIOS
-    ],
-)
+@pytest.mark.parametrize("name", CI_SCENARIOS)
 def test_ci_scenario_trace_is_a_behaviour_of_the_spec(name: str, tmp_path: Path) -> None:
     run_to(prepare(SCENARIOS / f"{name}.yaml", Overrides()), 1, tmp_path, render=False)
     result = check_trace(tmp_path / "trace.jsonl")
     assert result.ok, result.describe()
+    assert_one_behaviour(result)
 
 
 @pytest.mark.parametrize(
@@ -59,3 +53,4 @@ def test_fault_injected_trace_is_a_behaviour_of_the_spec(
     run_to(prepare(SCENARIOS / f"{name}.yaml", overrides), seed, tmp_path, render=False)
     result = check_trace(tmp_path / "trace.jsonl")
     assert result.ok, result.describe()
+    assert_one_behaviour(result)
