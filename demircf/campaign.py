@@ -48,6 +48,7 @@ _OPS = (
     ("advance", 1),
     ("suspect", 0.5),
     ("fire", 0.5),
+    ("abandon", 0.3),
 )
 
 
@@ -61,7 +62,7 @@ def random_steps(rng: random.Random, count: int) -> list[list[int | str]]:
         match op:
             case "deliver" | "drop" | "dup":
                 steps.append([op, rng.randint(0, 50)])
-            case "crash" | "tick":
+            case "crash" | "tick" | "abandon":
                 steps.append([op, rng.randint(0, 2)])
             case "advance":
                 steps.append([op, rng.randint(1, 25)])

@@ -6,9 +6,10 @@ the model's constants (written by an ASSUME of a small wrapper module). `replay`
 each step to the fault-schedule operation of `demircf.schedule` that makes the real
 agents take it: a `RobotReceive` of copy m delivers (or duplicates) the in-flight copy
 equal to m, `NetworkDropMessage` drops it, `RobotCrash` crashes the robot,
-`RobotSuspectRobot` suspects, `RobotCloseAuction` and `RobotTimeoutTask` fire the
-robot's timer, `RobotSelectTask` and `RobotDirectExecute` are a tick whose selection
-picks the task, and every other robot action is a tick of that robot (its own decision).
+`RobotSuspectRobot` suspects, `RobotAbandonTask` stalls the robot (it gives its task
+up), `RobotCloseAuction` and `RobotTimeoutTask` fire the robot's timer,
+`RobotSelectTask` and `RobotDirectExecute` are a tick whose selection picks the task,
+and every other robot action is a tick of that robot (its own decision).
 The schedule runs on `Sandbox` agents with the spec's safety invariants checked after
 each step; it is saved as JSON for `demircf replay` and the fuzz corpus, and its crashes
 as a simulator fault list. A step the real agents cannot take (a copy they never sent)
@@ -210,6 +211,8 @@ def replay(path: Path, agent: AgentFactory = RobotAgent) -> Replay:
             result.faults.append(f"crash:{robot}@{box.now:g}")
         elif name == "RobotSuspectRobot":
             found = take(["suspect", box.names.index(robot), box.names.index(context["q"])])
+        elif name == "RobotAbandonTask":
+            found = take(["abandon", box.names.index(robot)])
         elif name in _TIMED:
             armed = sorted(t for t, b in box.agents[robot].tasks.items() if b.timer is not None)
             task = _task_id(context["t"])

@@ -2,12 +2,13 @@
 
 A `Schedule` is a scenario (robots, tasks, a cost table, untraversable tasks) and a list
 of steps. Each step delivers, drops or duplicates one in-flight copy, crashes a robot,
-ticks one robot, advances the clock, or makes a timer fire early (an early timeout, a
-false suspicion). `Sandbox` runs the steps on real `RobotAgent`s and checks the spec's
-safety invariants after every one; `heal` then runs with reliable delivery and timers
-and checks the liveness claims (spec `AchievableTasksAchieved`, `LiveRobotsAgree`, and
-`ParallelExecutionTransient` within a bound). Schedules are JSON, so that a failing one
-can be saved and replayed (`demircf replay FILE`).
+ticks one robot, advances the clock, makes a timer fire early (an early timeout, a
+false suspicion), or stalls a robot so that it gives its task up. `Sandbox` runs the
+steps on real `RobotAgent`s and checks the spec's safety invariants after every one;
+`heal` then runs with reliable delivery and timers and checks the liveness claims (spec
+`AchievableTasksAchieved`, `LiveRobotsAgree`, and `ParallelExecutionTransient` within a
+bound). Schedules are JSON, so that a failing one can be saved and replayed (`demircf
+replay FILE`).
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ from demircf.messages import Message
 from demircf.mission import Dependency, DepKind, Mission, Robot, Task
 from demircf.standin import StandIn
 from demircf.trace import TraceRecorder, header, write_trace
-from generated.task_fsm import TaskState
+from generated.task_fsm import EXECUTION_TASK_STATES, TaskState
 
 FUZZ_TIMING = Timing(
     auction_deadline=4.0,
@@ -40,7 +41,18 @@ FUZZ_TIMING = Timing(
 PARALLEL_BOUND = 4
 """Healing rounds two robots may execute one single-robot task before it is a violation."""
 
-OPS = ("deliver", "drop", "dup", "crash", "tick", "advance", "suspect", "fire", "select")
+OPS = (
+    "deliver",
+    "drop",
+    "dup",
+    "crash",
+    "tick",
+    "advance",
+    "suspect",
+    "fire",
+    "select",
+    "abandon",
+)
 """The step operations; each step is ``[op, *ints]``. ``select`` (a tick whose task
 selection picks a given task) replays counterexamples (`demircf.cex`)."""
 
@@ -85,15 +97,18 @@ class Scenario:
 
 @dataclass
 class Schedule:
-    """A scenario and the steps an adversary takes on it."""
+    """A scenario and the steps an adversary takes on it; `note` says, for people, what
+    the schedule makes happen (the fuzz corpus's schedules have one)."""
 
     scenario: Scenario
     steps: list[Step] = field(default_factory=list)
+    note: str = ""
 
     def to_json(self) -> dict[str, Any]:
         """The schedule as a JSON document."""
         sc = self.scenario
         return {
+            **({"note": self.note} if self.note else {}),
             "robots": {r: list(caps) for r, caps in sc.robots.items()},
             "tasks": [
                 {"id": t.id, "reqcap": list(t.reqcap), "reqno": t.reqno, "hard": list(t.hard)}
@@ -122,7 +137,7 @@ class Schedule:
         for each in steps:
             if not each or each[0] not in OPS:
                 raise ValueError(f"unknown step {each!r}")
-        return cls(scenario, steps)
+        return cls(scenario, steps, doc.get("note", ""))
 
     def save(self, path: Path) -> None:
         """Write the schedule to `path` as JSON."""
@@ -252,6 +267,15 @@ class Sandbox:
         if name in self.alive and armed:
             agent.fire_timer(armed[task % len(armed)])
             self._send(agent.tick(self.now))
+
+    def _op_abandon(self, robot: int = 0) -> None:
+        """The robot's motion stalls (§5.5.3): it gives up the task it works on, if it
+        works on one (spec `RobotAbandonTask`)."""
+        name = self._robot(robot)
+        agent = self.agents[name]
+        task = agent.current()
+        if name in self.alive and task is not None and agent.state(task) in EXECUTION_TASK_STATES:
+            self._send(agent.abandon_task(self.now, task))
 
     # ---- healing ----
 

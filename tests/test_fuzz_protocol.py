@@ -2,7 +2,8 @@
 
 The strategy draws a small scenario and a schedule of adversary steps (demircf.schedule):
 which in-flight copy is delivered, dropped or duplicated, which robot crashes and when,
-when the clock advances and when timers fire early. After every step the spec's safety
+when the clock advances, when timers fire early and when a robot gives its task up
+(a stalled motion). After every step the spec's safety
 invariants are checked on the real agents; after the steps, a healing phase with
 reliable delivery must achieve every achievable task and make the live robots agree.
 
@@ -67,6 +68,7 @@ STEP = st.one_of(
     st.tuples(st.just("advance"), st.integers(1, 25)),
     st.tuples(st.just("suspect"), st.integers(0, 2), st.integers(0, 2)),
     st.tuples(st.just("fire"), st.integers(0, 2), st.integers(0, 2)),
+    st.tuples(st.just("abandon"), st.integers(0, 2)),
 ).map(list)
 
 
