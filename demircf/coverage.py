@@ -4,7 +4,8 @@
 An action is exercised by a trace line of its name (a `RobotReceive` line by each
 delivered copy; `NetworkDropMessage` by a lost copy). A row is exercised by a logged
 task-model step that took it: its (from, on, guard, to) is the row's key, since the
-guards of one (from, on) pair are exclusive.
+guards of one (from, on) pair are exclusive. `UNEXERCISABLE` lists the rows real runs
+cannot take, each with the reason.
 """
 
 from __future__ import annotations
@@ -19,6 +20,21 @@ from demircf.trace import NO_ROW, Line
 from generated.task_fsm import TASK_TRANSITIONS
 
 RowKey = tuple[str, str, str, str]
+
+_NEVER_BOTH = (
+    "no behaviour of the spec takes it: a robot believes a task unachievable only when the "
+    "task is untraversable (RobotFindUnachievable, then UNACHIEVABLE copies), an "
+    "untraversable task is never achieved (RobotAchieveTask), and only a robot that "
+    "believes the task achieved sends ACHIEVED or a WARNING naming no holder (ArgOf), "
+    "so neither reaches a robot that believes it unachievable (a dead row of the table)"
+)
+
+UNEXERCISABLE: dict[RowKey, str] = {
+    ("unachievable", "RecvAchieved", "Always", "achieved"): _NEVER_BOTH,
+    ("unachievable", "RecvWarningAchieved", "Always", "achieved"): _NEVER_BOTH,
+}
+"""The rows of the task table no real run can take, with the reason; `demircf coverage`
+prints them apart from the rows that runs have yet to take."""
 
 _ACTION = re.compile(r"^\\\* ACTION:[^\n]*\n(?:\\\*[^\n]*\n)*(\w+)\(", re.M)
 

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from demircf.cli import main
-from demircf.coverage import measure, row_keys, spec_actions
+from demircf.coverage import UNEXERCISABLE, measure, row_keys, spec_actions
 from demircf.schedule import Schedule, run
 from demircf.trace import read_trace
 
@@ -43,3 +43,24 @@ def test_coverage_command(tmp_path: Path, capsys: pytest.CaptureFixture[str]) ->
     assert json.loads(capsys.readouterr().out)["traces"] == 4
     assert main(["coverage"]) == 2
     assert main(["coverage", "--campaign", "-1"]) == 2
+
+
+def test_the_unexercisable_rows_are_rows_of_the_table_with_a_reason() -> None:
+    assert set(UNEXERCISABLE) <= set(row_keys())
+    assert all(len(why) > 40 for why in UNEXERCISABLE.values())
+
+
+def test_unexercisable_rows_are_listed_apart(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    trace = tmp_path / "trace.jsonl"
+    run(Schedule.load(CORPUS / "join_swap_unsynced.json"), trace=trace)
+    assert main(["coverage", str(trace), "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    apart = {tuple(r[:4]) for r in report["rows_unexercisable"]}
+    assert apart == set(UNEXERCISABLE)
+    assert apart <= {tuple(r) for r in report["rows_never_hit"]}
+    assert main(["coverage", str(trace)]) == 0
+    out = capsys.readouterr().out
+    assert "row no real run can take: unachievable --RecvAchieved [Always]--> achieved" in out
+    assert "row never taken: unachievable --RecvAchieved" not in out

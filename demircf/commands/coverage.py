@@ -19,11 +19,12 @@ def register(sub: Any) -> None:
         description=(
             "Count, over trace files (docs/trace-format.md), the actions of spec/Demircf.tla "
             "and the rows of its TaskTransitions table that real runs took; print the "
-            "percentages and what was never exercised. --ci runs every CI scenario (seed 1) "
-            "and the fuzz corpus first, --campaign N as many seeded random fault schedules, "
-            "--guided N a coverage-guided campaign (its traces that took new rows are kept); "
-            "their traces go to --out. --check also validates each trace with TLC. Exit 0, "
-            "1 when --check rejects a trace, 2 on bad input."
+            "percentages and what was never exercised, the rows no real run can take "
+            "(demircf.coverage.UNEXERCISABLE) apart, with the reason. --ci runs every CI "
+            "scenario (seed 1) and the fuzz corpus first, --campaign N as many seeded random "
+            "fault schedules, --guided N a coverage-guided campaign (its traces that took new "
+            "rows are kept); their traces go to --out. --check also validates each trace with "
+            "TLC. Exit 0, 1 when --check rejects a trace, 2 on bad input."
         ),
     )
     parser.add_argument("paths", nargs="*", type=Path, help="trace files or folders of them")
@@ -123,7 +124,7 @@ def _traces(paths: list[Path]) -> list[Path]:
 
 def run(args: argparse.Namespace) -> int:
     """Record what is asked, count and print."""
-    from demircf.coverage import measure, percent, row_keys, spec_actions
+    from demircf.coverage import UNEXERCISABLE, measure, percent, row_keys, spec_actions
     from demircf.trace import TraceError, read_trace
     from demircf.tracecheck import SPEC_DIR
 
@@ -146,6 +147,7 @@ def run(args: argparse.Namespace) -> int:
     rows = row_keys()
     missed_actions = [a for a in actions if not cover.actions[a]]
     missed_rows = [r for r in rows if not cover.rows[r]]
+    excused = {r: UNEXERCISABLE[r] for r in missed_rows if r in UNEXERCISABLE}
     rejected: list[str] = []
     if args.check:
         from demircf.tracecheck import check_trace
@@ -161,6 +163,7 @@ def run(args: argparse.Namespace) -> int:
         "rows": {"hit": hit_r, "total": len(rows)},
         "actions_never_hit": missed_actions,
         "rows_never_hit": [list(r) for r in missed_rows],
+        "rows_unexercisable": [[*r, why] for r, why in excused.items()],
         "rejected": rejected if args.check else None,
     }
     if args.json:
@@ -172,7 +175,10 @@ def run(args: argparse.Namespace) -> int:
         for action in missed_actions:
             print(f"  action never taken: {action}")
         for row in missed_rows:
-            print(f"  row never taken: {row[0]} --{row[1]} [{row[2]}]--> {row[3]}")
+            if row not in excused:
+                print(f"  row never taken: {row[0]} --{row[1]} [{row[2]}]--> {row[3]}")
+        for row, why in excused.items():
+            print(f"  row no real run can take: {row[0]} --{row[1]} [{row[2]}]--> {row[3]}: {why}")
         if args.check:
             print(f"check-trace: {len(paths) - len(rejected)}/{len(paths)} traces validated")
             for line in rejected:
