@@ -22,15 +22,17 @@ of T_Rj and stays idle when T_Rj is empty.
 Robots other than this one are placed where the robot believes they will be next: at
 the target they hold (auction or execute), else at their latest position. The
 positions come from a callable (the robots' location beacons; the stand-in's truth in a
-headless run). Team plans are memoized on their inputs, so robots that believe the same
-things share one computation.
+headless run). Each robot keeps its team plan from one decision to the next and changes
+it only as far as its inputs changed (`replan`); plans made anew are memoized on their
+inputs, so robots that believe the same things share one computation.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping, Sequence
-from functools import lru_cache
+from dataclasses import dataclass
+from functools import cached_property, lru_cache
 from typing import Protocol
 
 import numpy as np
@@ -41,7 +43,15 @@ from demircf.mission import Task
 from demircf.objectives import BidRule, Objective
 from demircf.routing import double_bridge, local_search
 
-__all__ = ["BidRule", "Objective", "RoughPlanner", "insert_sequentially", "team_plan"]
+__all__ = [
+    "BidRule",
+    "KeptPlan",
+    "Objective",
+    "RoughPlanner",
+    "insert_sequentially",
+    "replan",
+    "team_plan",
+]
 from generated.robot_fsm import RobotState
 from generated.task_fsm import TaskState
 
@@ -107,6 +117,7 @@ class RoughPlanner:
         self.objective = Objective(objective)
         self.positions = positions
         self.agent: Beliefs | None = None
+        self._kept: KeptPlan | None = None
 
     def bind(self, agent: Beliefs) -> None:
         """Read `agent`'s beliefs from now on (the agent is built with this planner)."""
@@ -181,7 +192,8 @@ class RoughPlanner:
         return float(step.sum() + added.min())
 
     def _plan(self) -> Mapping[str, tuple[int, ...]]:
-        """The team allocation this robot believes in (memoized on its inputs).
+        """The team allocation this robot believes in, kept from one decision to the next
+        (`replan`).
 
         A robot holding a target, this one included once it is awarded it, is placed at
         that target, which leaves the plan's targets; the target this robot auctions
@@ -193,7 +205,7 @@ class RoughPlanner:
         for robot in self._active_others():
             if robot in positions:
                 starts[robot] = positions[robot]
-        targets: list[tuple[int, Point]] = []
+        targets: dict[int, Point] = {}
         for task, belief in beliefs.tasks.items():
             location = beliefs.specs[task].relinfo.location
             state = getattr(belief, "state", None)
@@ -205,10 +217,9 @@ class RoughPlanner:
             elif state in _AWARDED:
                 starts[self.me] = location
             elif state in _OPEN or state is TaskState.SELF_AUCTIONED:
-                targets.append((task, location))
-        robots = tuple(sorted(starts.items()))
-        routes = team_plan(robots, tuple(sorted(targets)), self.objective)
-        return dict(zip((r for r, _ in robots), routes, strict=True))
+                targets[task] = location
+        self._kept = replan(self._kept, starts, targets, self.objective)
+        return self._kept.plan
 
     # ---- beliefs ----
 
@@ -276,20 +287,160 @@ def insert_sequentially(
     """SSI over a distance matrix whose first `n_robots` nodes are the robots' starts and
     the rest targets: one route of node indices per robot, each starting at its robot."""
     routes = [[r] for r in range(n_robots)]
-    left = list(range(n_robots, len(apart)))
+    insert_into(apart, routes, list(range(n_robots, len(apart))), objective)
+    return routes
+
+
+def insert_into(
+    apart: NDArray[np.float64], routes: list[list[int]], left: list[int], objective: Objective
+) -> None:
+    """SSI of the nodes `left` into `routes` (in place): while a node is left, the pair
+    (route, node) with the best bid is taken (the lowest route first on a tie within
+    1e-9), the node inserted where it costs least. Only the route that took a node has
+    its bids computed again."""
+    left = list(left)
+    if not left:
+        return
+    rows = [_bids(apart, route, left, objective) for route in routes]
     while left:
-        best: tuple[float, int, int, int] | None = None
-        for r, route in enumerate(routes):
-            added, where = _insertions(apart, route, left)
-            bid = added if objective is Objective.PATH else added + _length(apart, route)
+        best: tuple[float, int, int] | None = None
+        for r, (bid, _) in enumerate(rows):
             k = int(np.argmin(bid))
             if best is None or bid[k] < best[0] - _EPS:
-                best = (float(bid[k]), r, left[k], int(where[k]))
+                best = (float(bid[k]), r, k)
         assert best is not None
-        _, r, target, position = best
-        routes[r].insert(position, target)
-        left.remove(target)
-    return routes
+        _, r, k = best
+        routes[r].insert(int(rows[r][1][k]), left.pop(k))
+        rows = [(np.delete(bid, k), np.delete(where, k)) for bid, where in rows]
+        if left:
+            rows[r] = _bids(apart, routes[r], left, objective)
+
+
+def _bids(
+    apart: NDArray[np.float64], route: Sequence[int], left: Sequence[int], objective: Objective
+) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
+    """A route's SSI bid for every node of `left` (its least added length for `PATH`,
+    its length with the node for `TIME`) and where each node would go."""
+    added, where = _insertions(apart, route, left)
+    return (added if objective is Objective.PATH else added + _length(apart, route)), where
+
+
+@dataclass(frozen=True)
+class KeptPlan:
+    """A team plan kept from one decision to the next (`replan`).
+
+    Attributes:
+        starts: each robot's start, as the plan was made.
+        targets: each target's point, as the plan was made.
+        robots: the robots in route order; node k < len(robots) is robot k's start.
+        nodes: the task id of every target node (index len(robots) on).
+        points: every node's point.
+        apart: the distance matrix of the nodes.
+        routes: one route of node indices per robot, starting at its robot's node.
+    """
+
+    starts: Mapping[str, Point]
+    targets: Mapping[int, Point]
+    robots: tuple[str, ...]
+    nodes: tuple[int, ...]
+    points: NDArray[np.float64]
+    apart: NDArray[np.float64]
+    routes: tuple[tuple[int, ...], ...]
+
+    @cached_property
+    def plan(self) -> Mapping[str, tuple[int, ...]]:
+        """Each robot's route as task ids."""
+        n = len(self.robots)
+        return {
+            robot: tuple(self.nodes[i - n] for i in route[1:])
+            for robot, route in zip(self.robots, self.routes, strict=True)
+        }
+
+
+def replan(
+    kept: KeptPlan | None,
+    starts: Mapping[str, Point],
+    targets: Mapping[int, Point],
+    objective: Objective,
+) -> KeptPlan:
+    """The team plan for `starts` and `targets`, made from `kept` where it can be.
+
+    Made anew (`team_plan`: SSI and the iterated repair) without a kept plan or when the
+    robots are not the kept ones. Otherwise the kept plan is kept when nothing changed,
+    else changed as little as it can be: targets gone leave their routes, new (or
+    moved) targets are inserted by SSI, starts move; 2-opt/Or-opt then repair the routes
+    that changed other than by losing their first targets to a robot now standing on
+    the last of them (what remains of a locally optimal route is locally optimal), and
+    relocation/2-opt* run between routes when a route was repaired or a target added
+    (always for `TIME`: a shorter route changes the longest). No kicks: those belong to
+    a plan made anew.
+    """
+    robots = tuple(sorted(starts))
+    if kept is None or robots != kept.robots:
+        return _fresh(robots, starts, targets, objective)
+    if starts == kept.starts and targets == kept.targets:
+        return kept
+    n = len(robots)
+    added = sorted(t for t, p in targets.items() if kept.targets.get(t) != p)
+    if added:
+        nodes = tuple(sorted(targets))
+        points = np.asarray([starts[r] for r in robots] + [targets[t] for t in nodes], float)
+        apart = pairwise_distances(points)
+    else:
+        nodes, points, apart = kept.nodes, kept.points.copy(), kept.apart.copy()
+        for k, robot in enumerate(robots):
+            if starts[robot] != kept.starts[robot]:
+                points[k] = starts[robot]
+                apart[k, :] = apart[:, k] = np.hypot(*(points - points[k]).T)
+    index = {task: n + i for i, task in enumerate(nodes)}
+    routes: list[list[int]] = []
+    dirty: set[int] = set()
+    for k, (robot, old) in enumerate(zip(robots, kept.routes, strict=True)):
+        tasks = [kept.nodes[i - n] for i in old[1:]]
+        kept_tasks = [t for t in tasks if t in targets and t not in added]
+        routes.append([k, *(index[t] for t in kept_tasks)])
+        lost = len(tasks) - len(kept_tasks)
+        if starts[robot] == kept.starts[robot]:
+            clean = lost == 0
+        else:
+            clean = (
+                lost > 0
+                and kept_tasks == tasks[lost:]
+                and starts[robot] == kept.targets.get(tasks[lost - 1])
+            )
+        if not clean:
+            dirty.add(k)
+    if added:
+        before = [len(route) for route in routes]
+        insert_into(apart, routes, [index[t] for t in added], objective)
+        dirty |= {k for k, route in enumerate(routes) if len(route) != before[k]}
+    for k in sorted(dirty):
+        routes[k] = local_search(apart, routes[k])
+    if dirty or objective is Objective.TIME:
+        while _relocate(apart, routes, objective) or _two_opt_star(apart, routes, objective):
+            pass
+    return KeptPlan(
+        dict(starts), dict(targets), robots, nodes, points, apart, tuple(map(tuple, routes))
+    )
+
+
+def _fresh(
+    robots: tuple[str, ...],
+    starts: Mapping[str, Point],
+    targets: Mapping[int, Point],
+    objective: Objective,
+) -> KeptPlan:
+    """A plan made anew by `team_plan` (memoized: robots that believe alike share it)."""
+    nodes = tuple(sorted(targets))
+    plan = team_plan(
+        tuple((r, starts[r]) for r in robots), tuple((t, targets[t]) for t in nodes), objective
+    )
+    points = np.asarray([starts[r] for r in robots] + [targets[t] for t in nodes], float)
+    index = {task: len(robots) + i for i, task in enumerate(nodes)}
+    routes = tuple((k, *(index[t] for t in route)) for k, route in enumerate(plan))
+    return KeptPlan(
+        dict(starts), dict(targets), robots, nodes, points, pairwise_distances(points), routes
+    )
 
 
 def team_cost(apart: NDArray[np.float64], routes: Sequence[Sequence[int]], objective: Objective):

@@ -1,0 +1,92 @@
+"""demircf.rough: the team plan a robot keeps between decisions (insertion bid rule)."""
+
+from __future__ import annotations
+
+import random
+
+from demircf.objectives import Objective
+from demircf.rough import Point, replan, team_plan
+
+
+def _targets(count: int, seed: int = 1) -> dict[int, Point]:
+    rng = random.Random(seed)
+    return {t: (rng.uniform(0, 100), rng.uniform(0, 100)) for t in range(count)}
+
+
+STARTS: dict[str, Point] = {"R1": (0.0, 0.0), "R2": (100.0, 100.0), "R3": (0.0, 100.0)}
+
+
+def _visited_once(plan: dict[str, tuple[int, ...]], targets: dict[int, Point]) -> bool:
+    return sorted(t for route in plan.values() for t in route) == sorted(targets)
+
+
+def test_a_first_plan_is_the_team_plan_made_anew() -> None:
+    targets = _targets(12)
+    kept = replan(None, STARTS, targets, Objective.PATH)
+    fresh = team_plan(tuple(sorted(STARTS.items())), tuple(sorted(targets.items())), Objective.PATH)
+    assert list(kept.plan.values()) == list(fresh)
+    assert _visited_once(dict(kept.plan), targets)
+
+
+def test_unchanged_beliefs_keep_the_plan() -> None:
+    targets = _targets(12)
+    kept = replan(None, STARTS, targets, Objective.PATH)
+    assert replan(kept, dict(STARTS), dict(targets), Objective.PATH) is kept
+
+
+def test_a_robot_on_its_first_target_keeps_the_rest_of_its_route_and_the_others_theirs() -> None:
+    targets = _targets(15)
+    kept = replan(None, STARTS, targets, Objective.PATH)
+    robot = next(r for r, route in kept.plan.items() if len(route) >= 2)
+    first = kept.plan[robot][0]
+    starts = {**STARTS, robot: targets[first]}
+    left = {t: p for t, p in targets.items() if t != first}
+    after = replan(kept, starts, left, Objective.PATH)
+    assert after.plan[robot] == kept.plan[robot][1:]
+    assert all(after.plan[r] == kept.plan[r] for r in STARTS if r != robot)
+
+
+def test_a_new_target_is_inserted_into_one_route() -> None:
+    targets = _targets(12)
+    kept = replan(None, STARTS, targets, Objective.PATH)
+    more = {**targets, 99: (50.0, 50.0)}
+    after = replan(kept, STARTS, more, Objective.PATH)
+    assert _visited_once(dict(after.plan), more)
+    assert sum(99 in route for route in after.plan.values()) == 1
+
+
+def test_a_target_taken_out_of_the_middle_of_a_route_leaves_only_that_route() -> None:
+    targets = _targets(15)
+    for objective in Objective:
+        kept = replan(None, STARTS, targets, objective)
+        robot = max(kept.plan, key=lambda r: len(kept.plan[r]))
+        middle = kept.plan[robot][len(kept.plan[robot]) // 2]
+        left = {t: p for t, p in targets.items() if t != middle}
+        after = replan(kept, STARTS, left, objective)
+        assert _visited_once(dict(after.plan), left)
+
+
+def test_a_robot_gone_makes_the_plan_anew_over_the_others() -> None:
+    targets = _targets(12)
+    kept = replan(None, STARTS, targets, Objective.TIME)
+    two = {r: p for r, p in STARTS.items() if r != "R3"}
+    after = replan(kept, two, targets, Objective.TIME)
+    assert set(after.plan) == set(two)
+    assert _visited_once(dict(after.plan), targets)
+
+
+def test_the_same_changes_give_the_same_plan() -> None:
+    def run() -> dict[str, tuple[int, ...]]:
+        targets = _targets(20, seed=3)
+        kept = replan(None, STARTS, targets, Objective.PATH)
+        starts = dict(STARTS)
+        for step in range(5):
+            robot = sorted(starts)[step % 3]
+            route = kept.plan[robot]
+            if not route:
+                continue
+            starts[robot] = targets.pop(route[-1])
+            kept = replan(kept, starts, targets, Objective.PATH)
+        return dict(kept.plan)
+
+    assert run() == run()
