@@ -35,6 +35,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
+from unittest.mock import patch
 
 from tqdm import tqdm
 
@@ -46,7 +47,7 @@ from bench.mtrp_instances import (
     path_cost,
     route_lengths,
 )
-from demircf.agent import RobotAgent, Timing
+from demircf.agent import Timing
 from demircf.network import LinkModel
 from demircf.objectives import Objective
 from demircf.rough import BidRule, RoughPlanner, team_plan
@@ -458,25 +459,47 @@ def plot_precautions(rows: Sequence[dict[str, Any]], path: Path) -> None:
 # ---- the experiments ----
 
 
-def decision_times(seed: int, targets: int = 100, robots: int = 10) -> dict[str, float]:
-    """Milliseconds of one Algorithm 4 decision (rough schedule and choice) of a free robot
-    at the start of a `robots` x `targets` instance, per bid rule, median of repeats.
-    For the insertion rule the team plan is computed anew each time (memo cleared)."""
+def decision_times(seed: int, targets: int = 100, robots: int = 10) -> dict[str, dict[str, float]]:
+    """What a robot's decisions cost in one headless run of a `robots` x `targets`
+    instance, per bid rule (path objective): every call of a planner, as Algorithm 4's
+    selection or as the cost of a task (a bid, the cost a copy carries), timed.
+
+    Returns, per rule, the number of calls, their median, mean, 99th percentile and
+    maximum in milliseconds, the first call (the team plan made anew, nothing memoized,
+    for the insertion rule), the largest later call and how many later calls took more
+    than 1 ms."""
     instance = generate(robots, targets, 0, seed)
-    mission = instance.mission(SPEED)
-    times: dict[str, float] = {}
-    positions = {r.id: r.start for r in mission.robots}
+    times: dict[str, dict[str, float]] = {}
     for rule in BidRule:
-        planner = RoughPlanner("R1", rule, Objective.PATH, lambda: positions)
-        agent = RobotAgent(mission.robot("R1"), mission, planner.cost, USE_PREC, planner, seed)
-        planner.bind(agent)
-        samples = []
-        for _ in range(3 if rule is BidRule.INSERTION else 50):
-            team_plan.cache_clear()
-            started = time.perf_counter()
-            planner(agent)
-            samples.append(time.perf_counter() - started)
-        times[rule.value] = 1000.0 * statistics.median(samples)
+        samples: list[float] = []
+
+        def timed(method: Callable[..., Any], samples: list[float] = samples) -> Callable[..., Any]:
+            def call(*args: Any) -> Any:
+                started = time.perf_counter()
+                try:
+                    return method(*args)
+                finally:
+                    samples.append(1000.0 * (time.perf_counter() - started))
+
+            return call
+
+        team_plan.cache_clear()
+        with (
+            patch.object(RoughPlanner, "__call__", timed(RoughPlanner.__call__)),
+            patch.object(RoughPlanner, "cost", timed(RoughPlanner.cost)),
+        ):
+            headless(rule, Objective.PATH)(instance, seed)
+        ordered = sorted(samples)
+        times[rule.value] = {
+            "calls": len(samples),
+            "median": statistics.median(samples),
+            "mean": statistics.fmean(samples),
+            "p99": ordered[min(len(ordered) - 1, int(0.99 * len(ordered)))],
+            "max": ordered[-1],
+            "first": samples[0],
+            "later max": max(samples[1:], default=0.0),
+            "over 1 ms": sum(s > 1.0 for s in samples[1:]),
+        }
     return times
 
 
@@ -494,6 +517,8 @@ class Plan:
     sim: int
     names: Sequence[str]
     seed: int
+    decision_size: tuple[int, int] = (10, 100)
+    """Robots and targets of the run whose decisions are timed."""
 
 
 def sweep_instance(robots: int, index: int, seed: int) -> Instance:
@@ -738,16 +763,30 @@ def report(result: dict[str, Any], plan: Plan, out: Path, command: str) -> str:
             f"{row['USE_PREC path']:.1f} | "
             f"{row['NO_PREC ok']} | {row['USE_PREC ok']} |"
         )
-    decisions = decision_times(plan.seed)
+    robots, targets = plan.decision_size
+    decisions = decision_times(plan.seed, targets, robots)
     lines += [
         "",
-        "## One decision at 100 targets, 10 robots (Algorithm 4, a free robot)",
+        f"## Decisions at {targets} targets, {robots} robots (Algorithms 3-4, bids)",
         "",
-        "| bid rule | ms (median) |",
-        "|---|---|",
-        *(f"| {rule} | {ms:.2f} |" for rule, ms in decisions.items()),
+        f"Every call of a robot's planner in one headless run of r{robots}-t{targets}-0 "
+        "(path objective), timed: Algorithm 4's selection, or the cost of a task (a bid, or "
+        "the cost a copy carries). First: the first call of the run, where the insertion "
+        "rule makes the team plan anew (SSI and the iterated repair); every later call "
+        "keeps the robot's plan and changes it only as far as the robot's beliefs changed.",
         "",
-        "insertion: SSI over the 100 targets and the repair of the team plan, computed anew.",
+        "| bid rule | calls | median ms | mean ms (amortized) | 99th percentile ms "
+        "| first call ms | largest later call ms | later calls over 1 ms |",
+        "|---|---|---|---|---|---|---|---|",
+        *(
+            f"| {rule} | {d['calls']:.0f} | {d['median']:.3f} | {d['mean']:.3f} | "
+            f"{d['p99']:.3f} | {d['first']:.1f} | {d['later max']:.1f} | "
+            f"{d['over 1 ms']:.0f} |"
+            for rule, d in decisions.items()
+        ),
+        "",
+        "The machine is shared: the largest calls include the process being descheduled "
+        "or collecting garbage (the CC rule's cost is one distance).",
     ]
     result["decisions"] = decisions
     big = max(result["grid"], key=lambda i: (i.robots * i.targets, i.targets, -i.index))
@@ -897,6 +936,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         sim=args.sim,
         names=names,
         seed=args.seed,
+        decision_size=(3, 20) if quick else (10, 100),
     )
     out = args.out or (Path("out/mtrp-quick") if quick else RESULTS)
     try:
