@@ -56,8 +56,12 @@ from generated.robot_fsm import RobotState
 from generated.task_fsm import TaskState
 
 Point = tuple[float, float]
+Leads = Sequence[float]
+"""Per route, the way its robot still drives to the route's start (time objective)."""
 Positions = Callable[[], Mapping[str, Point]]
 """The latest position of every robot."""
+Odometry = Callable[[], Mapping[str, float]]
+"""The length every robot has driven so far."""
 
 _OPEN = frozenset({TaskState.AVAILABLE, TaskState.UNCERTAIN})
 _HELD = frozenset({TaskState.OTHERS_AUCTIONED, TaskState.OTHERS_INEXEC})
@@ -109,13 +113,24 @@ class RoughPlanner:
         rule: the bid rule.
         objective: path (Algorithm 5's objective) or time (Algorithm 6's).
         positions: the latest position of every robot.
+        driven: the length every robot has driven so far, for the time objective: a
+            route then counts from it, so that the plan evens out whole routes (the
+            makespan of robots that never wait); without it, routes count from now.
     """
 
-    def __init__(self, me: str, rule: BidRule, objective: Objective, positions: Positions):
+    def __init__(
+        self,
+        me: str,
+        rule: BidRule,
+        objective: Objective,
+        positions: Positions,
+        driven: Odometry | None = None,
+    ):
         self.me = me
         self.rule = BidRule(rule)
         self.objective = Objective(objective)
         self.positions = positions
+        self.driven = driven
         self.agent: Beliefs | None = None
         self._kept: KeptPlan | None = None
 
@@ -152,7 +167,7 @@ class RoughPlanner:
     def schedule(self) -> list[int]:
         """T_Rj, cheapest first (CC, FAC) or in route order (insertion)."""
         if self.rule is BidRule.INSERTION:
-            return list(self._plan()[self.me])
+            return list(self._plan().plan[self.me])
         region = self._region()
         if not region:
             return []
@@ -180,24 +195,29 @@ class RoughPlanner:
     # ---- the insertion rule ----
 
     def _insertion(self, task: int, location: Point) -> float:
-        plan = self._plan()
-        route = [t for t in plan[self.me] if t != task]
-        here = self.positions()[self.me]
-        points = np.asarray([here, *(self._location(t) for t in route)])
+        """The insertion bid: from the robot's start in its plan (where it is, or the
+        target it holds), what the task adds to its route (`PATH`), or the route's
+        length with it, counted from the lead to that start (`TIME`)."""
+        kept = self._plan()
+        route = [t for t in kept.plan[self.me] if t != task]
+        points = np.asarray([kept.starts[self.me], *(self._location(t) for t in route)])
         step = np.hypot(*(points[1:] - points[:-1]).T) if len(route) else np.zeros(0)
         to_new = np.hypot(*(points - np.asarray(location)).T)
         added = np.append(to_new[:-1] + to_new[1:] - step, to_new[-1])
         if self.objective is Objective.PATH:
             return float(added.min())
-        return float(step.sum() + added.min())
+        lead = kept.leads[kept.robots.index(self.me)]
+        return float(lead + step.sum() + added.min())
 
-    def _plan(self) -> Mapping[str, tuple[int, ...]]:
+    def _plan(self) -> KeptPlan:
         """The team allocation this robot believes in, kept from one decision to the next
         (`replan`).
 
         A robot holding a target, this one included once it is awarded it, is placed at
         that target, which leaves the plan's targets; the target this robot auctions
-        stays in them.
+        stays in them. For the time objective a route counts from its robot's lead: the
+        way it still drives to that target from its latest position, plus the length it
+        has driven (with `driven`).
         """
         beliefs = self._beliefs()
         positions = self.positions()
@@ -206,6 +226,9 @@ class RoughPlanner:
             if robot in positions:
                 starts[robot] = positions[robot]
         targets: dict[int, Point] = {}
+        timed = self.objective is Objective.TIME
+        driven = self.driven() if timed and self.driven is not None else {}
+        leads = {robot: driven.get(robot, 0.0) for robot in starts} if timed else {}
         for task, belief in beliefs.tasks.items():
             location = beliefs.specs[task].relinfo.location
             state = getattr(belief, "state", None)
@@ -213,13 +236,18 @@ class RoughPlanner:
                 continue
             owner = getattr(belief, "owner", None)
             if state in _HELD and owner in starts and owner != self.me:
-                starts[owner] = location
+                holder = owner
             elif state in _AWARDED:
-                starts[self.me] = location
-            elif state in _OPEN or state is TaskState.SELF_AUCTIONED:
-                targets[task] = location
-        self._kept = replan(self._kept, starts, targets, self.objective)
-        return self._kept.plan
+                holder = self.me
+            else:
+                if state in _OPEN or state is TaskState.SELF_AUCTIONED:
+                    targets[task] = location
+                continue
+            starts[holder] = location
+            if timed:
+                leads[holder] += math.dist(positions[holder], location)
+        self._kept = replan(self._kept, starts, targets, self.objective, leads)
+        return self._kept
 
     # ---- beliefs ----
 
@@ -264,35 +292,41 @@ def team_plan(
     robots: tuple[tuple[str, Point], ...],
     targets: tuple[tuple[int, Point], ...],
     objective: Objective,
+    leads: tuple[float, ...] = (),
 ) -> tuple[tuple[int, ...], ...]:
     """Open routes of `robots` (id, start) over `targets` (id, point): SSI, then repair.
 
     Sequential single-item insertion (Lagoudakis et al. 2005): while a target is left,
     the pair (robot, target) with the best bid is taken, the target inserted into that
     robot's route where it costs least; the bid is the insertion cost for `PATH` and the
-    route's resulting length for `TIME` (MiniMax). The routes are then repaired
+    route's resulting length for `TIME` (MiniMax), counted from `leads` (per robot, the
+    way it still drives to its start; none by default). The routes are then repaired
     (`repair_routes`). Returns one route of target ids per robot.
     """
     points = np.asarray([p for _, p in robots] + [p for _, p in targets], dtype=float)
     apart = pairwise_distances(points.reshape(-1, 2))
     n_robots = len(robots)
-    routes = insert_sequentially(apart, n_robots, objective)
-    routes = repair_routes(apart, routes, objective, PLAN_KICKS)
+    routes = insert_sequentially(apart, n_robots, objective, leads)
+    routes = repair_routes(apart, routes, objective, PLAN_KICKS, leads=leads)
     return tuple(tuple(targets[i - n_robots][0] for i in route[1:]) for route in routes)
 
 
 def insert_sequentially(
-    apart: NDArray[np.float64], n_robots: int, objective: Objective
+    apart: NDArray[np.float64], n_robots: int, objective: Objective, leads: Leads = ()
 ) -> list[list[int]]:
     """SSI over a distance matrix whose first `n_robots` nodes are the robots' starts and
     the rest targets: one route of node indices per robot, each starting at its robot."""
     routes = [[r] for r in range(n_robots)]
-    insert_into(apart, routes, list(range(n_robots, len(apart))), objective)
+    insert_into(apart, routes, list(range(n_robots, len(apart))), objective, leads)
     return routes
 
 
 def insert_into(
-    apart: NDArray[np.float64], routes: list[list[int]], left: list[int], objective: Objective
+    apart: NDArray[np.float64],
+    routes: list[list[int]],
+    left: list[int],
+    objective: Objective,
+    leads: Leads = (),
 ) -> None:
     """SSI of the nodes `left` into `routes` (in place): while a node is left, the pair
     (route, node) with the best bid is taken (the lowest route first on a tie within
@@ -301,7 +335,8 @@ def insert_into(
     left = list(left)
     if not left:
         return
-    rows = [_bids(apart, route, left, objective) for route in routes]
+    lead = _leads(leads, len(routes))
+    rows = [_bids(apart, route, left, objective, lead[r]) for r, route in enumerate(routes)]
     while left:
         best: tuple[float, int, int] | None = None
         for r, (bid, _) in enumerate(rows):
@@ -313,16 +348,22 @@ def insert_into(
         routes[r].insert(int(rows[r][1][k]), left.pop(k))
         rows = [(np.delete(bid, k), np.delete(where, k)) for bid, where in rows]
         if left:
-            rows[r] = _bids(apart, routes[r], left, objective)
+            rows[r] = _bids(apart, routes[r], left, objective, lead[r])
 
 
 def _bids(
-    apart: NDArray[np.float64], route: Sequence[int], left: Sequence[int], objective: Objective
+    apart: NDArray[np.float64],
+    route: Sequence[int],
+    left: Sequence[int],
+    objective: Objective,
+    lead: float,
 ) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
     """A route's SSI bid for every node of `left` (its least added length for `PATH`,
-    its length with the node for `TIME`) and where each node would go."""
+    its length from `lead` on with the node for `TIME`) and where each node would go."""
     added, where = _insertions(apart, route, left)
-    return (added if objective is Objective.PATH else added + _length(apart, route)), where
+    if objective is Objective.PATH:
+        return added, where
+    return added + lead + _length(apart, route), where
 
 
 @dataclass(frozen=True)
@@ -337,6 +378,7 @@ class KeptPlan:
         points: every node's point.
         apart: the distance matrix of the nodes.
         routes: one route of node indices per robot, starting at its robot's node.
+        leads: per robot, the way it still drives to its start (time objective).
     """
 
     starts: Mapping[str, Point]
@@ -346,6 +388,7 @@ class KeptPlan:
     points: NDArray[np.float64]
     apart: NDArray[np.float64]
     routes: tuple[tuple[int, ...], ...]
+    leads: tuple[float, ...]
 
     @cached_property
     def plan(self) -> Mapping[str, tuple[int, ...]]:
@@ -362,8 +405,10 @@ def replan(
     starts: Mapping[str, Point],
     targets: Mapping[int, Point],
     objective: Objective,
+    leads: Mapping[str, float] | None = None,
 ) -> KeptPlan:
-    """The team plan for `starts` and `targets`, made from `kept` where it can be.
+    """The team plan for `starts` and `targets`, made from `kept` where it can be;
+    `leads` (the time objective's): the way a robot still drives to its start.
 
     Made anew (`team_plan`: SSI and the iterated repair) without a kept plan or when the
     robots are not the kept ones. Otherwise the kept plan is kept when nothing changed,
@@ -376,9 +421,14 @@ def replan(
     a plan made anew.
     """
     robots = tuple(sorted(starts))
+    leads = leads or {}
     if kept is None or robots != kept.robots:
-        return _fresh(robots, starts, targets, objective)
-    if starts == kept.starts and targets == kept.targets:
+        return _fresh(robots, starts, targets, objective, leads)
+    if (
+        starts == kept.starts
+        and targets == kept.targets
+        and kept.leads == tuple(leads.get(r, 0.0) for r in robots)
+    ):
         return kept
     n = len(robots)
     added = sorted(t for t, p in targets.items() if kept.targets.get(t) != p)
@@ -416,11 +466,11 @@ def replan(
         dirty |= {k for k, route in enumerate(routes) if len(route) != before[k]}
     for k in sorted(dirty):
         routes[k] = local_search(apart, routes[k])
+    lead = tuple(leads.get(r, 0.0) for r in robots)
     if dirty or objective is Objective.TIME:
-        while _relocate(apart, routes, objective) or _two_opt_star(apart, routes, objective):
-            pass
+        _between_routes(apart, routes, objective, lead)
     return KeptPlan(
-        dict(starts), dict(targets), robots, nodes, points, apart, tuple(map(tuple, routes))
+        dict(starts), dict(targets), robots, nodes, points, apart, tuple(map(tuple, routes)), lead
     )
 
 
@@ -429,25 +479,43 @@ def _fresh(
     starts: Mapping[str, Point],
     targets: Mapping[int, Point],
     objective: Objective,
+    leads: Mapping[str, float],
 ) -> KeptPlan:
     """A plan made anew by `team_plan` (memoized: robots that believe alike share it)."""
     nodes = tuple(sorted(targets))
+    lead = tuple(leads.get(r, 0.0) for r in robots)
     plan = team_plan(
-        tuple((r, starts[r]) for r in robots), tuple((t, targets[t]) for t in nodes), objective
+        tuple((r, starts[r]) for r in robots),
+        tuple((t, targets[t]) for t in nodes),
+        objective,
+        lead if any(lead) else (),
     )
     points = np.asarray([starts[r] for r in robots] + [targets[t] for t in nodes], float)
     index = {task: len(robots) + i for i, task in enumerate(nodes)}
     routes = tuple((k, *(index[t] for t in route)) for k, route in enumerate(plan))
     return KeptPlan(
-        dict(starts), dict(targets), robots, nodes, points, pairwise_distances(points), routes
+        dict(starts),
+        dict(targets),
+        robots,
+        nodes,
+        points,
+        pairwise_distances(points),
+        routes,
+        lead,
     )
 
 
-def team_cost(apart: NDArray[np.float64], routes: Sequence[Sequence[int]], objective: Objective):
-    """Sum of the route lengths (`PATH`), or the longest with the sum as tie-break (`TIME`)."""
-    lengths = [_length(apart, route) for route in routes]
-    total = sum(lengths)
-    return (total, 0.0) if objective is Objective.PATH else (max(lengths), total)
+def team_cost(
+    apart: NDArray[np.float64],
+    routes: Sequence[Sequence[int]],
+    objective: Objective,
+    leads: Leads = (),
+) -> tuple[float, float]:
+    """Sum of the route lengths (`PATH`), or the longest counted from its lead with the
+    sum as tie-break (`TIME`)."""
+    lengths = _lengths(apart, routes, leads)
+    total = float(lengths.sum())
+    return (total, 0.0) if objective is Objective.PATH else (float(lengths.max()), total)
 
 
 def repair_routes(
@@ -456,24 +524,25 @@ def repair_routes(
     objective: Objective,
     kicks: int,
     seed: int = 0,
+    leads: Leads = (),
 ) -> list[list[int]]:
     """Repair open routes (each starts at its robot's node, which stays first).
 
     Local search to a local optimum of: 2-opt and Or-opt within each route, relocation
     of one target to another route, and 2-opt* (two routes swap their tails). Then
     `kicks` times: a random double-bridge or a random relocation of a few targets, local
-    search again, kept when the team cost (`team_cost`) is not worse. Deterministic for a
-    seed.
+    search again, kept when the team cost (`team_cost`, from `leads`) is not worse.
+    Deterministic for a seed.
     """
-    best = _descend(apart, [list(r) for r in routes], objective)
-    best_cost = team_cost(apart, best, objective)
+    best = _descend(apart, [list(r) for r in routes], objective, leads)
+    best_cost = team_cost(apart, best, objective, leads)
     rng = np.random.default_rng(seed)
     movable = sum(len(r) - 1 for r in best)
     if movable < 3:
         return best
     for _ in range(kicks):
-        candidate = _descend(apart, _kick(best, rng), objective)
-        cost = team_cost(apart, candidate, objective)
+        candidate = _descend(apart, _kick(best, rng), objective, leads)
+        cost = team_cost(apart, candidate, objective, leads)
         if cost <= (best_cost[0] + _EPS, best_cost[1] + _EPS):
             best, best_cost = candidate, cost
     return best
@@ -498,18 +567,37 @@ def _kick(routes: list[list[int]], rng: np.random.Generator) -> list[list[int]]:
 
 
 def _descend(
-    apart: NDArray[np.float64], routes: list[list[int]], objective: Objective
+    apart: NDArray[np.float64], routes: list[list[int]], objective: Objective, leads: Leads
 ) -> list[list[int]]:
     """Apply improving moves until none is left (see `repair_routes`)."""
     routes = [local_search(apart, r) for r in routes]
-    while _relocate(apart, routes, objective) or _two_opt_star(apart, routes, objective):
-        pass
+    _between_routes(apart, routes, objective, leads)
     return routes
+
+
+def _between_routes(
+    apart: NDArray[np.float64], routes: list[list[int]], objective: Objective, leads: Leads
+) -> None:
+    """Relocation and 2-opt* between routes, in place, until neither improves."""
+    while _relocate(apart, routes, objective, leads) or _two_opt_star(apart, routes, objective):
+        pass
 
 
 def _length(apart: NDArray[np.float64], route: Sequence[int]) -> float:
     index = np.asarray(route)
     return float(apart[index[:-1], index[1:]].sum())
+
+
+def _leads(leads: Leads, count: int) -> NDArray[np.float64]:
+    """One lead per route (zeros for none given)."""
+    return np.asarray(leads, dtype=float) if len(leads) else np.zeros(count)
+
+
+def _lengths(
+    apart: NDArray[np.float64], routes: Sequence[Sequence[int]], leads: Leads
+) -> NDArray[np.float64]:
+    """Every route's length from its lead on."""
+    return np.asarray([_length(apart, r) for r in routes]) + _leads(leads, len(routes))
 
 
 def _insertions(
@@ -546,10 +634,12 @@ def _flat(
     return nodes, succ, owner, index
 
 
-def _relocate(apart: NDArray[np.float64], routes: list[list[int]], objective: Objective) -> bool:
+def _relocate(
+    apart: NDArray[np.float64], routes: list[list[int]], objective: Objective, leads: Leads
+) -> bool:
     """Move the one target whose move to another route improves the team cost most."""
     nodes, succ, owner, index = _flat(apart, routes)
-    lengths = np.asarray([_length(apart, r) for r in routes])
+    lengths = _lengths(apart, routes, leads)
     movable = index > 0
     prev = np.roll(nodes, 1)
     saved = apart[prev, nodes] + _edge(apart, nodes, succ) - _edge(apart, prev, succ)

@@ -69,6 +69,14 @@ class StandIn:
                 return self._along(leg, self.specs[task])
         return self.positions[robot]
 
+    def driven(self, robot: str) -> float:
+        """The length `robot` has driven so far, its unfinished leg included."""
+        total = self.paths.get(robot, 0.0)
+        for (owner, task), leg in self.legs.items():
+            if owner == robot and leg.origin is not None:
+                total += math.dist(leg.origin, self._along(leg, self.specs[task]))
+        return total
+
     def executors(self, task: int, agents: Mapping[str, RobotAgent], alive: Set[str]) -> set[str]:
         """Live robots executing `task` (state self_inexec)."""
         return {

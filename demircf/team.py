@@ -6,7 +6,8 @@ every live robot ticks with what the stand-in lets it perceive. A robot needs, f
 it starts, the distance from where it stands then to the task over its speed, in ticks
 (at least one); the stand-in moves it there and counts its path. Each robot's costs,
 rough schedule and selection come from a `demircf.rough.RoughPlanner` under the bid rule
-and objective of the run, reading robots' latest positions from the stand-in. Same
+and objective of the run, reading robots' latest positions (and, for the time objective,
+the lengths they have driven) from the stand-in. Same
 mission, seed and faults → same run. The Box2D simulator replaces the stand-in later.
 """
 
@@ -109,10 +110,13 @@ def run_team(
     def positions() -> dict[str, Point]:
         return {name: world.position(name) for name in robots}
 
+    def driven() -> dict[str, float]:
+        return {name: world.driven(name) for name in robots}
+
     visiting = all(task.relinfo.location is not None for task in mission.tasks)
     agents: dict[str, RobotAgent] = {}
     for name, robot in robots.items():
-        planner = RoughPlanner(name, bid, objective, positions)
+        planner = RoughPlanner(name, bid, objective, positions, driven)
         selector = planner if visiting else DptssSelector(rule)
         agents[name] = RobotAgent(robot, mission, planner.cost, timing, selector, seed)
         planner.bind(agents[name])

@@ -90,3 +90,19 @@ def test_the_same_changes_give_the_same_plan() -> None:
         return dict(kept.plan)
 
     assert run() == run()
+
+
+def test_a_long_lead_keeps_targets_off_that_robot_under_the_time_objective() -> None:
+    targets = _targets(12)
+    even = replan(None, STARTS, targets, Objective.TIME)
+    assert even.plan["R1"]
+    far = replan(None, STARTS, targets, Objective.TIME, {"R1": 1000.0})
+    assert far.plan["R1"] == ()
+    assert _visited_once(dict(far.plan), targets)
+
+
+def test_a_lead_changes_nothing_under_the_path_objective() -> None:
+    targets = _targets(12)
+    even = replan(None, STARTS, targets, Objective.PATH)
+    far = replan(None, STARTS, targets, Objective.PATH, {"R1": 1000.0})
+    assert far.plan == even.plan

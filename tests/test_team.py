@@ -91,6 +91,7 @@ def test_progress_belongs_to_the_robot_a_handed_over_task_starts_again() -> None
     for _ in range(2):
         world.perceive("R1", agents, {"R1", "R2"})
     assert world.position("R1") == pytest.approx((2.0, 0.0))
+    assert world.driven("R1") == pytest.approx(2.0)
     agents["R1"].tasks[0].state = TaskState.AVAILABLE
     agents["R2"].tasks[0].state = TaskState.SELF_INEXEC
     for _ in range(3):
@@ -99,4 +100,5 @@ def test_progress_belongs_to_the_robot_a_handed_over_task_starts_again() -> None
     assert ticks == [("R1", 0), ("R2", 0)]
     world.settle()
     assert world.paths == pytest.approx({"R1": 2.0, "R2": 6.0})
+    assert world.driven("R2") == pytest.approx(6.0)
     assert world.visits == {0: "R2"}
