@@ -11,7 +11,7 @@ routing under a time limit (path and min-makespan), and DEMiR-CF headless
 (`demircf.team.run_team`: real agents, auctions and the generated FSMs over the
 in-memory network) with the CC, FAC and insertion bid rules under the path objective and
 the insertion rule under the time objective. `--sim N` adds N instances per cell run
-through the Box2D simulator (CC costs, as the simulator's robots have them).
+through the Box2D simulator (CC and insertion bid rules, as headless).
 
 Also: the robot-count sweep of Fig. 5.14 (10 fixed targets, more robots), Fig. 5.13's
 allocation pictures for one 15 x 50 instance, and Fig. 5.15 (precautions on and off
@@ -140,9 +140,9 @@ def headless(
     return run
 
 
-def simulated(bid: BidRule | None) -> Solver:
-    """The instance in the Box2D simulator, scaled into the thesis's 5 m x 5 m world;
-    `bid` None for the simulator's own CC costs."""
+def simulated(bid: BidRule) -> Solver:
+    """The instance in the Box2D simulator, scaled into the thesis's 5 m x 5 m world, its
+    robots planning by `bid` as in the headless runs."""
 
     def run(instance: Instance, seed: int) -> tuple[list[list[int]], float, bool, int]:
         from bench.mtrp_sim import run_in_simulator
@@ -154,7 +154,10 @@ def simulated(bid: BidRule | None) -> Solver:
 
 SIM_CELL_SIZE = 60
 """`--sim` runs the cells of at most this many robots x targets (Box2D is slow)."""
-SIM_METHODS = {"Box2D CC": simulated(None), "Box2D insertion": simulated(BidRule.INSERTION)}
+SIM_METHODS = {
+    "Box2D CC": simulated(BidRule.CC),
+    "Box2D insertion": simulated(BidRule.INSERTION),
+}
 
 
 def methods(ortools_seconds: float) -> dict[str, Solver]:

@@ -1,9 +1,13 @@
 """Run an MTRP instance through the Box2D simulator (thesis §5.5.3's setting).
 
 The 100 x 100 grid is scaled into a 5 m x 5 m world (70 mm robots, the Khepera radio of
-`scenarios/mtrp_3x10.yaml`); the simulator's robots cost targets by CC from where they
-are (`sim.runner`), or by a `demircf.rough` bid rule. The total path is scaled back to
-grid units, so that it compares with the headless runs and the optimum.
+`scenarios/mtrp_3x10.yaml`); the simulator's robots form rough schedules and bid by a
+`demircf.rough` bid rule from where their beacons place them, as the headless runs do.
+(A mission without a bid rule would get the simulator's own CC costs with DPTSS's
+priority selection instead of Eq. 5.1's rough schedules and Algorithm 4: another
+algorithm, greedy nearest targets, far above the headless CC figure.) The total path
+is scaled back to grid units, so that it compares with the headless runs and the
+optimum.
 """
 
 from __future__ import annotations
@@ -28,8 +32,8 @@ def _scale(value: float) -> float:
     return MARGIN + value / GRID * (SIDE - 2 * MARGIN)
 
 
-def scenario(instance: Instance, bid: BidRule | None = None) -> Scenario:
-    """The instance as a simulator scenario; `bid` None keeps the simulator's CC costs."""
+def scenario(instance: Instance, bid: BidRule) -> Scenario:
+    """The instance as a simulator scenario whose robots plan by `bid`."""
     robots = [
         Robot(f"R{i + 1}", frozenset(), SPEED, (_scale(x), _scale(y)))
         for i, (x, y) in enumerate(instance.starts)
@@ -51,7 +55,7 @@ def scenario(instance: Instance, bid: BidRule | None = None) -> Scenario:
 
 
 def run_in_simulator(
-    instance: Instance, seed: int, bid: BidRule | None = None
+    instance: Instance, seed: int, bid: BidRule
 ) -> tuple[list[list[int]], float, bool, int]:
     """Routes (visit order), total path in grid units, completion, messages sent."""
     result = run_scenario(scenario(instance, bid), seed)
