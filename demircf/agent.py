@@ -81,9 +81,17 @@ _OPEN = frozenset({TaskState.AVAILABLE, TaskState.UNCERTAIN})
 CostModel = Callable[[Task], float]
 """A robot's own cost for a task, e.g. from `demircf.costs`; lower is better."""
 
+Responder = Callable[[Message, int], bool]
+"""Algorithm 5/6 (§5.2.1.3): whether an AUCTION of another single-robot task makes the
+robot cancel its own auction or execution of its task, e.g.
+`demircf.rough.RoughPlanner.cancels`."""
+
 ABANDON_PENALTY = 1e6
 """Added to the robot's own cost of a task it abandoned, during the back-off: its bids
 lose to any other robot's, so that another takes the task over (`abandon_task`)."""
+
+_RESPONDING = EXECUTION_TASK_STATES | {TaskState.SELF_AUCTIONED}
+"""States of the robot's own task that Algorithm 5/6 may cancel (its auction, execution)."""
 
 _EXECUTING = frozenset({TaskState.SELF_INEXEC_WAIT_SYNC, TaskState.SELF_INEXEC})
 """States in which the robot sends EXECUTING heartbeats (spec `RobotBroadcastExecuting`)."""
@@ -189,6 +197,8 @@ class RobotAgent:
         timing: timer lengths and periods.
         selector: the task selection rule; DPTSS with the ECT rule by default.
         seed: seeds the jitter of auction retries.
+        responder: the Algorithm 5/6 response to an AUCTION while the robot auctions or
+            executes a single-robot task; none by default (only §7.2.3's yield).
     """
 
     def __init__(
@@ -199,8 +209,10 @@ class RobotAgent:
         timing: Timing | None = None,
         selector: Selector | None = None,
         seed: int = 0,
+        responder: Responder | None = None,
     ) -> None:
         self.robot = robot
+        self.responder = responder
         self.timing = timing or Timing()
         self.selector: Selector = selector or DptssSelector()
         self._own_cost = cost
@@ -231,6 +243,8 @@ class RobotAgent:
         self._out: list[Message] = []
         self._hooks: list[Hook] = []
         self._auction_opened: dict[int, float] = {}
+        self.announced: dict[int, float] = {}
+        """The cost the robot announced its latest auction of a task with (its AUCTION)."""
 
     # ---- the Views of demircf.guards and demircf.selection ----
 
@@ -466,12 +480,15 @@ class RobotAgent:
         self.now = max(self.now, now)
         if task not in self.tasks:
             return []
+        self._abandon(task, self.timing.holder_timeout if back_off is None else back_off)
+        return self._flush()
+
+    def _abandon(self, task: int, back_off: float) -> None:
+        """Spec `RobotAbandonTask(r, t)`, shunning the task for `back_off` if given up."""
         with self._action("RobotAbandonTask", task):
             given_up = not self._local(task, LocalTaskEvent.ABANDON).ignored
         if given_up:
-            wait = self.timing.holder_timeout if back_off is None else back_off
-            self.shunned[task] = self.now + wait
-        return self._flush()
+            self.shunned[task] = self.now + back_off
 
     # ---- run-time task changes (§4.2) ----
 
@@ -608,20 +625,35 @@ class RobotAgent:
         free, so `CanBid` holds and it bids. Its selection pauses as after a failed
         auction, from the end of the other auction on, so that it does not announce the
         preempted task again while that auction is open.
+
+        Between single-robot tasks, the `responder` (Algorithm 5/6) may cancel the
+        robot's own auction (`RobotYieldAuction`) or execution (`RobotAbandonTask`, no
+        back-off: the task is not out of reach) of its task, so that it bids; while it
+        bids, it announces nothing (`candidates`).
         """
         other = msg.task
         if not self.capable(other):
             return
         for task, belief in list(self.tasks.items()):
-            if (
-                task != other
-                and belief.state is TaskState.SELF_AUCTIONED
-                and self.reqno(other) > self.reqno(task)
-            ):
+            if task == other:
+                continue
+            single = self.reqno(other) == 1 and self.reqno(task) == 1
+            if belief.state is TaskState.SELF_AUCTIONED and self.reqno(other) > self.reqno(task):
                 with self._action("RobotYieldAuction", task, msg=msg):
                     self._local(task, LocalTaskEvent.PREEMPTED)
                 until = self._back_off(max(self.now, msg.sent_at + self.timing.auction_deadline))
                 self.quiet_until = max(self.quiet_until, until)
+            elif (
+                single
+                and belief.state in _RESPONDING
+                and self.responder is not None
+                and self.responder(msg, task)
+            ):
+                if belief.state is TaskState.SELF_AUCTIONED:
+                    with self._action("RobotYieldAuction", task, msg=msg):
+                        self._local(task, LocalTaskEvent.PREEMPTED)
+                else:
+                    self._abandon(task, 0.0)
 
     def _back_off(self, start: float) -> float:
         """The end of a selection pause from `start`: a jitter drawn from [0, retry), so
@@ -775,6 +807,7 @@ class RobotAgent:
         new_owner = self._new_owner(result.owner, task, sender, msg)
         if TaskEffect.OPEN_AUCTION in result.do:
             self._auction_opened[task] = self.now
+            self.announced[task] = self.cost(self.me, task)
         arg = msg.arg if msg is not None else frozenset()
         before = self.book.coal
         self.book = self.book.after(

@@ -8,6 +8,7 @@ import math
 from demircf.agent import Perception, RobotAgent, Timing
 from demircf.messages import Message, problem
 from demircf.mission import Dependency, DepKind, Mission, Robot, Task
+from demircf.objectives import path_response
 from generated.messages import MsgType
 from generated.robot_fsm import RobotState
 from generated.task_fsm import LocalTaskEvent, TaskState
@@ -441,3 +442,59 @@ def test_two_updates_of_one_revision_end_with_every_robot_on_the_same() -> None:
     route(agents, out, 0.0)
     assert len({agent.specs[0] for agent in agents.values()}) == 1
     assert {agent.revisions[0] for agent in agents.values()} == {1}
+
+
+def _algorithm_5(agent: RobotAgent) -> None:
+    """Give `agent` Algorithm 5's response over its own costs."""
+
+    def cancels(msg: Message, own: int) -> bool:
+        mine, offered = agent.cost(agent.me, own), agent.cost(agent.me, msg.task)
+        return path_response(True, mine, offered, msg.cost).cancel
+
+    agent.responder = cancels
+
+
+def test_algorithm_5_cancels_an_execution_for_a_cheaper_announced_task_and_bids() -> None:
+    agents = team({"R1": {0: 9, 1: 2}, "R2": {0: 9, 1: 3}}, {0: 1, 1: 1})
+    r1, r2 = agents["R1"], agents["R2"]
+    _algorithm_5(r1)
+    auction(agents, "R1", 0)
+    close(agents, "R1", 2.0)
+    assert r1.state(0) is S.SELF_INEXEC
+    auction(agents, "R2", 1, now=3.0)
+    assert r1.state(0) is S.AVAILABLE  # Abandon: CANCEL_EXEC to all
+    assert r2.state(0) is S.AVAILABLE
+    assert "R1" in r2.book.bids
+    close(agents, "R2", 5.0)
+    assert r1.state(1) in (S.AWARDED, S.SELF_INEXEC)
+    assert r1.cost("R1", 0) == 9  # no back-off penalty: the task is not out of its reach
+
+
+def test_algorithm_5_cancels_an_open_auction_for_a_cheaper_announced_task() -> None:
+    agents = team({"R1": {0: 9, 1: 2}, "R2": {0: 9, 1: 3}}, {0: 1, 1: 1})
+    r1, r2 = agents["R1"], agents["R2"]
+    _algorithm_5(r1)
+    auction(agents, "R1", 0)
+    auction(agents, "R2", 1, now=0.5)
+    assert r1.state(0) is S.AVAILABLE  # Preempted: CANCEL_AUCTION to all
+    assert r2.state(0) is S.AVAILABLE
+    assert "R1" in r2.book.bids
+
+
+def test_a_dearer_announced_task_leaves_the_execution_alone() -> None:
+    agents = team({"R1": {0: 2, 1: 2}, "R2": {0: 9, 1: 3}}, {0: 1, 1: 1})
+    r1, r2 = agents["R1"], agents["R2"]
+    _algorithm_5(r1)
+    auction(agents, "R1", 0)
+    close(agents, "R1", 2.0)
+    auction(agents, "R2", 1, now=3.0)
+    assert r1.state(0) is S.SELF_INEXEC
+    assert "R1" not in r2.book.bids
+
+
+def test_without_a_responder_an_execution_is_never_cancelled_by_an_auction() -> None:
+    agents = team({"R1": {0: 9, 1: 2}, "R2": {0: 9, 1: 3}}, {0: 1, 1: 1})
+    auction(agents, "R1", 0)
+    close(agents, "R1", 2.0)
+    auction(agents, "R2", 1, now=3.0)
+    assert agents["R1"].state(0) is S.SELF_INEXEC
