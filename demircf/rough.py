@@ -39,8 +39,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from demircf.costs import farthest_addition_cost, pairwise_distances, rough_target_set
+from demircf.messages import Message
 from demircf.mission import Task
-from demircf.objectives import BidRule, Objective
+from demircf.objectives import BidRule, Objective, near_rough_schedule, respond
 from demircf.routing import double_bridge, local_search
 
 __all__ = [
@@ -104,6 +105,11 @@ class Beliefs(Protocol):
         """Tasks the robot may announce now."""
         ...
 
+    @property
+    def announced(self) -> Mapping[int, float]:
+        """The cost the robot announced its latest auction of each task with."""
+        ...
+
 
 class RoughPlanner:
     """One robot's rough schedule, costs (its `CostModel`) and selection (its `Selector`).
@@ -149,18 +155,84 @@ class RoughPlanner:
     # ---- the CostModel ----
 
     def cost(self, task: Task) -> float:
-        """The robot's cost (its bid) for `task`; 1 for a task without a location."""
+        """The robot's cost (its bid) for `task`; 1 for a task without a location, the
+        distance to it for a task it is awarded or executes."""
         location = task.relinfo.location
         if location is None:
             return 1.0
+        if self._state(task.id) in _AWARDED:
+            return math.dist(self.positions()[self.me], location)
+        return self._rule_cost(task.id, location)
+
+    # ---- the response to an auction: Algorithms 5 and 6 ----
+
+    def cancels(self, auction: Message, own: int) -> bool:
+        """Algorithm 5 (path) or 6 (time), §5.2.1.3: whether `auction`, another robot's
+        AUCTION of a target, makes this robot cancel its auction or execution of `own`.
+
+        c_ji is, for an auction of `own`, the cost the robot announced it with (as c_lk
+        is the auctioneer's announced cost, the copy's: with costs fixed at the
+        announcements, of auctions open at once the cheapest is cancelled by none, so
+        one ends, as §5.2.1.2 has it); in execution, what `own` costs the robot under its
+        bid rule from where it is (for the insertion rule, what leaving it out of its
+        route saves, or the route's length with it for `TIME`). c_jk is its cost for
+        the announced target. For `TIME` the
+        target or the auctioneer is related when it is near the robot's rough schedule
+        (`near_rough_schedule`). Algorithm 6's first case (t_k cheaper for this robot
+        than t_i) cancels only when the auctioneer's cost is below c_ji too: else two
+        auctioneers can cancel each other's auctions for ever (c_ji > c_jk for one,
+        c_ji > c_lk for the other; found on the MTRP instance r5-t50-1).
+        """
+        beliefs = self._beliefs()
+        offered = beliefs.specs.get(auction.task)
+        mine = beliefs.specs.get(own)
+        if offered is None or mine is None:
+            return False
+        location, held = offered.relinfo.location, mine.relinfo.location
+        if location is None or held is None:
+            return False
+        positions = self.positions()
+        here = positions[self.me]
+        state = self._state(own)
+        if state is TaskState.SELF_AUCTIONED and own in beliefs.announced:
+            keep = beliefs.announced[own]
+        elif self.rule is BidRule.INSERTION and state in _AWARDED:
+            keep = self._held_cost(held)
+        else:
+            keep = self._rule_cost(own, held)
+        related = False
+        if self.objective is Objective.TIME:
+            rough = [self._location(t) for t in self.schedule()]
+            near = [location] + ([positions[auction.src]] if auction.src in positions else [])
+            related = any(near_rough_schedule(p, here, rough) for p in near)
+        response = respond(self.objective, True, keep, self.cost(offered), auction.cost, related)
+        return response.cancel and keep > auction.cost
+
+    def _held_cost(self, location: Point) -> float:
+        """The insertion rule's cost of the target the robot holds, at `location`: what
+        leaving it out of its route saves (`PATH`), the route's length (`TIME`)."""
+        kept = self._plan()
         here = self.positions()[self.me]
-        if self.rule is BidRule.CC or self._state(task.id) in _AWARDED:
+        route = [self._location(t) for t in kept.plan[self.me]]
+        if self.objective is Objective.PATH:
+            if not route:
+                return math.dist(here, location)
+            first = route[0]
+            return math.dist(here, location) + math.dist(location, first) - math.dist(here, first)
+        points = np.asarray([location, *route])
+        lead = kept.leads[kept.robots.index(self.me)]
+        return float(lead + np.hypot(*(points[1:] - points[:-1]).T).sum())
+
+    def _rule_cost(self, task: int, location: Point) -> float:
+        """The bid rule's cost of `task`, at `location`."""
+        here = self.positions()[self.me]
+        if self.rule is BidRule.CC:
             return math.dist(here, location)
         if self.rule is BidRule.FAC:
             region = self._region()
-            points = [self._location(t) for t in region if t != task.id] + [location]
+            points = [self._location(t) for t in region if t != task] + [location]
             return float(farthest_addition_cost(here, points)[-1])
-        return self._insertion(task.id, location)
+        return self._insertion(task, location)
 
     # ---- the rough schedule: Algorithm 3 ----
 

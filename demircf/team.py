@@ -118,7 +118,10 @@ def run_team(
     for name, robot in robots.items():
         planner = RoughPlanner(name, bid, objective, positions, driven)
         selector = planner if visiting else DptssSelector(rule)
-        agents[name] = RobotAgent(robot, mission, planner.cost, timing, selector, seed)
+        responder = planner.cancels if visiting else None
+        agents[name] = RobotAgent(
+            robot, mission, planner.cost, timing, selector, seed, responder=responder
+        )
         planner.bind(agents[name])
     network: Network[Message] = Network(robots, random.Random(seed), link, faults)
     finished: dict[int, float] = {}

@@ -166,7 +166,13 @@ class Run:
         else:
             planner = RoughPlanner(robot.id, mission.bid, mission.objective, self._positions)
             agent = RobotAgent(
-                robot, mission, planner.cost, scenario.timing, planner, seed=self.seed
+                robot,
+                mission,
+                planner.cost,
+                scenario.timing,
+                planner,
+                seed=self.seed,
+                responder=planner.cancels,
             )
             planner.bind(agent)
         agent.add_hook(self.recorder.hook(robot.id))

@@ -4,8 +4,13 @@ from __future__ import annotations
 
 import random
 
-from demircf.objectives import Objective
-from demircf.rough import Point, replan, team_plan
+from demircf.agent import RobotAgent
+from demircf.messages import Message
+from demircf.mission import Mission, RelInfo, Robot, Task
+from demircf.objectives import BidRule, Objective
+from demircf.rough import Point, RoughPlanner, replan, team_plan
+from generated.messages import MsgType
+from generated.task_fsm import TaskState
 
 
 def _targets(count: int, seed: int = 1) -> dict[int, Point]:
@@ -106,3 +111,30 @@ def test_a_lead_changes_nothing_under_the_path_objective() -> None:
     even = replan(None, STARTS, targets, Objective.PATH)
     far = replan(None, STARTS, targets, Objective.PATH, {"R1": 1000.0})
     assert far.plan == even.plan
+
+
+def _r1(objective: Objective) -> tuple[RobotAgent, RoughPlanner]:
+    """R1 of two robots on a line, R1 at 0 and R2 at 10, with its CC planner; task 0 at
+    9, task 1 at 11."""
+    robots = [Robot("R1", frozenset(), 1.0, (0.0, 0.0)), Robot("R2", frozenset(), 1.0, (10.0, 0.0))]
+    tasks = [Task(t, "VISIT", relinfo=RelInfo(location=(x, 0.0))) for t, x in ((0, 9.0), (1, 11.0))]
+    positions = {r.id: r.start for r in robots}
+    planner = RoughPlanner("R1", BidRule.CC, objective, lambda: positions)
+    agent = RobotAgent(robots[0], Mission(tasks, robots), planner.cost, selector=planner)
+    planner.bind(agent)
+    return agent, planner
+
+
+def test_algorithm_5_a_robot_driving_far_cancels_for_a_cheaper_announced_target() -> None:
+    agent, planner = _r1(Objective.PATH)
+    agent.tasks[0].state = TaskState.SELF_INEXEC  # 9 to go
+    assert planner.cancels(Message(MsgType.AUCTION, "R2", "R1", 1, cost=1.0), 0)
+    assert not planner.cancels(Message(MsgType.AUCTION, "R2", "R1", 1, cost=20.0), 0)
+
+
+def test_algorithm_6_keeps_an_execution_for_an_unrelated_cheaper_auction() -> None:
+    agent, planner = _r1(Objective.TIME)
+    agent.tasks[0].state = TaskState.SELF_INEXEC
+    # Both targets are nearer R2 than R1 (Eq. 5.1): R1's rough schedule is empty, so
+    # neither task 1 nor R2 is near it; and task 1 costs R1 more than task 0 (11 > 9).
+    assert not planner.cancels(Message(MsgType.AUCTION, "R2", "R1", 1, cost=1.0), 0)
