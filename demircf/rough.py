@@ -1,4 +1,4 @@
-"""Rough schedules of robots visiting targets (thesis §5.2.1: Eq. 5.1, Algorithms 3 and 4).
+"""Rough schedules of robots visiting targets (thesis §5.2.1: Eq. 5.1, Algorithms 3-6).
 
 A `RoughPlanner` is one robot's view of the Multiple Traveling Robot Problem: from the
 targets it believes unvisited and the latest positions of the robots it believes
@@ -14,10 +14,13 @@ active, it forms its rough schedule T_Rj and costs targets under one of three bi
   between routes; T_Rj is its own route, in route order. A bid is the cost of inserting
   the target into that route (for the auctioneer's own target, what leaving it out
   saves): the increase of the route's length for the path objective, the route's
-  completion length with the target for the time objective (§5.2.1.3).
+  completion length with the target for the time objective (§5.2.1.3), counted from
+  the length the robot has driven when the runner tells it (`driven`).
 
 Either way the planner is also the robot's `Selector`, Algorithm 4: it announces the top
-of T_Rj and stays idle when T_Rj is empty.
+of T_Rj and stays idle when T_Rj is empty; and its responder (`cancels`), Algorithm 5
+or 6: an AUCTION of a target cheaper than the robot's own makes it cancel its own
+auction or execution, so that it bids.
 
 Robots other than this one are placed where the robot believes they will be next: at
 the target they hold (auction or execute), else at their latest position. The
