@@ -648,7 +648,12 @@ def report(result: dict[str, Any], plan: Plan, out: Path, command: str) -> str:
         f"Reproduce with `{command}`. Instances: {plan.instances} per (R, T) cell on a "
         f"100 x 100 grid, seed {plan.seed}; optima by HiGHS with subtour cuts (all proven). "
         f"OR-Tools: guided local search for {plan.ortools_seconds:g} s. DEMiR-CF: headless "
-        f"run_team, robot speed {SPEED:g}, reliable link unless said otherwise.",
+        f"run_team, robot speed {SPEED:g}, reliable link unless said otherwise. Every "
+        "DEMiR-CF robot keeps its team plan between decisions (insertion rule) and answers "
+        "auctions by Algorithm 5 (path) or 6 (time): it cancels its own auction or "
+        "execution for a cheaper announced target. For the time objective a route counts "
+        "from the length its robot has driven (the stand-in's odometry), so that the plan "
+        "evens out whole routes, which is what the longest route measures.",
         "",
         "## Summary",
         "",
@@ -670,7 +675,10 @@ def report(result: dict[str, Any], plan: Plan, out: Path, command: str) -> str:
             "Box2D: the grid scaled into a 5 m x 5 m world; a target counts as visited "
             "within the controller's reach of it, so a Box2D path can be shorter than the "
             "optimum between the target points. Longest routes are not reported for Box2D "
-            "(the simulator's summary does not keep the visiting order).",
+            "(the simulator's summary does not keep the visiting order). Both Box2D rows "
+            "plan by the same bid rule as their headless twins (`demircf.rough`); before, "
+            "Box2D CC ran the simulator's default agent, DPTSS priority selection of the "
+            "nearest target without Eq. 5.1's rough schedules, another algorithm.",
             "",
             "| Box2D method | runs | Box2D % above optimum | headless, same instances |",
             "|---|---|---|---|",
