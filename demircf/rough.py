@@ -359,7 +359,10 @@ class RoughPlanner:
 
 
 PLAN_KICKS = 30
-"""Perturbations of the iterated repair of a team plan (`team_plan`)."""
+"""Least perturbations of the iterated repair of a team plan (`team_plan`)."""
+KICK_BUDGET = 3000
+"""Perturbations times targets of the iterated repair of a team plan: small plans get
+more perturbations (300 at 10 targets), which cost little there."""
 
 
 @lru_cache(maxsize=4096)
@@ -376,13 +379,15 @@ def team_plan(
     robot's route where it costs least; the bid is the insertion cost for `PATH` and the
     route's resulting length for `TIME` (MiniMax), counted from `leads` (per robot, the
     way it still drives to its start; none by default). The routes are then repaired
-    (`repair_routes`). Returns one route of target ids per robot.
+    (`repair_routes`, with `KICK_BUDGET` over the targets perturbations, at least
+    `PLAN_KICKS`). Returns one route of target ids per robot.
     """
     points = np.asarray([p for _, p in robots] + [p for _, p in targets], dtype=float)
     apart = pairwise_distances(points.reshape(-1, 2))
     n_robots = len(robots)
     routes = insert_sequentially(apart, n_robots, objective, leads)
-    routes = repair_routes(apart, routes, objective, PLAN_KICKS, leads=leads)
+    kicks = max(PLAN_KICKS, KICK_BUDGET // max(1, len(targets)))
+    routes = repair_routes(apart, routes, objective, kicks, leads=leads)
     return tuple(tuple(targets[i - n_robots][0] for i in route[1:]) for route in routes)
 
 
