@@ -4,7 +4,7 @@ VENV      := .venv
 VPY       := $(VENV)/bin/python
 STAMP     := $(VENV)/.installed
 
-.PHONY: help setup check generate test lint fuzz faults demo clean
+.PHONY: help setup check check-deep generate test lint fuzz faults demo clean
 
 help: ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  %-10s %s\n", $$1, $$2}'
@@ -20,6 +20,9 @@ setup: $(STAMP) ## virtualenv and Python packages; finds TLC (TLA2TOOLS_JAR) and
 
 check: setup ## SANY, then TLC on every job of spec/manifest.json, with coverage
 	$(VPY) scripts/check_models.py $(CHECK_ARGS)
+
+check-deep: setup ## make check plus the deep jobs of spec/manifest.json (an hour or more)
+	$(VPY) scripts/check_models.py --deep $(CHECK_ARGS)
 
 generate: $(STAMP) ## regenerate generated/ from spec/
 	$(VPY) -m demircf generate

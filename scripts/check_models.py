@@ -15,6 +15,9 @@ properties applied to the copy, and is judged:
 Model jobs also collect TLC's action coverage and the rows of TaskTransitions they
 take (demircf/tlc_coverage.py); a full run fails when an action or a row is never
 reached in any model unless the manifest's `coverage` lists it with a reason.
+
+Jobs the manifest marks `deep` (models and liveness checks too large for make check on a
+2-core machine) run only with --deep (make check-deep) or when named with --job.
 """
 
 from __future__ import annotations
@@ -64,6 +67,7 @@ class Job:
     expect: str | None = None  # the property that must be violated
     pin_states: int | None = None
     pin_depth: int | None = None
+    deep: bool = False  # run only with --deep (too slow for make check)
 
 
 @dataclass
@@ -136,6 +140,7 @@ def load_jobs(manifest: dict, spec_dir: Path = SPEC_DIR) -> list[Job]:
                 constraint=m.get("constraint"),
                 pin_states=m.get("distinct_states"),
                 pin_depth=m.get("depth"),
+                deep=m.get("deep", False),
             )
         )
     for i, r in enumerate(manifest.get("reachability", [])):
@@ -150,6 +155,7 @@ def load_jobs(manifest: dict, spec_dir: Path = SPEC_DIR) -> list[Job]:
                 invariants=(r["invariant"],),
                 constraint=r.get("constraint"),
                 expect=r["invariant"],
+                deep=r.get("deep", False),
             )
         )
     for i, mu in enumerate(manifest.get("mutants", [])):
@@ -164,6 +170,7 @@ def load_jobs(manifest: dict, spec_dir: Path = SPEC_DIR) -> list[Job]:
                 constraint=mu.get("constraint"),
                 edits=edits(mu),
                 expect=mu["violates"],
+                deep=mu.get("deep", False),
             )
         )
     for i, lv in enumerate(manifest.get("liveness", [])):
@@ -189,6 +196,7 @@ def load_jobs(manifest: dict, spec_dir: Path = SPEC_DIR) -> list[Job]:
                 edits=edits(lv),
                 expect=lv.get("violates"),
                 pin_states=lv.get("distinct_states"),
+                deep=lv.get("deep", False),
             )
         )
     names = [(j.kind, j.name) for j in jobs]
@@ -456,6 +464,21 @@ def update_pins(path: Path, manifest: dict, results: dict[tuple[str, str], TlcRe
     return changed
 
 
+def select_jobs(
+    jobs: list[Job], kinds: set[str], names: list[str], exact: list[str], deep: bool
+) -> list[Job]:
+    """The jobs of `kinds` whose name contains one of `names` or is one of `exact` (all
+    when both are empty); deep jobs only with `deep` or when named exactly."""
+    return [
+        j
+        for j in jobs
+        if j.kind in kinds
+        and (deep or not j.deep or j.name in exact)
+        and (not names or any(n in j.name for n in names))
+        and (not exact or j.name in exact)
+    ]
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run SANY and the manifest's jobs, print one line per job, exit 1 on a failure."""
     parser = argparse.ArgumentParser(
@@ -473,6 +496,11 @@ def main(argv: list[str] | None = None) -> int:
     )
     parser.add_argument(
         "--job", action="append", help="run only the job of exactly this name (repeatable)"
+    )
+    parser.add_argument(
+        "--deep",
+        action="store_true",
+        help="also run the jobs the manifest marks deep (too slow for make check)",
     )
     parser.add_argument("--jobs", type=int, default=2, help="TLC runs at once (default 2)")
     parser.add_argument(
@@ -514,13 +542,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: {exc}", file=sys.stderr)
         return 1
     kinds = set(args.only or KINDS)
-    jobs = [
-        j
-        for j in jobs
-        if j.kind in kinds
-        and (not args.name or any(n in j.name for n in args.name))
-        and (not args.job or j.name in args.job)
-    ]
+    jobs = select_jobs(jobs, kinds, args.name or [], args.job or [], args.deep)
     if args.timeout_scale <= 0:
         print("error: --timeout-scale must be positive", file=sys.stderr)
         return 1

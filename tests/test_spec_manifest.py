@@ -308,3 +308,15 @@ def test_a_counterexample_is_shown_by_its_error_and_last_two_states() -> None:
     ]
     assert details[2].startswith("State 3:") and "x = 3" in details
     assert not any("distinct states found" in d for d in details)
+
+
+def test_deep_jobs_run_only_with_deep_or_by_exact_name() -> None:
+    jobs = check_models.load_jobs(manifest())
+    deep = {j.name for j in jobs if j.deep}
+    assert deep, "the manifest marks some jobs deep"
+    kinds = set(check_models.KINDS)
+    default = {j.name for j in check_models.select_jobs(jobs, kinds, [], [], False)}
+    assert default and not default & deep
+    assert {j.name for j in check_models.select_jobs(jobs, kinds, [], [], True)} >= deep
+    one = sorted(deep)[0]
+    assert [j.name for j in check_models.select_jobs(jobs, kinds, [], [one], False)] == [one]
