@@ -1,16 +1,15 @@
 """spec/manifest.json under TLC through scripts/check_models.py --json (slow).
 
-`make test` runs the CI set: the jobs whose run time and result have been measured on
-this machine (every one-task model with its pins, the liveness of model d, a mutant of
-every property it can reach, the reachability witnesses of the small models).  The whole
-manifest (`make check`, or DEMIRCF_FULL_CHECK=1 here) adds the larger models, which are
-not yet pinned, and judges the row coverage; see spec/README.md, "What make check proves".
+`make test` runs what `make check` runs: SANY on every module and every job of the
+manifest but those marked `deep` — every model exhaustively with its pins, every
+reachability witness, mutant and liveness check — and judges the action and row
+coverage.  The deep jobs (`make check-deep`) are left out; see spec/README.md,
+"What make check proves".
 """
 
 from __future__ import annotations
 
 import json
-import os
 import subprocess
 import sys
 from pathlib import Path
@@ -20,32 +19,6 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 
 pytestmark = pytest.mark.modelcheck
-
-
-CI_JOBS = (
-    "d_one_task_exhaustive",
-    "d_loss",
-    "d_crash",
-    "d_dup",
-    "d_untraversable",
-    "d_abandon",
-    "d_abandon:NeverAbandonRecovered",
-    "d_untraversable:NeverUnachievableFound",
-    "owner_out_of_type",
-    "executor_never_yields",
-    "select_without_capability",
-    "achieved_announced_at_start",
-    "achieved_reopened_by_stale_executing",
-    "auction_while_busy",
-    "leader_starts_without_sync",
-    "d_liveness",
-    "d_liveness_pairwise_fairness",
-    "never_marks_silent_executor_uncertain",
-    "no_achieved_rebroadcast",
-    "no_sync_timeout",
-    "parallel_execution_unresolved",
-    "auction_won_never_closed",
-)
 
 
 def check(tmp_path: Path, *args: str) -> dict:
@@ -64,26 +37,26 @@ def check(tmp_path: Path, *args: str) -> dict:
     return report
 
 
-def test_the_ci_jobs_of_the_manifest_pass(tlc: Path, tmp_path: Path) -> None:
-    """Each CI job runs and passes: models exhaustive with their pins, witnesses reached,
-    mutants caught by the property they name, liveness held."""
-    report = check(tmp_path, *(f"--job={name}" for name in CI_JOBS))
-    assert sorted(j["name"] for j in report["jobs"]) == sorted(CI_JOBS)
+def expected_jobs(manifest: dict) -> set[tuple[str, str]]:
+    """The (kind, name) of every job of `manifest` that is not deep, and SANY's."""
+    kinds = {"model": "models", "reach": "reachability", "mutant": "mutants", "live": "liveness"}
+    shallow = [
+        (kind, entry)
+        for kind, key in kinds.items()
+        for entry in manifest.get(key, [])
+        if not entry.get("deep")
+    ]
+    names = {
+        (kind, f"{e['model']}:{e['invariant']}" if kind == "reach" else e["name"])
+        for kind, e in shallow
+    }
+    return names | {("sany", p.name) for p in (ROOT / "spec").glob("*.tla")}
 
 
-@pytest.mark.skipif(
-    not os.environ.get("DEMIRCF_FULL_CHECK"), reason="the whole manifest: DEMIRCF_FULL_CHECK=1"
-)
 def test_every_job_of_the_manifest_passes_and_coverage_holds(tlc: Path, tmp_path: Path) -> None:
-    """SANY, every model exhaustively with its pins, every reachability witness,
-    mutant and liveness check, and the action/row coverage of spec/manifest.json."""
+    """SANY, every model exhaustively with its pins, every reachability witness, mutant
+    and liveness check but the deep ones, and the action/row coverage of the manifest."""
     report = check(tmp_path)
     manifest = json.loads((ROOT / "spec" / "manifest.json").read_text())
-    ran = {(j["kind"], j["name"]) for j in report["jobs"]}
-    expected = {("model", m["name"]) for m in manifest["models"]}
-    expected |= {("mutant", m["name"]) for m in manifest.get("mutants", [])}
-    expected |= {("live", m["name"]) for m in manifest.get("liveness", [])}
-    expected |= {("reach", f"{r['model']}:{r['invariant']}") for r in manifest["reachability"]}
-    expected |= {("sany", p.name) for p in (ROOT / "spec").glob("*.tla")}
-    assert ran == expected
+    assert {(j["kind"], j["name"]) for j in report["jobs"]} == expected_jobs(manifest)
     assert report["coverage"]["judged"] and report["coverage"]["problems"] == []
