@@ -14,7 +14,8 @@ properties applied to the copy, and is judged:
 
 Model jobs also collect TLC's action coverage and the rows of TaskTransitions they
 take (demircf/tlc_coverage.py); a full run fails when an action or a row is never
-reached in any model unless the manifest's `coverage` lists it with a reason.
+reached in any model but the deep ones unless the manifest's `coverage` lists it with a
+reason.
 
 Jobs the manifest marks `deep` (models and liveness checks too large for make check on a
 2-core machine) run only with --deep (make check-deep) or when named with --job.
@@ -664,8 +665,15 @@ def run_jobs(
 
 
 def full_run(args: argparse.Namespace, kinds: set[str]) -> bool:
-    """Coverage is judged only when every model ran."""
-    return not args.name and not args.job and "model" in kinds and not args.no_coverage
+    """Coverage is judged only on the run make check does: every model but the deep ones
+    (a --deep run reports it; what only deep models reach stays excused)."""
+    return (
+        not args.name
+        and not args.job
+        and not args.deep
+        and "model" in kinds
+        and not args.no_coverage
+    )
 
 
 def report_coverage(
