@@ -31,6 +31,7 @@ from demircf.hooks import (
     ActionBegun,
     ActionEnded,
     CopySent,
+    CostsRead,
     Hook,
     RobotStepped,
     TaskStepped,
@@ -734,7 +735,11 @@ class RobotAgent:
         """Spec `RobotBroadcastLeaderInfo`: LEADER_INFO naming the costliest member (as
         `ArgOf` does) to every robot outside the coalition. The spec sends it only to
         those whose belief it would change, which is a state-space abstraction
-        (spec/README.md, "Periodic messages"); the receivers' FSMs ignore the rest."""
+        (spec/README.md, "Periodic messages"); the receivers' FSMs ignore the rest.
+        The hooks get the costs the costliest member is chosen by (`CostsRead`)."""
+        if self._hooks:
+            costs = {robot: self.cost(robot, task) for robot in (self.me, *self.robots)}
+            self._notify(CostsRead(task, costs))
         arg = self._arg(MsgType.LEADER_INFO, task)
         for dst in sorted(set(self.robots) - self.book.coal):
             self._emit(self._copy(MsgType.LEADER_INFO, dst, task, arg))

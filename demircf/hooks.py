@@ -5,7 +5,8 @@ A hook is a callable that `RobotAgent.add_hook` registers; the agent calls it wi
 `ActionEnded`, named for the action of `spec/Demircf.tla` it implements (`RobotReceive`,
 `RobotSelectTask`, `RobotCloseAuction`, ...); within the bracket come the FSM steps
 (`TaskStepped`, one per task-model step, ignored ones included; `RobotStepped`), the
-timer that fired (`TimerFired`) and the copies sent (`CopySent`). A robot-model step
+timer that fired (`TimerFired`), the costs read without a step (`CostsRead`) and the
+copies sent (`CopySent`). A robot-model step
 or a copy outside any bracket (a beacon, a task update) belongs to no spec action.
 Brackets nest: `RobotYieldAuction` happens inside the `RobotReceive` of the AUCTION
 that preempts it. `demircf.trace` turns these into the lines of ``trace.jsonl``.
@@ -78,11 +79,22 @@ class TimerFired:
 
 
 @dataclass(frozen=True, slots=True)
+class CostsRead:
+    """The costs of `task` an action read outside any task-model step, as the robot knew
+    them (the costliest member a LEADER_INFO names, §4.7; spec `Cost[q][t]`)."""
+
+    task: int
+    costs: Mapping[str, float]
+
+
+@dataclass(frozen=True, slots=True)
 class CopySent:
     """The agent put `msg` on its output."""
 
     msg: Message
 
 
-Transition = ActionBegun | ActionEnded | TaskStepped | RobotStepped | TimerFired | CopySent
+Transition = (
+    ActionBegun | ActionEnded | TaskStepped | RobotStepped | TimerFired | CostsRead | CopySent
+)
 Hook = Callable[[Transition], None]

@@ -23,6 +23,7 @@ from demircf.hooks import (
     ActionBegun,
     ActionEnded,
     CopySent,
+    CostsRead,
     Hook,
     RobotStepped,
     TaskStepped,
@@ -148,6 +149,8 @@ class TraceRecorder:
                         "to": str(transition.after),
                     }
                 )
+            case CostsRead(task=task, costs=costs) if stack:
+                stack[-1].costs[task_name(task)] = cost_order(costs)
             case CopySent(msg=msg) if stack and not is_geometry(msg):
                 stack[-1].line["sent"].append(copy_record(msg))
             case _:
