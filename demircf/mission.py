@@ -141,6 +141,10 @@ class RelInfo:
         object: a name for the physical object the task is about, e.g. ``box1``.
         reqcs: the consumable capacity (e.g. fuel) the task needs, ``reqcs(t_i)`` of
             Algorithm 1 (§4.4.1).
+        instances: how the coalition executing an area task splits it (§6.4): one
+            ``(robot, interest points in visiting order)`` pair per member, decided by
+            its leader at run time and spread as a revision of the task (never read
+            from a mission file).
     """
 
     location: Point | None = None
@@ -148,6 +152,7 @@ class RelInfo:
     area: tuple[Point, ...] = ()
     object: str | None = None
     reqcs: float | None = None
+    instances: tuple[tuple[str, tuple[Point, ...]], ...] = ()
 
 
 @dataclass(frozen=True)

@@ -35,21 +35,23 @@ from demircf.mission import Mission, MissionError, RelInfo, Robot, Task
 from demircf.network import Partition
 from demircf.rough import RoughPlanner
 from demircf.trace import Line, TraceRecorder, header
-from generated.task_fsm import TaskState
+from generated.task_fsm import EXECUTION_TASK_STATES, TaskState
 from sim.controllers import Controller, Outcome
 from sim.faults import Arrive, Blackout, Crash, Loss, OnlineTask, Split, Trap
 from sim.radio import Blackout as RadioBlackout
 from sim.radio import LossWindow, Radio
 from sim.scenario import Scenario, scenario_warnings
+from sim.search import Searched, SearchTeam
 from sim.sensing import Discovery, Sensing
 from sim.tasks import controller_for
 from sim.world import World
 
 _SETTLED = frozenset({TaskState.ACHIEVED, TaskState.UNACHIEVABLE})
 _REPAIR_PENALTY = 1e6
-"""Added to the cost of a REPAIR task for any robot but the damaged one."""
+"""Added to the cost of a REPAIR task for any robot but the damaged one, and to a
+damaged robot's cost of any other task until it is repaired (§6.4)."""
 
-Payload = Message | Discovery
+Payload = Message | Discovery | Searched
 Record = dict[str, Any]
 
 
@@ -113,6 +115,9 @@ class Run:
         self.pending: dict[str, list[Task]] = {}
         self.heard: dict[str, set[int]] = {}
         self.damaged: set[str] = set()
+        self.repairing: set[str] = set()
+        self.shots: Counter[str] = Counter()
+        self.search = SearchTeam(scenario, self.world)
         self.sensing = Sensing(scenario, self.world, self._new_id) if scenario.discover else None
         self.now = 0.0
         self.observer: Callable[[Run], None] | None = None
@@ -193,13 +198,19 @@ class Run:
         return {robot: self.world.position(robot) for robot in self.alive}
 
     def _cost(self, robot: str) -> Callable[[Task], float]:
-        """Closest Cost (Eq. 5.3) from where the robot is now; pushing adds the box's way."""
+        """Closest Cost (Eq. 5.3) from where the robot is now; pushing adds the box's way;
+        a split search costs the way to its nearest unsearched point (`sim.search`)."""
 
         def cost(task: Task) -> float:
+            if task.type == "REPAIR":
+                return plain(task) if task.relinfo.object == robot else _REPAIR_PENALTY
+            return plain(task) + (_REPAIR_PENALTY if robot in self.repairing else 0.0)
+
+        def plain(task: Task) -> float:
             here = self.world.position(robot)
             info = task.relinfo
-            if task.type == "REPAIR" and info.object != robot:
-                return _REPAIR_PENALTY
+            if self.search.handles(task):
+                return self.search.cost(robot, task)
             if info.object in self.world.divers:
                 return self._intercept_time(robot, info.object)
             points = [p for p in (info.location, info.destination) if p is not None]
@@ -306,19 +317,37 @@ class Run:
         return True
 
     def _threats(self) -> None:
-        """A diver's weapon damages the robots within its range; each needs repair (§6.4)."""
+        """A diver's weapon damages the robots within its range; each needs repair at the
+        ship and, until repaired, keeps no coalition commitment (§6.4): it gives up a
+        multi-robot task it works on, and its cost of any task but its repair is large."""
         gone = self.sensing.gone if self.sensing else set()
         for diver in self.scenario.divers:
             if diver.weapon_range is None or diver.id in gone:
                 continue
             there = self.world.position(diver.id)
             for robot in sorted(self.alive - self.damaged):
-                if math.dist(self.world.position(robot), there) <= diver.weapon_range:
+                spent = self.shots[diver.id] == diver.shots
+                if not spent and math.dist(self.world.position(robot), there) <= diver.weapon_range:
+                    self.shots[diver.id] += 1
                     self.damaged.add(robot)
                     home = self.scenario.mission.robot(robot).start
                     info = RelInfo(location=home, object=robot)
                     self._tell(robot, Task(self._new_id(), "REPAIR", relinfo=info))
                     self._mark("damage", robot, by=diver.id)
+                    self.repairing.add(robot)
+
+    def _withdraw(self, robot: str) -> None:
+        """A damaged `robot` leaves the coalition of the multi-robot task it works on
+        (spec `RobotAbandonTask`), at once and whenever an auction it bid in puts it in
+        one before its repair; the others form it anew and split the rest (§6.4)."""
+        agent = self.agents[robot]
+        task = agent.current()
+        working = task is not None and agent.state(task) in EXECUTION_TASK_STATES
+        if task is None or not working or agent.reqno(task) == 1:
+            return
+        self.jobs.pop(robot, None)
+        self._log({"ev": "abandon", "robot": robot, "task": task, "reason": "damaged"})
+        self._send(robot, agent.abandon_task(self.now, task))
 
     def _crash(self, robot: str, why: str) -> None:
         self.world.robot_crash(robot)
@@ -339,12 +368,16 @@ class Run:
         self.trace.append({"t": self.now, **record})
 
     def _agents(self) -> None:
+        for name in sorted(self.alive & self.repairing):
+            self._withdraw(name)
         for name in sorted(self.alive):
             agent = self.agents[name]
             out: list[Message] = []
             for envelope in self.radio.take_inbox(name):
                 if isinstance(envelope.payload, Discovery):
                     self._tell(name, envelope.payload.task)
+                elif isinstance(envelope.payload, Searched):
+                    self.search.learn(name, envelope.payload)
                 else:
                     out += agent.receive(self.now, envelope.payload)
             news = self._sense(name)
@@ -362,8 +395,11 @@ class Run:
             self.pending[name] = []
             before = {t for t, b in agent.tasks.items() if b.state is TaskState.ACHIEVED}
             out += agent.tick(self.now, seen)
+            if self.search.active:
+                out += self.search.resplit(name, agent, self.now)
             self._send(name, out)
             self._announce(name, news)
+            self._announce_searched(name)
             if done and job and job.task in agent.tasks:
                 newly = {t for t, b in agent.tasks.items() if b.state is TaskState.ACHIEVED}
                 if job.task in newly - before:
@@ -415,6 +451,14 @@ class Run:
             self.messages["DISCOVERY"] += 1
             self.radio.transmit(name, [(dst, Discovery(task)) for dst in others])
 
+    def _announce_searched(self, name: str) -> None:
+        """Broadcast what `name` knows searched when it grew, and every `rebroadcast` s."""
+        periodic = _due_every(self.now, self.scenario.timing.rebroadcast, self.scenario.tick)
+        others = [robot for robot in self.radio.robots if robot != name]
+        for frame in self.search.news(name, self.agents[name], periodic):
+            self.messages[frame.type] += 1
+            self.radio.transmit(name, [(dst, frame) for dst in others])
+
     def _count_achieved(self, robot: str, task: int) -> None:
         self.achieved_by[robot] += 1
         for fault in self.scenario.faults.of(Crash):
@@ -460,7 +504,10 @@ class Run:
         rank = team.index(name)
         spec = agent.specs[task]
         self._hand_over(name, spec)
-        controller = controller_for(self.scenario, self.world, name, spec, rank, len(team))
+        if self.search.handles(spec):
+            controller: Controller = self.search.controller(name, agent, spec)
+        else:
+            controller = controller_for(self.scenario, self.world, name, spec, rank, len(team))
         self.jobs[name] = Job(task, controller)
         self._log({"ev": "controller", "robot": name, "task": task, "status": "start"})
 
@@ -486,6 +533,9 @@ class Run:
                 "reason": job.reason,
             }
         )
+        spec = self.specs[job.task]
+        if job.outcome is Outcome.DONE and spec.type == "REPAIR" and spec.relinfo.object == name:
+            self.repairing.discard(name)  # back at the ship, repaired
         if job.outcome is Outcome.DONE and job.task not in self.truth:
             self.truth.add(job.task)
             team = self.agents[name].coal | {name}
@@ -518,7 +568,7 @@ class Run:
     def _radio_trace(self) -> None:
         for event in self.radio.trace:
             payload = event.payload
-            assert isinstance(payload, Message | Discovery)
+            assert isinstance(payload, Message | Discovery | Searched)
             task = payload.task.id if isinstance(payload, Discovery) else payload.task
             record: Record = {
                 "t": round(event.time, 6),

@@ -26,6 +26,7 @@ from demircf.mission_io import _line, _read_yaml, _schema_problem, load_mission,
 from sim.bodies import convex
 from sim.faults import Arrive, Crash, FaultError, FaultSchedule, OnlineTask, Trap, fault_from_data
 from sim.radio import RadioConfig
+from sim.search import interest_points, search_spacing
 
 Point = tuple[float, float]
 
@@ -84,12 +85,13 @@ class Thing:
 @dataclass(frozen=True)
 class DiverSpec:
     """A hostile diver looping along `path` at `speed`; it damages robots within
-    `weapon_range`, who then need a repair (§6.4)."""
+    `weapon_range`, at most `shots` of them (None: any), who then need a repair (§6.4)."""
 
     id: str
     path: tuple[Point, ...]
     speed: float
     weapon_range: float | None = None
+    shots: int | None = None
 
 
 @dataclass(frozen=True)
@@ -322,7 +324,13 @@ def _scenario(data: Any, source: str, folder: Path) -> Scenario:
             Thing(m["id"], _pt(m["at"]), m.get("kind", "mine")) for m in world.get("mines", [])
         ),
         divers=tuple(
-            DiverSpec(d["id"], tuple(_pt(p) for p in d["path"]), d["speed"], d.get("weapon_range"))
+            DiverSpec(
+                d["id"],
+                tuple(_pt(p) for p in d["path"]),
+                d["speed"],
+                d.get("weapon_range"),
+                d.get("shots"),
+            )
             for d in world.get("divers", [])
         ),
         bodies=bodies,
@@ -557,8 +565,14 @@ def _controller_problems(scenario: Scenario) -> list[Problem]:
         elif kind == "intercept" and info.object not in divers:
             message = f"task {task.id} ({task.type}) chases {info.object!r}, which is no diver"
             problems.append(Problem((*path, "object"), message))
-        elif kind == "cover" and not info.area:
+        elif kind in ("cover", "search") and not info.area:
             problems.append(Problem(path, f"task {task.id} ({task.type}) needs an area"))
+        elif kind == "search" and not interest_points(info.area, search_spacing(scenario)):
+            message = (
+                f"task {task.id} ({task.type}): the area holds no interest point of the "
+                f"{search_spacing(scenario):g} grid (two sensor ranges of bodies.sensor_range)"
+            )
+            problems.append(Problem((*path, "area"), message))
         elif kind == "spiral" and info.location is None:
             problems.append(Problem(path, f"task {task.id} ({task.type}) needs a location"))
     for index, rule in enumerate(scenario.discover):
