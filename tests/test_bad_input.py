@@ -129,6 +129,37 @@ def test_controllers_without_what_they_work_on(tmp_path: Path, task: str, proble
     assert problem in message and "bad.yaml:" in message
 
 
+HOMELAND = (SCENARIOS / "homeland_security.yaml").read_text()
+HOMELAND_AREA = "relinfo: {area: [[0, 10], [100, 10], [100, 90], [0, 90]]}"
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "problem"),
+    [
+        (HOMELAND_AREA, "relinfo: {location: [50, 50]}", "task 0 (SEARCH) needs an area"),
+        (
+            HOMELAND_AREA,
+            "relinfo: {area: [[0, 10], [8, 10], [8, 18]]}",
+            "relinfo.area: task 0 (SEARCH): the area holds no interest point of the 20 grid",
+        ),
+        ("shots: 1", "shots: 0", "world.divers[0].shots: 0 is less than the minimum of 1"),
+        ("{SEARCH: search}", "{SEARCH: sweep}", "controllers.SEARCH: 'sweep' is not one of"),
+    ],
+)
+def test_a_split_search_without_a_searchable_area_is_refused(
+    tmp_path: Path, old: str, new: str, problem: str
+) -> None:
+    message = _error(tmp_path, _edit(HOMELAND, old, new))
+    assert problem in message and "bad.yaml:" in message
+
+
+def test_a_bad_homeland_scenario_exits_2_without_a_traceback(tmp_path: Path) -> None:
+    path = _write(tmp_path, _edit(HOMELAND, HOMELAND_AREA, "relinfo: {location: [50, 50]}"))
+    done = _cli("run", str(path), "--no-render", "--out", str(tmp_path / "o"))
+    assert done.returncode == 2 and "Traceback" not in done.stderr
+    assert "bad.yaml:27: mission.tasks[0].relinfo: task 0 (SEARCH) needs an area" in done.stderr
+
+
 def test_visit_without_location_and_task_inside_an_obstacle_are_warned(tmp_path: Path) -> None:
     text = _edit(S1, FIRST_TASK, "{id: 0, type: VISIT}")
     text += "world:\n  obstacles:\n    - {rect: [1.4, 1.3, 1.6, 1.5]}\n"

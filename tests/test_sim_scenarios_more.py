@@ -3,13 +3,16 @@ CI-sized, and the box-mailing mission with its diagonal two-robot push."""
 
 from __future__ import annotations
 
+import functools
 import math
 from collections import Counter
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 
-from sim.runner import Result, run_scenario
+from sim.bodies import Point
+from sim.runner import Result, Run, run_scenario
 from sim.scenario import load_scenario
+from sim.search import Instances, interest_points, search_spacing
 
 SCENARIOS = Path(__file__).parent.parent / "scenarios"
 
@@ -84,19 +87,108 @@ def test_pickup_delivery_brings_every_parcel_to_its_destination() -> None:
             assert result.world.items[task.relinfo.object].carrier is None
 
 
-def test_homeland_security_intercepts_the_diver_and_repairs_the_damaged() -> None:
-    result = _run("homeland_security")
-    summary = result.summary
-    specs = {r["task"]: r for r in result.trace if r["ev"] == "discover"}
-    assert summary["completed"] and summary["tasks_achieved"] == summary["tasks_total"]
-    (intercept,) = specs
-    assert specs[intercept]["object"] == "diver1" and str(intercept) in summary["achievers"]
-    assert result.world.divers["diver1"].speed == 0.0
-    damaged = [m["robot"] for m in summary["faults"]["applied"] if m["kind"] == "damage"]
-    assert damaged
-    repairs = sorted(set(summary["achievers"]) - {str(t) for t in range(4)} - {str(intercept)})
-    assert sorted(summary["achievers"][t][0] for t in repairs) == sorted(damaged)
-    assert "3" in summary["achievers"]  # the spiral search ran to its deadline (§5.4)
+@dataclass
+class _Watched:
+    """A run of homeland_security.yaml (seed 1), with what the test watched tick by tick:
+    every split of the search as it appeared, and the robots' positions."""
+
+    run: Run
+    result: Result
+    splits: list[tuple[float, Instances]]
+    track: dict[str, list[tuple[float, Point]]]
+
+    def reached(self, robot: str, point: Point, until: float = math.inf) -> bool:
+        """Whether `robot` came within reach of `point` before `until` (a search mark)."""
+        reach = 0.5 * self.result.scenario.body(robot).sensor_range
+        return any(t < until and math.dist(p, point) <= reach for t, p in self.track[robot])
+
+
+@functools.cache
+def _homeland() -> _Watched:
+    run = Run(load_scenario(SCENARIOS / "homeland_security.yaml"), seed=1)
+    splits: list[tuple[float, Instances]] = []
+    track: dict[str, list[tuple[float, Point]]] = {}
+
+    def watch(run: Run) -> None:
+        for robot, agent in sorted(run.agents.items()):
+            instances = agent.specs[0].relinfo.instances
+            if instances and all(instances != seen for _, seen in splits):
+                splits.append((run.now, instances))
+            track.setdefault(robot, []).append((run.now, run.world.position(robot)))
+
+    run.observer = watch
+    return _Watched(run, run.run(), splits, track)
+
+
+def _controller(result: Result, robot: str, status: str) -> list[tuple[float, int]]:
+    return [
+        (r["t"], r["task"])
+        for r in result.trace
+        if r["ev"] == "controller" and r["robot"] == robot and r["status"] == status
+    ]
+
+
+def test_homeland_security_search_is_split_among_its_coalition_and_split_again() -> None:
+    """§6.4, Fig. 6.5-6.6: one SEARCH task, executed by a coalition of three whose
+    leader splits the area into one instance per member; when a member leaves, the
+    coalition formed anew splits what is left."""
+    watched = _homeland()
+    result, scenario = watched.result, watched.result.scenario
+    (search,) = scenario.mission.tasks
+    assert search.type == "SEARCH" and search.reqno == 3
+    points = set(interest_points(search.relinfo.area, search_spacing(scenario)))
+    assert result.summary["completed"] and str(search.id) in result.summary["achievers"]
+    (first_at, first), (again_at, again) = watched.splits
+    parts = {robot: set(part) for robot, part in first}
+    assert len(parts) == 3 and all(parts.values())
+    assert sum(map(len, parts.values())) == len(points) and set().union(*parts.values()) == points
+    for robot, part in parts.items():
+        assert first_at <= min(t for t, _ in _controller(result, robot, "start"))
+        mine = [p for p in part if watched.reached(robot, p, until=again_at)]
+        assert len(mine) >= len(part) // 2, (robot, len(mine), len(part))
+    (damage,) = [m for m in result.summary["faults"]["applied"] if m["kind"] == "damage"]
+    assert damage["robot"] in parts and damage["t"] < again_at
+    members = {robot for robot, _ in again}
+    assert len(members) == 3 and damage["robot"] not in members and members - set(parts)
+    searched = {p for p in points if any(watched.reached(r, p, until=again_at) for r in parts)}
+    left = set().union(*(set(part) for _, part in again))
+    assert left and left | searched == points and len(left) < len(points)
+
+
+def test_homeland_security_intercept_is_created_online_when_the_diver_is_seen() -> None:
+    """§6.4, Table 6.2: the first robot whose camera sees the diver creates the INTERCEPT
+    task; another robot executes it and catches the diver."""
+    watched = _homeland()
+    result = watched.result
+    seen = [r for r in result.trace if r["ev"] == "discover"]
+    (intercept,) = {r["task"] for r in seen}
+    assert seen[0]["object"] == "diver1" and seen[0]["t"] > 0
+    assert watched.run.specs[intercept].type == "INTERCEPT"
+    assert intercept not in {task.id for task in result.scenario.mission.tasks}
+    (chaser,) = result.summary["achievers"][str(intercept)]
+    started = [t for t, task in _controller(result, chaser, "start") if task == intercept]
+    assert started and started[0] > seen[0]["t"]
+    assert result.world.divers["diver1"].speed == 0.0  # caught
+
+
+def test_homeland_security_damaged_robot_leaves_the_search_and_returns_to_the_ship() -> None:
+    """§6.4, Fig. 6.7-6.8: the diver's shot damages a searcher, which gives its search
+    instance up, takes no coalition role until repaired, and goes back to the ship."""
+    watched = _homeland()
+    result = watched.result
+    (damage,) = [m for m in result.summary["faults"]["applied"] if m["kind"] == "damage"]
+    robot, hit = damage["robot"], damage["t"]
+    (left,) = [r for r in result.trace if r["ev"] == "abandon" and r["robot"] == robot]
+    assert (left["t"], left["task"], left["reason"]) == (hit, 0, "damaged")
+    repairs = [t for t, task in watched.run.specs.items() if task.type == "REPAIR"]
+    (repair,) = repairs
+    assert result.summary["achievers"][str(repair)] == [robot]
+    (home_at,) = [t for t, task in _controller(result, robot, "done") if task == repair]
+    ship = result.scenario.mission.robot(robot).start
+    there = [p for t, p in watched.track[robot] if home_at <= t <= home_at + 1.0]
+    assert there and min(math.dist(p, ship) for p in there) <= result.scenario.reach["REPAIR"]
+    between = [t for t, task in _controller(result, robot, "start") if task == 0]
+    assert not [t for t in between if hit < t < home_at]
 
 
 def test_box_mailing_completes() -> None:
