@@ -7,7 +7,10 @@ the last tick (achieved, or unachievable when its goal cannot be reached). Its o
 goes on the air as frames: copies that differ only by addressee are one broadcast
 frame. With `discover` rules, what a robot senses becomes online tasks, which it spreads
 as `Discovery` frames (`sim.sensing`); a hostile diver with a weapon range damages the
-robots that come within it, each of which then needs a REPAIR task (§6.4). Then each
+robots that come within it, each of which then needs a REPAIR task and leaves the
+coalition it works in (§6.4). A `search` task is split by its coalition's leader into
+instances, and the robots spread what they searched as `Searched` frames
+(`sim.search`). Then each
 robot executing a task (task state self_inexec) runs the controller of that task for
 the tick's physics steps; a controller that fails for another reason than an
 unreachable goal (stalled, trapped, its item carried off) makes its robot abandon the

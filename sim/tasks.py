@@ -1,8 +1,9 @@
 """From an agent's executing task to a controller of `sim.controllers`, by task type.
 
 The scenario maps each task type to one of ``goto``, ``push``, ``carry``, ``cover``,
-``spiral`` and ``intercept``. Members of a coalition pushing one box take lateral offsets
-by their rank in the coalition, so that two robots push side by side (§7.3).
+``spiral`` and ``intercept`` (and ``search``, whose instances `sim.search` controls).
+Members of a coalition pushing one box take lateral offsets by their rank in the
+coalition, so that two robots push side by side (§7.3).
 """
 
 from __future__ import annotations
