@@ -16,6 +16,7 @@ searched. A member that does not know its instance yet holds its place.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
@@ -169,7 +170,7 @@ class SearchTeam:
     splits: dict[tuple[str, int], frozenset[str]] = field(default_factory=dict)
     grids: dict[tuple[Point, ...], tuple[Point, ...]] = field(default_factory=dict)
 
-    @property
+    @functools.cached_property
     def active(self) -> bool:
         """Whether the mission has a task executed as a split search."""
         return any(self.handles(task) for task in self.scenario.mission.tasks)
