@@ -136,6 +136,7 @@ def test_homeland_security_search_is_split_among_its_coalition_and_split_again()
     result, scenario = watched.result, watched.result.scenario
     (search,) = scenario.mission.tasks
     assert search.type == "SEARCH" and search.reqno == 3
+    assert (scenario.radio.baud, scenario.radio.buffer_bytes) == (9600, 1024)  # the thesis's
     points = set(interest_points(search.relinfo.area, search_spacing(scenario)))
     assert result.summary["completed"] and str(search.id) in result.summary["achievers"]
     (first_at, first), (again_at, again) = watched.splits
