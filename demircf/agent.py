@@ -947,7 +947,10 @@ class RobotAgent:
         if belief is None:
             belief = self.robots[msg.src] = RobotBelief(caps=msg.caps)
         belief.heard = self.now
-        self.heard_about[msg.src, msg.task] = self.now
+        if not is_geometry(msg):
+            # A beacon or a task revision names a task but says nothing of work on it:
+            # it must not keep a coalition partner that left looking busy (§4.7).
+            self.heard_about[msg.src, msg.task] = self.now
         self._robot_step(msg.src, MSG_ROBOT_EVENT.get(msg.type, RobotEvent.HEARD_OTHER))
         self.known_costs[msg.src, msg.task] = msg.cost
         for robot, value in msg.costs:

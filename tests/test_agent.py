@@ -220,6 +220,26 @@ def test_a_member_whose_leader_stops_leading_leaves_the_coalition() -> None:
     assert member.robots[leader].state is not RobotState.FAILED
 
 
+def test_beacons_naming_the_coalition_task_do_not_keep_a_gone_leader_busy() -> None:
+    """§4.7: a leader that left the coalition (its CANCEL_EXEC lost) still sends beacons,
+    which name the first task it knows, here the coalition's own; they are no work on
+    it, so the member's CoalitionTimeout fires all the same (found with the homeland
+    security scenario under loss 0.3, where the member otherwise kept executing)."""
+    agents = team({"R1": {0: 3, 1: 9}, "R2": {0: 1, 1: 9}, "R3": {0: 6, 1: 9}}, {0: 2, 1: 1})
+    auction(agents, "R3", 0)
+    close(agents, "R3", 2.0)
+    member = next(a for a in agents.values() if a.state(0) is S.AWARDED and a.owner(0) != a.me)
+    leader = member.owner(0)
+    assert leader is not None
+    member.tick(3.0)
+    member.receive(3.0, Message(MsgType.SYNCHRONIZATION, leader, member.me, 0, sent_at=3.0))
+    assert member.state(0) is S.SELF_INEXEC
+    for now in range(4, int(TIMING.coalition_timeout) + 6):
+        member.receive(float(now), Message(MsgType.MY_LOCATION, leader, member.me, 0, sent_at=now))
+        member.tick(float(now))
+    assert member.state(0) is S.AVAILABLE
+
+
 def test_direct_execution_when_the_only_capable_robot_alive() -> None:
     agents = team({"R1": {0: 1}, "R2": {0: 2}}, {0: 1})
     agents["R1"].suspect("R2")
