@@ -7,9 +7,10 @@
 # hostile diver loops through the harbour; the first AUV whose camera sees it creates
 # an online INTERCEPT task (the `discover` rule), auctioned on the expected time to
 # intercept (Table 6.2) and achieved when an AUV catches the diver. The diver's weapon
-# damages the AUVs that come within 8 ft: a damaged AUV leaves the search coalition
-# and returns to the ship for a REPAIR task (the others re-form the coalition and split
-# what is left unsearched). World units are feet; positions are ours.
+# has one shot, at the first AUV within 8 ft (Fig. 6.7: R2 is shot): the damaged AUV
+# leaves the search coalition and returns to the ship for a REPAIR task, and the others
+# form the coalition anew and split what is left unsearched. The radio is the thesis's
+# (9600 baud, 1 KiB buffers). World units are feet; positions are ours.
 scenario: 1
 name: homeland-security
 mission:
