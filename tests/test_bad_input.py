@@ -154,10 +154,12 @@ def test_a_split_search_without_a_searchable_area_is_refused(
 
 
 def test_a_bad_homeland_scenario_exits_2_without_a_traceback(tmp_path: Path) -> None:
-    path = _write(tmp_path, _edit(HOMELAND, HOMELAND_AREA, "relinfo: {location: [50, 50]}"))
-    done = _cli("run", str(path), "--no-render", "--out", str(tmp_path / "o"))
+    text = _edit(HOMELAND, HOMELAND_AREA, "relinfo: {location: [50, 50]}")
+    line = next(k for k, row in enumerate(text.splitlines(), 1) if "location: [50, 50]" in row)
+    done = _cli("run", str(_write(tmp_path, text)), "--no-render", "--out", str(tmp_path / "o"))
     assert done.returncode == 2 and "Traceback" not in done.stderr
-    assert "bad.yaml:27: mission.tasks[0].relinfo: task 0 (SEARCH) needs an area" in done.stderr
+    where = f"bad.yaml:{line}: mission.tasks[0].relinfo: task 0 (SEARCH) needs an area"
+    assert where in done.stderr
 
 
 def test_visit_without_location_and_task_inside_an_obstacle_are_warned(tmp_path: Path) -> None:
