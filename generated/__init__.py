@@ -3,7 +3,7 @@
 # Sources (SHA-256):
 #   DemircfTaskFSM.tla   98f5475852d99ba2f9afaf0eda2b58d564cc11e76b167e5edd09821753b022e5
 #   DemircfRobotFSM.tla  3e43547326e124c3c363ef0e10812ac82d55c64c87223767e257c04482751713
-#   DemircfMessages.tla  16fb608790986151c95cb64f4a159cd3db94fd001fb665ca6239101c20568b8b
+#   DemircfMessages.tla  898c81f14ade1c2dcb30c88362e436ed0f9f37890d0abadccc8032b8d7b8f1d8
 #   DemircfRoles.tla     3cd69a8af4864036965f732d884e581cf70b1290be042a2681010f241ad6f40e
 
 """Python generated from the TLA+ spec of DEMiR-CF (``spec/``): never edit it by hand.

@@ -45,6 +45,7 @@ ROOT = Path(__file__).resolve().parents[1]
 SPEC_DIR = ROOT / "spec"
 SCHEMA = ROOT / "demircf" / "schemas" / "manifest.schema.json"
 KINDS = ("sany", "model", "reach", "mutant", "live")
+ROOT_COVERED = "MCDemircf.tla"  # coverage counts the actions and table rows of Demircf
 
 
 class ManifestError(Exception):
@@ -60,7 +61,7 @@ class Job:
     model: str
     cfg: str
     timeout: float
-    root: str = "MCDemircf.tla"  # the module TLC checks (checker.root_module)
+    root: str = "MCDemircf.tla"  # the module TLC checks (the model's, else checker.root_module)
     invariants: tuple[str, ...] | None = None  # None: the cfg's own
     constraint: str | None = None
     properties: tuple[str, ...] = ()  # live: the temporal properties to check
@@ -206,7 +207,10 @@ def load_jobs(manifest: dict, spec_dir: Path = SPEC_DIR) -> list[Job]:
     root = manifest["checker"]["root_module"]
     if not (spec_dir / root).is_file():
         raise ManifestError(f"manifest: checker/root_module: no file spec/{root}")
-    return [replace(j, root=root) for j in jobs]
+    for m in manifest["models"]:
+        if "module" in m and not (spec_dir / m["module"]).is_file():
+            raise ManifestError(f"manifest: models/{m['name']}: no file spec/{m['module']}")
+    return [replace(j, root=models[j.model].get("module", root)) for j in jobs]
 
 
 # ---------------------------------------------------------------- preparing a run
@@ -376,7 +380,8 @@ def run_job(job: Job, workers: str, actions: set[str] | None) -> tuple[Outcome, 
     try:
         with tempfile.TemporaryDirectory(prefix="demircf-tlc-") as tmp:
             work = Path(tmp)
-            cfg = prepare(job, work, actions=actions if job.kind == "model" else None)
+            covered = job.kind == "model" and job.root == ROOT_COVERED
+            cfg = prepare(job, work, actions=actions if covered else None)
             # A liveness proof checks once, on the whole graph: TLC's periodic checks on
             # the growing graph cost more than the final one.  A liveness mutant keeps
             # them, so that its violation is found before the whole graph is built.
@@ -554,8 +559,9 @@ def main(argv: list[str] | None = None) -> int:
     actions: set[str] | None = None
     with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
         listing = None
-        if any(j.kind == "model" for j in jobs) and not args.no_coverage:
-            model = next(j for j in jobs if j.kind == "model")
+        covered = [j for j in jobs if j.kind == "model" and j.root == ROOT_COVERED]
+        if covered and not args.no_coverage:
+            model = covered[0]
             listing = pool.submit(
                 list_actions, SPEC_DIR, model.root, (SPEC_DIR / model.cfg).read_text()
             )

@@ -24,6 +24,9 @@
 (*  - periodic messages that change nobody's belief: re-broadcasts of      *)
 (*    ACHIEVED and EXECUTING heartbeats are sent to robots whose belief    *)
 (*    they would change.  The others are stutter steps for task beliefs.   *)
+(*    How robots know whose belief an ACHIEVED would change is the frugal  *)
+(*    bucket brigade of DemircfBrigade.tla, checked on its own: it         *)
+(*    delivers this service (spec/README.md, "The bucket brigade").        *)
 (*  - soft dependencies order the rough schedule (DPTSS priority) but do   *)
 (*    not gate any protocol step, so SoftDeps only appears in TypeOK.      *)
 (*  - DPTSS's choice among eligible tasks: any eligible task may be picked.*)
@@ -222,6 +225,7 @@ ArgOf(ty, r, t) ==
       [] ty = "WARNING"           -> IF tstate[r][t] = "achieved" THEN {} ELSE {owner[r][t]} \ {NoRobot}
       [] ty = "LEADER_INFO"       -> IF Partners(r) = {} THEN {} ELSE {Costliest(Partners(r), t)}
       [] ty = "EXECUTING"         -> IF owner[r][t] = NoRobot THEN {r} ELSE {owner[r][t]}
+      [] ty = "ACHIEVED"          -> {r}
       [] OTHER                    -> {}
 
 NewOwner(o, r, t, s, m) ==
@@ -497,13 +501,13 @@ RobotSuspectRobot(r, q) ==
     /\ UNCHANGED worldVars
 
 \* ACTION: bucket brigade (§4.8.2): re-broadcast a known-achieved task to a robot
-\* that does not know it yet.
+\* that does not know it yet (DemircfBrigade: how r comes to know whom to send it to).
 RobotRebroadcastAchieved(r, t) ==
     /\ alive[r] /\ tstate[r][t] = "achieved"
     /\ \E q \in Others(r) :
          /\ alive[q] /\ tstate[q][t] # "achieved"
-         /\ Msg("ACHIEVED", r, q, t, {}) \notin msgs
-         /\ msgs' = msgs \cup {Msg("ACHIEVED", r, q, t, {})}
+         /\ Msg("ACHIEVED", r, q, t, {r}) \notin msgs
+         /\ msgs' = msgs \cup {Msg("ACHIEVED", r, q, t, {r})}
     /\ UNCHANGED <<worldVars, beliefVars, ownVars, faults>>
 
 \* ACTION: periodic EXECUTING (§4.8.2) to a robot that believes the task free or still in

@@ -27,7 +27,7 @@ ModelledMsgTypes == MsgTypes \ GeometryMsgTypes
 \* What the `arg` field of each modelled type holds.
 MsgArgMeaning == [
     EXECUTING         |-> "holder (the robot the sender executes it for)",
-    ACHIEVED          |-> "none",
+    ACHIEVED          |-> "robots the sender knows to believe it achieved, itself included",
     CANCEL_EXEC       |-> "none",
     QUERY_LEADER      |-> "none",
     SYNCHRONIZATION   |-> "none",

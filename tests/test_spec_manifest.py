@@ -71,6 +71,13 @@ def test_every_predicate_a_job_names_is_defined_in_the_checking_modules() -> Non
                 assert f"\n{name} ==" in text, (job.name, name)
 
 
+def test_a_model_runs_on_its_own_module_and_only_demircf_models_are_covered() -> None:
+    """The brigade models check MCDemircfBrigade; coverage counts Demircf's actions."""
+    roots = {j.model: j.root for j in check_models.load_jobs(manifest())}
+    assert roots["brigade_loss"] == "MCDemircfBrigade.tla"
+    assert roots["d_one_task_exhaustive"] == check_models.ROOT_COVERED == "MCDemircf.tla"
+
+
 def test_every_table_row_starts_in_a_state_the_mission_model_knows() -> None:
     """The spec's task states and the mission model's precinfo states are the same ten."""
     fsm = (SPEC / "DemircfTaskFSM.tla").read_text()
@@ -88,6 +95,7 @@ def test_every_table_row_starts_in_a_state_the_mission_model_knows() -> None:
         (lambda m: m["mutants"][0].update(model="nope"), "mutants/0: unknown model 'nope'"),
         (lambda m: m["models"][0].update(cfg="models/none.cfg"), "no file spec/models/none.cfg"),
         (lambda m: m["checker"].update(timeout_s=0), "checker/timeout_s: 0 is less than"),
+        (lambda m: m["models"][0].update(module="None.tla"), "no file spec/None.tla"),
     ],
 )
 def test_a_bad_manifest_is_a_clear_error(tmp_path: Path, change, says: str, capsys) -> None:
