@@ -95,6 +95,18 @@ _RESPONDING = EXECUTION_TASK_STATES | {TaskState.SELF_AUCTIONED}
 """States of the robot's own task that Algorithm 5/6 may cancel (its auction, execution)."""
 
 _EXECUTING = frozenset({TaskState.SELF_INEXEC_WAIT_SYNC, TaskState.SELF_INEXEC})
+
+
+def _told(msg: Message) -> frozenset[str]:
+    """DemircfBrigade `Told`: whom an ACHIEVED, or a WARNING that the task is achieved,
+    tells the receiver to believe the task achieved."""
+    if msg.type is MsgType.ACHIEVED:
+        return msg.arg | {msg.src}
+    if msg.type is MsgType.WARNING and not msg.arg:
+        return frozenset({msg.src})
+    return frozenset()
+
+
 """States in which the robot sends EXECUTING heartbeats (spec `RobotBroadcastExecuting`)."""
 
 
@@ -157,6 +169,8 @@ class TaskBelief:
     owner: str | None = None
     timer: TaskTimer | None = None
     expires: float = math.inf
+    agreed: frozenset[str] = frozenset()
+    """Robots known to believe the task achieved, itself included (DemircfBrigade)."""
 
 
 @dataclass
@@ -242,6 +256,7 @@ class RobotAgent:
         self._due = _Periodic()
         self.counters = Counters()
         self._out: list[Message] = []
+        self._last_sent: dict[str, float] = {}
         self._hooks: list[Hook] = []
         self._auction_opened: dict[int, float] = {}
         self.announced: dict[int, float] = {}
@@ -416,6 +431,7 @@ class RobotAgent:
         self.counters.received += 1
         with self._action("RobotReceive", msg.task, msg=msg):
             self._handle(msg)
+        self._answer_achieved(msg)
         return self._flush()
 
     def _stale_bid(self, msg: Message) -> bool:
@@ -442,6 +458,8 @@ class RobotAgent:
             self._yield_auction(msg)
         self._step(msg.task, event, msg.src, msg)
         belief = self.tasks[msg.task]
+        if belief.state is TaskState.ACHIEVED:
+            belief.agreed |= _told(msg) | {self.me}
         if (
             msg.type is MsgType.EXECUTING
             and belief.state is TaskState.OTHERS_INEXEC
@@ -695,16 +713,22 @@ class RobotAgent:
             for task, belief in self.tasks.items():
                 if belief.state in _EXECUTING:
                     with self._action("RobotBroadcastExecuting", task):
-                        self._broadcast(MsgType.EXECUTING, task)
+                        self._broadcast(MsgType.EXECUTING, task, skip=self.failed())
                 if self._leads_joint_execution(task):
                     with self._action("RobotBroadcastLeaderInfo", task):
                         self._broadcast_leader_info(task)
         if self.now >= self._due.rebroadcast:
             self._due.rebroadcast = self.now + timing.rebroadcast
+            failed = self.failed()
             for task, belief in self.tasks.items():
-                if belief.state is TaskState.ACHIEVED:
+                if belief.state is not TaskState.ACHIEVED:
+                    continue
+                unsure = sorted(set(self.robots) - belief.agreed - failed)
+                if unsure:
                     with self._action("RobotRebroadcastAchieved", task):
-                        self._broadcast(MsgType.ACHIEVED, task)
+                        arg = self._arg(MsgType.ACHIEVED, task)
+                        for dst in unsure:
+                            self._emit(self._copy(MsgType.ACHIEVED, dst, task, arg))
         if self.now >= self._due.query:
             self._due.query = self.now + timing.query
             for task, belief in self.tasks.items():
@@ -718,7 +742,29 @@ class RobotAgent:
             self._due.beacon = self.now + timing.beacon
             about = next(iter(self.specs), None)
             if about is not None:
-                self._broadcast(MsgType.MY_LOCATION, about)
+                self._beacon(about, timing.beacon)
+
+    def _beacon(self, about: int, period: float) -> None:
+        """A MY_LOCATION beacon to each robot sent nothing for a beacon period (any copy
+        is a sign of life, Table 4.6 row 1); to a robot believed failed only once per
+        silence threshold, so that a robot wrongly believed failed, or one beyond a
+        healed partition, still hears of this one without the radio feeding the dead."""
+        failed = self.failed()
+        for dst in sorted(self.robots):
+            wait = max(period, self.timing.silence) if dst in failed else period
+            if self.now - self._last_sent.get(dst, -math.inf) >= wait - 1e-9:
+                self._emit(self._copy(MsgType.MY_LOCATION, dst, about))
+
+    def _answer_achieved(self, msg: Message) -> None:
+        """DemircfBrigade `Reply`: an ACHIEVED that told less than the robot now knows
+        is answered with what it knows, so that its sender stops re-sending it. In the
+        trace it is a `RobotRebroadcastAchieved` step of its own, after the receipt."""
+        belief = self.tasks.get(msg.task)
+        if msg.type is not MsgType.ACHIEVED or belief is None:
+            return
+        if belief.state is TaskState.ACHIEVED and belief.agreed != msg.arg:
+            with self._action("RobotRebroadcastAchieved", msg.task):
+                self._emit(self._copy(MsgType.ACHIEVED, msg.src, msg.task, belief.agreed))
 
     def _leads_joint_execution(self, task: int) -> bool:
         """Spec `RobotBroadcastLeaderInfo`'s condition on the leader: it executes a
@@ -791,6 +837,7 @@ class RobotAgent:
 
     def _emit(self, msg: Message) -> None:
         self._out.append(msg)
+        self._last_sent[msg.dst] = self.now
         if self._hooks:
             self._notify(CopySent(msg))
 
@@ -825,6 +872,8 @@ class RobotAgent:
         )
         if belief.state is TaskState.SELF_INEXEC and result.state is TaskState.ACHIEVED:
             self.consumed += self.specs[task].relinfo.reqcs or 0.0
+        if result.state is TaskState.ACHIEVED:
+            belief.agreed |= {self.me}
         moved = (belief.state, belief.owner, before) != (result.state, new_owner, self.book.coal)
         self._notify_step(task, event, belief, result, new_owner)
         belief.state = result.state
@@ -938,6 +987,8 @@ class RobotAgent:
                 return frozenset({self.costliest(partners, task)}) if partners else frozenset()
             case MsgType.EXECUTING:
                 return frozenset({belief.owner or self.me})
+            case MsgType.ACHIEVED:
+                return belief.agreed | {self.me}
             case _:
                 return frozenset()
 
@@ -976,16 +1027,19 @@ class RobotAgent:
             task=task,
             arg=arg,
             cost=self.cost(self.me, task),
-            costs=tuple((robot, self.cost(robot, task)) for robot in sorted(arg)),
+            costs=()
+            if msg_type is MsgType.ACHIEVED
+            else tuple((robot, self.cost(robot, task)) for robot in sorted(arg)),
             sent_at=self.now,
             caps=self.robot.capabilities,
             info=self.specs[task],
             revision=self.revisions.get(task, 0),
         )
 
-    def _broadcast(self, msg_type: MsgType, task: int) -> None:
+    def _broadcast(self, msg_type: MsgType, task: int, skip: Set[str] = frozenset()) -> None:
+        """One copy to every robot known but those in `skip`."""
         arg = self._arg(msg_type, task)
-        for dst in sorted(self.robots):
+        for dst in sorted(set(self.robots) - set(skip)):
             self._emit(self._copy(msg_type, dst, task, arg))
 
     def _flush(self) -> list[Message]:

@@ -318,9 +318,35 @@ def test_precaution_periodic_achieved_rebroadcast_and_executing_heartbeat() -> N
     r1.tick(0.0)  # DirectExecute of task 0
     r1.tick(1.0, Perception(achieved=frozenset({0})))  # ... achieved; DirectExecute of task 1
     assert r1.state(0) is S.ACHIEVED and r1.state(1) is S.SELF_INEXEC
-    kinds = {(m.type, m.task) for m in r1.tick(TIMING.rebroadcast + 1.0)}
+    assert r1.tick(TIMING.rebroadcast + 1.0) == []  # nothing periodic to a robot believed failed
+    r1.receive(TIMING.rebroadcast + 1.0, Message(MsgType.MY_LOCATION, "R2", "R1", 0, sent_at=1.0))
+    kinds = {(m.type, m.task) for m in r1.tick(2 * TIMING.rebroadcast + 2.0)}
     assert {(MsgType.ACHIEVED, 0), (MsgType.EXECUTING, 1)} <= kinds
-    assert r1.tick(TIMING.rebroadcast + 1.5) == []  # not due yet
+    assert r1.tick(2 * TIMING.rebroadcast + 2.5) == []  # not due yet
+
+
+def test_frugal_brigade_answers_once_and_stops_resending_to_robots_known_to_agree() -> None:
+    """DemircfBrigade: an ACHIEVED names whom its sender knows to agree; a receiver that
+    knows more answers with what it knows, and nobody re-sends to robots known to agree."""
+    agents = team({"R1": {0: 1}, "R2": {0: 2}, "R3": {0: 3}}, {0: 1})
+    r1, r2 = agents["R1"], agents["R2"]
+    first = Message(MsgType.ACHIEVED, "R1", "R2", 0, arg=frozenset({"R1"}), sent_at=0.0)
+    answer = r2.receive(0.0, first)
+    assert r2.state(0) is S.ACHIEVED
+    assert [(m.type, m.dst, m.arg) for m in answer] == [
+        (MsgType.ACHIEVED, "R1", frozenset({"R1", "R2"}))
+    ]
+    # R2 re-sends only to R3, naming R1 and R2; R1 is known to agree.
+    resent = [m for m in r2.tick(TIMING.rebroadcast + 1.0) if m.type is MsgType.ACHIEVED]
+    assert [(m.dst, m.arg) for m in resent] == [("R3", frozenset({"R1", "R2"}))]
+    # R3 answers R2 with all three; R2 then knows everyone agrees and goes quiet.
+    r3_answer = agents["R3"].receive(TIMING.rebroadcast + 1.0, resent[0])
+    assert [m.arg for m in r3_answer] == [frozenset({"R1", "R2", "R3"})]
+    assert r2.receive(TIMING.rebroadcast + 1.0, r3_answer[0]) == []  # tells all R2 knows
+    later = r2.tick(3 * TIMING.rebroadcast)
+    assert not [m for m in later if m.type is MsgType.ACHIEVED]
+    # R1 hears R2's answer: it now knows R2 agrees, and answers nothing back.
+    assert r1.receive(0.1, answer[0]) == []
 
 
 def test_online_tasks_are_learnt_from_perception_when_their_deps_are_known() -> None:
