@@ -8,7 +8,7 @@ description: MTRP 3x10 with R3 crashing at 18 s.
 mission: ../examples/missions/mtrp_3x10.yaml
 bodies: {radius: 0.035, max_force: 0.5, sensor_range: 0.3}
 radio: {baud: 9600, buffer_bytes: 1024, frame_bytes: 32, latency: 0.02}
-timing: {silence: 10, holder_timeout: 12, beacon: 2}
+timing: {silence: 10, holder_timeout: 12, beacon: 4, heartbeat: 4}
 faults:
   - {kind: crash, robot: R3, at: 18}
 time_limit: 900
