@@ -111,6 +111,7 @@ class Run:
         self.achieved_by: Counter[str] = Counter()
         self.achievers: dict[int, list[str]] = {}
         self.messages: Counter[str] = Counter()
+        self.on_air: Counter[str] = Counter()
         self.marks: list[dict[str, Any]] = []
         self.frames: list[dict[str, tuple[float, float]]] = []
         self.released = {t.id for t in scenario.mission.tasks} - scenario.withheld()
@@ -452,6 +453,7 @@ class Run:
         others = [robot for robot in self.radio.robots if robot != name]
         for task in news:
             self.messages["DISCOVERY"] += 1
+            self.on_air["DISCOVERY"] += 1
             self.radio.transmit(name, [(dst, Discovery(task)) for dst in others])
 
     def _announce_searched(self, name: str) -> None:
@@ -460,6 +462,7 @@ class Run:
         others = [robot for robot in self.radio.robots if robot != name]
         for frame in self.search.news(name, self.agents[name], periodic):
             self.messages[frame.type] += 1
+            self.on_air[frame.type] += 1
             self.radio.transmit(name, [(dst, frame) for dst in others])
 
     def _count_achieved(self, robot: str, task: int) -> None:
@@ -476,7 +479,8 @@ class Run:
             self._log(
                 {"ev": "send", "src": src, "dst": msg.dst, "type": str(msg.type), "task": msg.task}
             )
-        for copies in frames.values():
+        for frame, copies in frames.items():
+            self.on_air[str(frame.type)] += 1
             self.radio.transmit(src, copies)
 
     def _controllers(self, steps: int) -> None:
@@ -607,6 +611,8 @@ class Run:
                 "delivered": sum(1 for e in self.radio.trace if e.kind == "deliver"),
                 "dropped": dict(sorted(drops.items())),
             },
+            "frames": dict(sorted(self.on_air.items())),
+            "bytes_on_air": sum(self.on_air.values()) * self.radio.config.frame_bytes,
             "faults": {"scheduled": self.scenario.faults.describe(), "applied": self.marks},
             "warnings": scenario_warnings(self.scenario),
         }
