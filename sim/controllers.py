@@ -287,6 +287,25 @@ def _alive(world: World, robot_id: str) -> Status | None:
     return FAILED("crashed") if world.robots[robot_id].crashed else None
 
 
+class Dwell:
+    """Stay put for `seconds` surveying the spot (§6.2.3, identification by time limit)."""
+
+    def __init__(self, robot: str, seconds: float) -> None:
+        self.robot = robot
+        self.seconds = seconds
+        self.until: float | None = None
+
+    def step(self, world: World) -> Status:
+        if world.robots[self.robot].crashed:
+            return FAILED("crashed")
+        if self.until is None:
+            self.until = world.time + self.seconds
+        if world.time >= self.until:
+            return DONE
+        world.drive(self.robot, (0.0, 0.0))
+        return RUNNING
+
+
 class GoTo:
     """Drive `robot` to `point` around the static obstacles (§5.5.3)."""
 

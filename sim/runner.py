@@ -33,11 +33,13 @@ from demircf.costs import closest_cost, intercept_expected_time
 from demircf.messages import Message
 from demircf.mission import Mission, MissionError, RelInfo, Robot, Task
 from demircf.network import Partition
+from demircf.regions import REGION_TYPE
 from demircf.rough import RoughPlanner
 from demircf.trace import Line, TraceRecorder, header
 from generated.task_fsm import TaskState
 from sim.controllers import Controller, Outcome
 from sim.faults import Arrive, Blackout, Crash, Loss, OnlineTask, Split, Trap
+from sim.mcm import WAYPOINT_TYPE, Coverage, Survey, VisitReport
 from sim.radio import Blackout as RadioBlackout
 from sim.radio import LossWindow, Radio
 from sim.scenario import Scenario, scenario_warnings
@@ -49,7 +51,7 @@ _SETTLED = frozenset({TaskState.ACHIEVED, TaskState.UNACHIEVABLE})
 _REPAIR_PENALTY = 1e6
 """Added to the cost of a REPAIR task for any robot but the damaged one."""
 
-Payload = Message | Discovery
+Payload = Message | Discovery | VisitReport
 Record = dict[str, Any]
 
 
@@ -108,8 +110,15 @@ class Run:
         self.messages: Counter[str] = Counter()
         self.marks: list[dict[str, Any]] = []
         self.frames: list[dict[str, tuple[float, float]]] = []
-        self.released = {t.id for t in scenario.mission.tasks} - scenario.withheld()
+        self.coverage = Coverage(
+            frozenset(t.id for t in scenario.mission.tasks if t.type == WAYPOINT_TYPE)
+        )
+        self.survey = Survey(scenario, self.world, self.coverage) if scenario.mcm.regions else None
+        waypoints = self.survey.waypoint_ids() if self.survey else frozenset()
+        self.released = {t.id for t in scenario.mission.tasks} - scenario.withheld() - waypoints
         self.specs: dict[int, Task] = {t.id: t for t in scenario.mission.tasks}
+        self.achieved_at: dict[int, float] = {}
+        self.frames_sent = 0
         self.pending: dict[str, list[Task]] = {}
         self.heard: dict[str, set[int]] = {}
         self.damaged: set[str] = set()
@@ -152,7 +161,9 @@ class Run:
         )
         late = scenario.late() - self.alive - {robot.id}
         present = [r for r in scenario.mission.robots if r.id not in late]
-        tasks = [self.specs[t] for t in sorted(self.released)]
+        # A robot knows the mission's tasks and the discovered ones, not others' regions.
+        known = sorted(t for t in self.released if self.specs[t].type != REGION_TYPE)
+        tasks = [self.specs[t] for t in known]
         try:
             mission = self._mission(tasks, present)
         except MissionError:
@@ -180,7 +191,9 @@ class Run:
         self.alive.add(robot.id)
         self.radio.attach(robot.id)
         self.pending[robot.id] = []
-        self.heard[robot.id] = set(self.released)
+        self.heard[robot.id] = set(known)
+        if self.survey is not None:
+            self.survey.join(robot.id, self.now)
 
     def _mission(self, tasks: list[Task], robots: Sequence[Robot]) -> Mission:
         mission = self.scenario.mission
@@ -196,6 +209,8 @@ class Run:
         """Closest Cost (Eq. 5.3) from where the robot is now; pushing adds the box's way."""
 
         def cost(task: Task) -> float:
+            if task.type == REGION_TYPE and self.survey is not None:
+                return self.survey.cost(robot, task, self.now)
             here = self.world.position(robot)
             info = task.relinfo
             if task.type == "REPAIR" and info.object != robot:
@@ -292,8 +307,8 @@ class Run:
         self._log({"ev": "fault", "kind": "task", "task": task.id, "type": task.type})
 
     def _new_id(self) -> int:
-        """A task id no mission, operator or discovered task has."""
-        return max(self.specs) + 1
+        """A task id no mission, operator or discovered task has (region ids lie above)."""
+        return max(t for t, task in self.specs.items() if task.type != REGION_TYPE) + 1
 
     def _tell(self, robot: str, task: Task) -> bool:
         """Hand `task` to `robot`'s next tick as an online task, once; True if new to it."""
@@ -345,9 +360,13 @@ class Run:
             for envelope in self.radio.take_inbox(name):
                 if isinstance(envelope.payload, Discovery):
                     self._tell(name, envelope.payload.task)
+                elif isinstance(envelope.payload, VisitReport):
+                    if self.survey is not None:
+                        self.survey.hear(name, envelope.payload)
                 else:
                     out += agent.receive(self.now, envelope.payload)
             news = self._sense(name)
+            out += self._regions(name, agent)
             job = self.jobs.get(name)
             done = job is not None and job.outcome is Outcome.DONE and self._jointly(job.task)
             lost = job is not None and job.reason == "unreachable"
@@ -364,10 +383,45 @@ class Run:
             out += agent.tick(self.now, seen)
             self._send(name, out)
             self._announce(name, news)
+            self._report(name)
             if done and job and job.task in agent.tasks:
                 newly = {t for t, b in agent.tasks.items() if b.state is TaskState.ACHIEVED}
                 if job.task in newly - before:
                     self._count_achieved(name, job.task)
+
+    def _regions(self, name: str, agent: RobotAgent) -> list[Message]:
+        """§6.2.1-6.2.2: the regions `name` cuts now become its online tasks; regions of
+        an older definition it holds are given up, to be bid for after the current ones."""
+        if self.survey is None:
+            return []
+        for task in self.survey.regions(name, agent, self.now):
+            self.specs[task.id] = task
+            self._tell(name, task)
+            self._log({"ev": "region", "robot": name, "task": task.id})
+        out: list[Message] = []
+        for task in self.survey.outdated(name, agent):
+            self._log({"ev": "abandon", "robot": name, "task": task, "reason": "redefined"})
+            self.jobs.pop(name, None)
+            out += agent.abandon_task(self.now, task, back_off=0.0)
+        return out
+
+    def _report(self, name: str) -> None:
+        """A UUV tells the other UUVs what it knows visited (`sim.mcm.VisitReport`)."""
+        if self.survey is None:
+            return
+        periodic = _due_every(self.now, self.scenario.timing.rebroadcast, self.scenario.tick)
+        report = self.survey.report(name, periodic)
+        if report is None:
+            return
+        others = [r for r in self.radio.robots if r != name and r in self.survey.uuvs]
+        if others:
+            self.messages[report.type] += 1
+            self._transmit(name, [(dst, report) for dst in others])
+
+    def _transmit(self, src: str, copies: Sequence[tuple[str, Payload]]) -> None:
+        """One frame on the air."""
+        self.frames_sent += 1
+        self.radio.transmit(src, copies)
 
     def _jointly(self, task: int) -> bool:
         """Spec `JointlyWorked`: a multi-robot task counts as achieved only while reqno
@@ -413,7 +467,7 @@ class Run:
         others = [robot for robot in self.radio.robots if robot != name]
         for task in news:
             self.messages["DISCOVERY"] += 1
-            self.radio.transmit(name, [(dst, Discovery(task)) for dst in others])
+            self._transmit(name, [(dst, Discovery(task)) for dst in others])
 
     def _count_achieved(self, robot: str, task: int) -> None:
         self.achieved_by[robot] += 1
@@ -430,7 +484,7 @@ class Run:
                 {"ev": "send", "src": src, "dst": msg.dst, "type": str(msg.type), "task": msg.task}
             )
         for copies in frames.values():
-            self.radio.transmit(src, copies)
+            self._transmit(src, copies)
 
     def _controllers(self, steps: int) -> None:
         for name in sorted(self.alive):
@@ -460,7 +514,10 @@ class Run:
         rank = team.index(name)
         spec = agent.specs[task]
         self._hand_over(name, spec)
-        controller = controller_for(self.scenario, self.world, name, spec, rank, len(team))
+        if spec.type == REGION_TYPE and self.survey is not None:
+            controller: Controller = self.survey.controller(name, spec)
+        else:
+            controller = controller_for(self.scenario, self.world, name, spec, rank, len(team))
         self.jobs[name] = Job(task, controller)
         self._log({"ev": "controller", "robot": name, "task": task, "status": "start"})
 
@@ -486,8 +543,11 @@ class Run:
                 "reason": job.reason,
             }
         )
+        if job.outcome is Outcome.DONE and self.specs[job.task].type == WAYPOINT_TYPE:
+            self.coverage.visit(job.task, self.now)
         if job.outcome is Outcome.DONE and job.task not in self.truth:
             self.truth.add(job.task)
+            self.achieved_at[job.task] = self.now
             team = self.agents[name].coal | {name}
             self.achievers[job.task] = sorted(team & set(self.jobs))
             caught = self.specs[job.task].relinfo.object
@@ -518,8 +578,11 @@ class Run:
     def _radio_trace(self) -> None:
         for event in self.radio.trace:
             payload = event.payload
-            assert isinstance(payload, Message | Discovery)
-            task = payload.task.id if isinstance(payload, Discovery) else payload.task
+            assert isinstance(payload, Message | Discovery | VisitReport)
+            if isinstance(payload, VisitReport):
+                task = None
+            else:
+                task = payload.task.id if isinstance(payload, Discovery) else payload.task
             record: Record = {
                 "t": round(event.time, 6),
                 "ev": event.kind,
@@ -549,6 +612,8 @@ class Run:
             "path_m": {r: round(world.path_length(r), 4) for r in sorted(world.robots)},
             "achievers": {str(t): self.achievers[t] for t in sorted(self.achievers)},
             "messages": dict(sorted(self.messages.items())),
+            "frames_sent": self.frames_sent,
+            "bytes_sent": self.frames_sent * self.scenario.radio.frame_bytes,
             "copies": {
                 "sent": sum(self.messages.values()),
                 "delivered": sum(1 for e in self.radio.trace if e.kind == "deliver"),
@@ -556,7 +621,34 @@ class Run:
             },
             "faults": {"scheduled": self.scenario.faults.describe(), "applied": self.marks},
             "warnings": scenario_warnings(self.scenario),
+            **self._mcm_summary(),
         }
+
+    def _mcm_summary(self) -> dict[str, Any]:
+        """Table 6.1's figures when the mission has waypoints: M_C (coverage) and M_I
+        (identification of the world's mine-like objects, by the discovered tasks)."""
+        if not self.coverage.waypoints:
+            return {}
+        made = {rule.type for rule in self.scenario.discover}
+        identified = [
+            t
+            for t in self.truth
+            if self.specs[t].type in made and self.specs[t].relinfo.object in self.world.markers
+        ]
+        objects = len(self.world.markers)
+        times = [self.achieved_at[t] for t in identified]
+        mcm: dict[str, Any] = {
+            "variant": self.scenario.mcm.variant,
+            "coverage": self.coverage.summary(),
+            "identification": {
+                "objects": objects,
+                "identified": len(identified),
+                "done_at": max(times) if times and len(identified) == objects else None,
+            },
+        }
+        if self.survey is not None:
+            mcm.update(self.survey.summary())
+        return {"mcm": mcm}
 
 
 def _at(fault: object) -> float | None:

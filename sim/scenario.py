@@ -102,6 +102,25 @@ class DiscoveryRule:
 
 
 @dataclass(frozen=True)
+class McmConfig:
+    """How the Naval MCM survey runs (§6.2, `sim.mcm`).
+
+    Attributes:
+        variant: ``regions``: the mission's VISIT tasks are waypoints that the UUVs cut
+            into REGION tasks (Eq. 6.1, 6.2); ``waypoints``: each VISIT task is a task.
+        dwell: seconds a robot surveys a contact's location to identify it (§6.2.3).
+    """
+
+    variant: str = "waypoints"
+    dwell: float = 0.0
+
+    @property
+    def regions(self) -> bool:
+        """Whether the survey runs by regions."""
+        return self.variant == "regions"
+
+
+@dataclass(frozen=True)
 class Scenario:
     """A loaded scenario; `mission` holds every robot and task, late ones included."""
 
@@ -122,6 +141,7 @@ class Scenario:
     search_deadline: float | None = None
     sensors: Mapping[str, float] = field(default_factory=dict)
     discover: tuple[DiscoveryRule, ...] = ()
+    mcm: McmConfig = field(default_factory=McmConfig)
     faults: FaultSchedule = field(default_factory=FaultSchedule)
     time_limit: float = 600.0
     tick: float = 0.1
@@ -336,6 +356,7 @@ def _scenario(data: Any, source: str, folder: Path) -> Scenario:
             DiscoveryRule(r["sensed"], r["type"], frozenset(r.get("reqcap", ())))
             for r in data.get("discover", [])
         ),
+        mcm=McmConfig(**data.get("mcm", {})),
         faults=FaultSchedule(tuple(faults)),
         time_limit=data.get("time_limit", 600.0),
         tick=data.get("tick", 0.1),
@@ -449,6 +470,11 @@ def _cross_problems(scenario: Scenario) -> list[Problem]:
         if scenario.controller(task.type) == "push" and task.relinfo.object not in boxes:
             message = f"task {task.id} pushes {task.relinfo.object!r}, which is no world box"
             problems.append(Problem(("world", "boxes"), message))
+    if scenario.mcm.regions and not any(
+        task.type == "VISIT" and task.relinfo.location is not None for task in mission.tasks
+    ):
+        message = "the regions variant needs VISIT tasks with a relinfo.location (the waypoints)"
+        problems.append(Problem(("mcm", "variant"), message))
     if not math.isfinite(scenario.time_limit):
         problems.append(Problem(("time_limit",), "must be finite"))
     problems += _limit_problems(scenario)

@@ -1,8 +1,10 @@
 """From an agent's executing task to a controller of `sim.controllers`, by task type.
 
 The scenario maps each task type to one of ``goto``, ``push``, ``carry``, ``cover``,
-``spiral`` and ``intercept``. Members of a coalition pushing one box take lateral offsets
-by their rank in the coalition, so that two robots push side by side (§7.3).
+``spiral`` and ``intercept``; with an ``mcm.dwell``, a robot reaching the object of a
+discovered task surveys it that long (§6.2.3); REGION tasks are `sim.mcm`'s. Members
+of a coalition pushing one box take lateral offsets by their rank in the coalition, so
+that two robots push side by side (§7.3).
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ from sim.controllers import (
     Controller,
     CoverRegion,
     Drop,
+    Dwell,
     GoTo,
     Outcome,
     PickUp,
@@ -125,7 +128,10 @@ def controller_for(
         size = world.divers[info.object].body.fixtures[0].shape.radius
         return Intercept(robot, info.object, 2.0 * (radius + size))
     reach = scenario.reach.get(task.type, radius)
-    return _goto(world, robot, task, reach, radius, rank)
+    goto = _goto(world, robot, task, reach, radius, rank)
+    if scenario.mcm.dwell > 0 and task.type in {rule.type for rule in scenario.discover}:
+        return Chain([goto, Dwell(robot, scenario.mcm.dwell)])  # §6.2.3 survey time
+    return goto
 
 
 def _carry(world: World, robot: str, task: Task) -> Controller:

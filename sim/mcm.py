@@ -1,0 +1,283 @@
+"""The MCM survey by regions in the simulator (thesis §6.2.1-6.2.3, §6.3 scenarios 1-3).
+
+With ``mcm: {variant: regions}`` the mission's VISIT tasks are not handed to the robots
+as tasks: they are the survey's known waypoints. Each UUV (a robot with the waypoints'
+capabilities) keeps what it knows visited and, when it has reason to, cuts the
+waypoints it believes unvisited into REGION tasks (`demircf.regions.define`, Eq. 6.1),
+one per UUV it believes active, and hands them to its agent as online tasks, which the
+agents auction like any other. Reasons to cut anew (§6.2.2, §6.3): the first time, once
+a beacon period has passed; a change in the UUVs it believes active (one suspected
+crashed, one heard again or for the first time, such as a late arrival); and news of
+many visited waypoints at once (scenario 3's late UUV4 once it hears them). A region of
+an older definition is bid for only after every current one, and a UUV executing one
+gives it up when a newer definition reaches it.
+
+A UUV executing a region visits its waypoints in Eq. 6.2 order, skipping those it
+knows visited, and tells the other UUVs what it knows visited in a `VisitReport` frame
+after each visit and every `rebroadcast` period (bucket-brigade style, §6.2.2). With a
+`dwell`, a robot identifying a contact surveys its location for that long (§6.2.3).
+`Coverage` measures both variants alike for Table 6.1.
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+from collections import Counter
+from dataclasses import dataclass, field
+from typing import Any
+
+from demircf.agent import RobotAgent
+from demircf.mission import Task
+from demircf.regions import (
+    RegionNames,
+    define,
+    members,
+    next_waypoint,
+    region_cost,
+    region_task,
+)
+from generated.task_fsm import TaskState
+from sim.controllers import DONE, RUNNING, GoTo, Outcome, Status
+from sim.scenario import Scenario
+from sim.world import World
+
+Point = tuple[float, float]
+
+WAYPOINT_TYPE = "VISIT"
+"""The mission's task type whose tasks are the survey's waypoints."""
+
+SUPERSEDED = 1e6
+"""Added to a robot's bid for a region of an older definition than the newest it knows."""
+
+NEWS = 0.1
+"""A report naming at least this share of the waypoints as visited news to a UUV makes it
+cut its regions anew (§6.3 scenario 3)."""
+
+_OPEN = frozenset({TaskState.AVAILABLE, TaskState.UNCERTAIN})
+_HELD = frozenset({TaskState.AWARDED, TaskState.SELF_INEXEC_WAIT_SYNC, TaskState.SELF_INEXEC})
+
+
+@dataclass(frozen=True)
+class VisitReport:
+    """A radio frame naming the waypoints its sender knows visited (a bitmap on the air)."""
+
+    visited: frozenset[int]
+
+    @property
+    def type(self) -> str:
+        """The frame's name in traces and message counts."""
+        return "VISITED"
+
+
+@dataclass
+class Coverage:
+    """Truth of the survey for Table 6.1: first visits and visits of every waypoint."""
+
+    waypoints: frozenset[int]
+    first: dict[int, float] = field(default_factory=dict)
+    visits: Counter[int] = field(default_factory=Counter)
+
+    def visit(self, waypoint: int, now: float) -> None:
+        """A UUV reached `waypoint`, which it set out to visit, at `now`."""
+        self.first.setdefault(waypoint, now)
+        self.visits[waypoint] += 1
+
+    def summary(self) -> dict[str, Any]:
+        """M_C figures: completion, its time, mean first visit, visits per waypoint."""
+        counts = [self.visits[w] for w in sorted(self.waypoints)]
+        complete = self.waypoints <= set(self.first)
+        return {
+            "waypoints": len(self.waypoints),
+            "visited": len(set(self.first) & self.waypoints),
+            "done_at": max(self.first.values()) if complete and self.first else None,
+            "first_visit_mean": statistics.fmean(self.first.values()) if self.first else None,
+            "visits_mean": statistics.fmean(counts) if counts else 0.0,
+            "visits_std": statistics.pstdev(counts) if counts else 0.0,
+        }
+
+
+@dataclass
+class _Knowledge:
+    """What one UUV knows of the survey and when it last cut regions."""
+
+    visited: set[int] = field(default_factory=set)
+    team: tuple[str, ...] = ()
+    second: int = -1
+    due: bool = True
+    report: bool = False
+    joined: float = 0.0
+    newest: int = -1
+
+
+class Survey:
+    """The region variant of one run: every UUV's knowledge, regions and controllers."""
+
+    def __init__(self, scenario: Scenario, world: World, coverage: Coverage) -> None:
+        mission = scenario.mission
+        tasks = [t for t in mission.tasks if t.type == WAYPOINT_TYPE]
+        self.points: dict[int, Point] = {
+            t.id: t.relinfo.location for t in tasks if t.relinfo.location is not None
+        }
+        self.reqcap = frozenset().union(*(t.reqcap for t in tasks))
+        self.uuvs = tuple(r.id for r in mission.robots if self.reqcap <= r.capabilities)
+        self.names = RegionNames(len(self.points), max(1, len(self.uuvs)))
+        self.reach = scenario.reach.get(WAYPOINT_TYPE, scenario.body("").radius)
+        self.settle = scenario.timing.beacon or scenario.timing.heartbeat
+        self.world = world
+        self.coverage = coverage
+        self.known: dict[str, _Knowledge] = {}
+        self.defined = 0
+        self._costs: dict[tuple[str, int], tuple[float, float]] = {}
+
+    def waypoint_ids(self) -> frozenset[int]:
+        """The mission tasks that are waypoints, not tasks, in this variant."""
+        return frozenset(self.points)
+
+    def join(self, robot: str, now: float) -> None:
+        """`robot` starts (or arrives) knowing no waypoint visited."""
+        if robot in self.uuvs:
+            self.known[robot] = _Knowledge(joined=now)
+
+    # ---- cutting regions (§6.2.1, Eq. 6.1) ----
+
+    def regions(self, robot: str, agent: RobotAgent, now: float) -> list[Task]:
+        """The REGION tasks `robot` defines now, if it has reason to (module docstring)."""
+        me = self.known.get(robot)
+        if me is None:
+            return []
+        me.newest = max(
+            (self.names.epoch(t) for t in agent.specs if self.names.is_region(t)), default=-1
+        )
+        team = self._team(robot, agent)
+        if me.team and team != me.team:
+            me.due = True
+        second = math.floor(now)
+        if not me.due or now < me.joined + self.settle or second <= me.second:
+            return []
+        me.due, me.team, me.second = False, team, second
+        unvisited = {w: p for w, p in self.points.items() if w not in me.visited}
+        if not unvisited:
+            return []
+        positions = {r: self.world.position(r) for r in team}
+        cut = define(team, positions, unvisited)
+        self.defined += 1
+        return [
+            region_task(
+                self.names.id(second, len(me.visited), self.uuvs.index(owner)),
+                waypoints,
+                self.points,
+                self.reqcap,
+            )
+            for owner, waypoints in cut.items()
+        ]
+
+    def _team(self, robot: str, agent: RobotAgent) -> tuple[str, ...]:
+        """The UUVs `robot` believes active: itself and those heard and not believed failed."""
+        failed = agent.failed()
+        return tuple(
+            r
+            for r in self.uuvs
+            if r == robot or (r in agent.robots and agent.robots[r].heard > 0 and r not in failed)
+        )
+
+    def outdated(self, robot: str, agent: RobotAgent) -> list[int]:
+        """Regions of an older definition that `robot` holds while a region of the newest
+        one is open to bids: to give up for it (§6.2.2). With none open, an old region
+        is the clean-up of what the newer ones left, and the robot keeps it."""
+        me = self.known.get(robot)
+        if me is None:
+            return []
+        regions = [
+            (t, belief.state)
+            for t, belief in sorted(agent.tasks.items())
+            if self.names.is_region(t)
+        ]
+        if not any(self.names.epoch(t) == me.newest and s in _OPEN for t, s in regions):
+            return []
+        return [t for t, s in regions if s in _HELD and self.names.epoch(t) < me.newest]
+
+    # ---- bids and execution (§6.2.2, Eq. 6.2, Table 6.2) ----
+
+    def cost(self, robot: str, task: Task, now: float) -> float:
+        """The robot's bid for a region: distance to its interest point, after every
+        current region when the region is of an older definition."""
+        if robot not in self.known:
+            return math.inf  # not a UUV: it cannot survey
+        key = (robot, task.id)
+        cached = self._costs.get(key)
+        if cached is not None and cached[0] == now:
+            return cached[1]
+        me = self.known[robot]
+        left = [self.points[w] for w in members(task) if w not in me.visited]
+        value = region_cost(self.world.position(robot), left)
+        if self.names.epoch(task.id) < me.newest:
+            value += SUPERSEDED
+        self._costs[key] = (now, value)
+        return value
+
+    def controller(self, robot: str, task: Task) -> SurveyRegion:
+        """The controller that makes `robot` visit the waypoints of region `task`."""
+        return SurveyRegion(self, robot, members(task))
+
+    def visit(self, robot: str, waypoint: int, now: float) -> None:
+        """`robot` reached `waypoint`: it knows it visited, and will tell the others."""
+        self.coverage.visit(waypoint, now)
+        me = self.known[robot]
+        me.visited.add(waypoint)
+        me.report = True
+
+    # ---- visit reports (§6.2.2, bucket brigade) ----
+
+    def report(self, robot: str, periodic: bool) -> VisitReport | None:
+        """The report `robot` sends now: after a visit, or every period when it knows any."""
+        me = self.known.get(robot)
+        if me is None or not me.visited or not (me.report or periodic):
+            return None
+        me.report = False
+        return VisitReport(frozenset(me.visited))
+
+    def hear(self, robot: str, report: VisitReport) -> None:
+        """`robot` learns the visited waypoints of `report`; much news makes it cut anew."""
+        me = self.known.get(robot)
+        if me is None:
+            return
+        news = report.visited - me.visited
+        me.visited |= news
+        if len(news) >= max(1, math.ceil(NEWS * len(self.points))):
+            me.due = True
+
+    def summary(self) -> dict[str, Any]:
+        """How many times regions were cut, and the regions-specific figures."""
+        return {"definitions": self.defined}
+
+
+class SurveyRegion:
+    """Visit the waypoints of one region in Eq. 6.2 order, skipping those known visited;
+    done when none is left (§6.2.2)."""
+
+    def __init__(self, survey: Survey, robot: str, waypoints: tuple[int, ...]) -> None:
+        self.survey = survey
+        self.robot = robot
+        self.waypoints = list(waypoints)
+        self.target: int | None = None
+        self.leg: GoTo | None = None
+
+    def step(self, world: World) -> Status:
+        known = self.survey.known[self.robot].visited
+        if self.target is not None and self.target in known:
+            self.target = self.leg = None
+        if self.target is None:
+            left = [w for w in self.waypoints if w not in known]
+            if not left:
+                return DONE
+            points = [self.survey.points[w] for w in left]
+            self.target = left[next_waypoint(world.position(self.robot), points)]
+            self.leg = GoTo(self.robot, self.survey.points[self.target], self.survey.reach)
+        assert self.leg is not None
+        status = self.leg.step(world)
+        if status.outcome is Outcome.DONE:
+            self.survey.visit(self.robot, self.target, world.time)
+            self.target = self.leg = None
+            return RUNNING
+        return status
