@@ -216,9 +216,29 @@ class Survey:
         self._costs[key] = (now, value)
         return value
 
-    def controller(self, robot: str, task: Task) -> SurveyRegion:
+    def controller(self, robot: str, agent: RobotAgent, task: Task) -> SurveyRegion:
         """The controller that makes `robot` visit the waypoints of region `task`."""
-        return SurveyRegion(self, robot, members(task))
+        return SurveyRegion(self, robot, agent, task.id, members(task))
+
+    def claimed(self, robot: str, agent: RobotAgent, task: int) -> set[int]:
+        """Waypoints of the regions `robot` believes others execute that outrank its own
+        region `task` (a newer definition, or the same one and a smaller id): it leaves
+        them to those robots, so that overlapping regions are not surveyed twice."""
+        mine = self.names.epoch(task)
+        found: set[int] = set()
+        for other, belief in agent.tasks.items():
+            owner = belief.owner
+            if (
+                belief.state is not TaskState.OTHERS_INEXEC
+                or owner is None
+                or other == task
+                or not self.names.is_region(other)
+            ):
+                continue
+            theirs = self.names.epoch(other)
+            if theirs > mine or (theirs == mine and owner < robot):
+                found.update(members(agent.specs[other]))
+        return found
 
     def visit(self, robot: str, waypoint: int, now: float) -> None:
         """`robot` reached `waypoint`: it knows it visited, and will tell the others."""
@@ -253,12 +273,22 @@ class Survey:
 
 
 class SurveyRegion:
-    """Visit the waypoints of one region in Eq. 6.2 order, skipping those known visited;
-    done when none is left (§6.2.2)."""
+    """Visit the waypoints of one region in Eq. 6.2 order, skipping those known visited
+    and those of outranking regions others execute (`Survey.claimed`); done when none is
+    left (§6.2.2)."""
 
-    def __init__(self, survey: Survey, robot: str, waypoints: tuple[int, ...]) -> None:
+    def __init__(
+        self,
+        survey: Survey,
+        robot: str,
+        agent: RobotAgent,
+        task: int,
+        waypoints: tuple[int, ...],
+    ) -> None:
         self.survey = survey
         self.robot = robot
+        self.agent = agent
+        self.task = task
         self.waypoints = list(waypoints)
         self.target: int | None = None
         self.leg: GoTo | None = None
@@ -268,7 +298,8 @@ class SurveyRegion:
         if self.target is not None and self.target in known:
             self.target = self.leg = None
         if self.target is None:
-            left = [w for w in self.waypoints if w not in known]
+            skip = known | self.survey.claimed(self.robot, self.agent, self.task)
+            left = [w for w in self.waypoints if w not in skip]
             if not left:
                 return DONE
             points = [self.survey.points[w] for w in left]

@@ -307,8 +307,12 @@ class Run:
         self._log({"ev": "fault", "kind": "task", "task": task.id, "type": task.type})
 
     def _new_id(self) -> int:
-        """A task id no mission, operator or discovered task has (region ids lie above)."""
-        return max(t for t, task in self.specs.items() if task.type != REGION_TYPE) + 1
+        """A task id no mission, operator or discovered task has (region ids lie above),
+        nor one sensed this tick and not yet told (two objects sensed at once)."""
+        ids = [t for t, task in self.specs.items() if task.type != REGION_TYPE]
+        if self.sensing is not None:
+            ids += [task.id for task in self.sensing.tasks.values()]
+        return max(ids) + 1
 
     def _tell(self, robot: str, task: Task) -> bool:
         """Hand `task` to `robot`'s next tick as an online task, once; True if new to it."""
@@ -515,7 +519,7 @@ class Run:
         spec = agent.specs[task]
         self._hand_over(name, spec)
         if spec.type == REGION_TYPE and self.survey is not None:
-            controller: Controller = self.survey.controller(name, spec)
+            controller: Controller = self.survey.controller(name, agent, spec)
         else:
             controller = controller_for(self.scenario, self.world, name, spec, rank, len(team))
         self.jobs[name] = Job(task, controller)
@@ -559,7 +563,9 @@ class Run:
 
     def _complete(self) -> bool:
         """Every released task is achieved or unachievable and every live robot believes
-        so, at least one task was achieved, and no task, release or arrival is to come."""
+        so, at least one task was achieved, and no task, release or arrival is to come.
+        A region no live UUV knows of (one a UUV cut and crashed before telling) is no
+        task of the team's."""
         if not self.alive or not self.truth:
             return False
         coming = self.scenario.faults.of(OnlineTask) + self.scenario.faults.of(Arrive)
@@ -567,6 +573,10 @@ class Run:
             return False
         for task in self.released:
             beliefs = [self.agents[r].tasks.get(task) for r in self.alive]
+            if self.survey is not None and self.specs[task].type == REGION_TYPE:
+                uuvs = self.alive & set(self.survey.uuvs)
+                if all(task not in self.agents[r].tasks for r in uuvs):
+                    continue
             if any(b is None or b.state not in _SETTLED for b in beliefs):
                 return False
             if task not in self.truth and task not in self.unreachable:
