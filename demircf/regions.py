@@ -83,6 +83,8 @@ def define(
         others = [positions[other] for other in team[index + 1 :]]
         points = [unvisited[w] for w in left]
         first = mcm_regions(positions[robot], np.reshape(others, (-1, 2)), points)[0]
+        if len(first) == 0:
+            continue  # fewer waypoints than UUVs: the later ones take them
         regions[robot] = tuple(left[i] for i in first)
         taken = set(regions[robot])
         left = [w for w in left if w not in taken]

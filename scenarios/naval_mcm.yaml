@@ -1,10 +1,15 @@
 # Naval mine countermeasures (§6.2-6.3, Figures 6.2-6.4)
-# World units are feet. UUVs visit the known waypoints (VISIT, side-scan sonar) and
-# detect mine-like objects within 30 ft without identifying them; each contact becomes
-# an online IDENTIFY task (the `discover` rules, §4.2) that the UUV broadcasts and the
-# crawlers execute with their cameras (20 ft; a crawler's camera also finds mines by
-# itself, §6.2.3). Mine positions are unknown to the robots. UUV3 fails and UUV4 is
-# released late from the deployment area (scenario 3, Figure 6.4). Positions are ours.
+# World units are feet. The VISIT tasks are the known waypoints: with `mcm: {variant:
+# regions}` (§6.2.1-6.2.2) each UUV (side-scan sonar) cuts the waypoints it believes
+# unvisited into one REGION task per UUV it believes active (Eq. 6.1), the regions are
+# auctioned, and a UUV visits its region's waypoints in Eq. 6.2 order; a UUV crash or
+# arrival makes them cut anew. `variant: waypoints` makes each VISIT a task instead.
+# UUVs detect mine-like objects within 30 ft without identifying them; each contact
+# becomes an online IDENTIFY task (the `discover` rules, §4.2) that the UUV broadcasts
+# and the crawlers execute with their cameras (20 ft; a crawler's camera also finds
+# mines by itself), surveying each location for `dwell` seconds (§6.2.3). Mine
+# positions are unknown to the robots. UUV3 fails and UUV4 is released late from the
+# deployment area (scenario 3, Figure 6.4). Positions are ours.
 # With --loss 1 nothing is communicated: every UUV visits every waypoint and the
 # crawlers identify only what their own cameras see, so the mission cannot complete.
 scenario: 1
@@ -168,11 +173,13 @@ discover:
   - {sensed: contact, type: IDENTIFY, reqcap: [CAMERA]}
   - {sensed: mine, type: IDENTIFY, reqcap: [CAMERA]}
   - {sensed: mine_like, type: IDENTIFY, reqcap: [CAMERA]}
+mcm: {variant: regions, dwell: 10}
 bodies: {radius: 1.0, max_force: 4.0, mass: 1.0, sensor_range: 30}
-# One task per waypoint makes every robot re-broadcast over a hundred ACHIEVED copies
-# every `rebroadcast` seconds (§4.8.2); the thesis's 9600-baud radio with 1 KiB buffers
-# drops most of them (which is why §6.2.1 negotiates regions instead), so this radio is
-# faster and buffers more.
+# One task per waypoint (`variant: waypoints`) makes every robot re-broadcast over a
+# hundred ACHIEVED copies every `rebroadcast` seconds (§4.8.2); the thesis's 9600-baud
+# radio with 1 KiB buffers drops most of them (which is why §6.2.1 negotiates regions
+# instead), so this radio is faster and buffers more. bench/mcm_loss.py --radio thesis
+# runs the regions at 9600 baud with 1 KiB buffers.
 radio: {range_m: 150, loss: 0.0, latency: 0.02, baud: 38400, frame_bytes: 32, buffer_bytes: 8192}
 timing: {silence: 10, holder_timeout: 12, beacon: 2, rebroadcast: 10}
 faults:

@@ -77,11 +77,13 @@ class Coverage:
     waypoints: frozenset[int]
     first: dict[int, float] = field(default_factory=dict)
     visits: Counter[int] = field(default_factory=Counter)
+    by_robot: Counter[str] = field(default_factory=Counter)
 
-    def visit(self, waypoint: int, now: float) -> None:
-        """A UUV reached `waypoint`, which it set out to visit, at `now`."""
+    def visit(self, robot: str, waypoint: int, now: float) -> None:
+        """`robot` reached `waypoint`, which it set out to visit, at `now`."""
         self.first.setdefault(waypoint, now)
         self.visits[waypoint] += 1
+        self.by_robot[robot] += 1
 
     def summary(self) -> dict[str, Any]:
         """M_C figures: completion, its time, mean first visit, visits per waypoint."""
@@ -94,6 +96,7 @@ class Coverage:
             "first_visit_mean": statistics.fmean(self.first.values()) if self.first else None,
             "visits_mean": statistics.fmean(counts) if counts else 0.0,
             "visits_std": statistics.pstdev(counts) if counts else 0.0,
+            "visits_by_robot": dict(sorted(self.by_robot.items())),
         }
 
 
@@ -242,7 +245,7 @@ class Survey:
 
     def visit(self, robot: str, waypoint: int, now: float) -> None:
         """`robot` reached `waypoint`: it knows it visited, and will tell the others."""
-        self.coverage.visit(waypoint, now)
+        self.coverage.visit(robot, waypoint, now)
         me = self.known[robot]
         me.visited.add(waypoint)
         me.report = True

@@ -548,7 +548,7 @@ class Run:
             }
         )
         if job.outcome is Outcome.DONE and self.specs[job.task].type == WAYPOINT_TYPE:
-            self.coverage.visit(job.task, self.now)
+            self.coverage.visit(name, job.task, self.now)
         if job.outcome is Outcome.DONE and job.task not in self.truth:
             self.truth.add(job.task)
             self.achieved_at[job.task] = self.now

@@ -235,3 +235,12 @@ def test_a_run_with_no_task_achieved_never_completes(tmp_path: Path) -> None:
     summary = run_scenario(load_scenario(_write(tmp_path, only)), 1).summary
     assert summary["tasks_unachievable"] == [0]
     assert not summary["completed"] and summary["tasks_achieved"] == 0
+
+
+def test_mcm_variant_must_be_known_and_regions_need_waypoints(tmp_path: Path) -> None:
+    message = _error(tmp_path, S1 + "mcm: {variant: region}\n")
+    assert message.startswith(str(tmp_path / "bad.yaml") + ":")
+    assert ": mcm.variant: 'region' is not one of ['regions', 'waypoints']" in message
+    message = _error(tmp_path, HEAVY + "mcm: {variant: regions}\n")
+    assert ": mcm.variant: the regions variant needs VISIT tasks" in message
+    assert ": mcm.dwell: " in _error(tmp_path, S1 + "mcm: {dwell: -1}\n")

@@ -8,7 +8,8 @@ from collections import Counter
 from dataclasses import replace
 from pathlib import Path
 
-from sim.runner import Result, run_scenario
+from demircf.regions import REGION_BASE, members
+from sim.runner import Result, Run, run_scenario
 from sim.scenario import load_scenario
 
 SCENARIOS = Path(__file__).parent.parent / "scenarios"
@@ -38,36 +39,90 @@ def _discoveries(result: Result) -> dict[int, list[str]]:
     return found
 
 
-def test_mcm_uuvs_cover_the_waypoints_and_crawlers_identify_the_contacts() -> None:
-    result = _run("naval_mcm_ci")
+def _region_cuts(run: Run, result: Result) -> list[tuple[float, str, set[int], set[int]]]:
+    """Each cut of regions: when, by whom, the UUV slots it made regions for, and the
+    waypoints they hold."""
+    assert run.survey is not None
+    cuts: dict[tuple[float, str], tuple[set[int], set[int]]] = {}
+    for record in result.trace:
+        if record["ev"] == "region":
+            slots, waypoints = cuts.setdefault((record["t"], record["robot"]), (set(), set()))
+            slots.add((record["task"] - REGION_BASE) % run.survey.names.slots)
+            waypoints.update(members(run.specs[record["task"]]))
+    return [(t, robot, *cut) for (t, robot), cut in cuts.items()]
+
+
+def test_mcm_regions_are_cut_anew_after_the_crash_and_the_arrival() -> None:
+    """§6.3 scenario 3 by regions: UUV3 fails, the others cut the unvisited waypoints
+    among themselves; UUV4 arrives, they cut them again with it, and UUV4 cuts its own
+    regions once it has heard which waypoints are visited. Every waypoint is visited,
+    about once, and the crawlers identify every contact, surveying each for the dwell."""
+    scenario = load_scenario(SCENARIOS / "naval_mcm_ci.yaml")
+    run = Run(scenario, seed=1)
+    result = run.run()
     summary = result.summary
-    mission = load_scenario(SCENARIOS / "naval_mcm_ci.yaml").mission
-    found = _discoveries(result)
-    assert summary["completed"] and summary["tasks_achieved"] == summary["tasks_total"]
-    assert summary["tasks_total"] == len(mission.tasks) + len(result.world.markers)
-    assert len(found) == len(result.world.markers)
-    assert all(summary["achievers"][str(t)][0].startswith("CR") for t in found)
-    relayed = [t for t in found if not any(robot.startswith("CR") for robot in found[t])]
-    assert relayed  # crawlers identified contacts only UUVs sensed: told over the radio
+    assert run.survey is not None
+    uuv3, uuv4 = (run.survey.uuvs.index(u) for u in ("UUV3", "UUV4"))
+    assert summary["completed"] and summary["tasks_achieved"] >= 3
+    mcm = summary["mcm"]
+    assert mcm["coverage"]["visited"] == mcm["coverage"]["waypoints"] == 25
+    assert mcm["coverage"]["visits_mean"] <= 1.1
+    assert mcm["identification"]["identified"] == mcm["identification"]["objects"] == 7
     crash, arrive = summary["faults"]["applied"]
     assert crash["robot"] == "UUV3" and arrive["robot"] == "UUV4"
-    if crash["executing"] is not None:  # struck while working: another robot redid it
-        assert summary["achievers"][str(crash["executing"])] != ["UUV3"]
-    assert _done_by(result)["UUV4"] > 0
+    cuts = _region_cuts(run, result)
+    first = [cut for cut in cuts if cut[0] < crash["t"]]
+    assert first and all(slots == {0, 1, 2} for _, _, slots, _ in first)
+    after_crash = [c for c in cuts if crash["t"] < c[0] < arrive["t"] and c[1] != "UUV3"]
+    assert after_crash and all(uuv3 not in slots for _, _, slots, _ in after_crash)
+    with_uuv4 = [c for c in cuts if c[0] >= arrive["t"] and uuv4 in c[2] and c[1] != "UUV4"]
+    assert with_uuv4  # the others heard UUV4 arrive and made it a region
+    own = [c for c in cuts if c[1] == "UUV4"]
+    visited_before = {w for w, t in run.coverage.first.items() if t < arrive["t"]}
+    assert own and all(
+        len(waypoints & visited_before) < len(visited_before) for *_, waypoints in own
+    )
+    assert mcm["coverage"]["visits_by_robot"]["UUV4"] > 0
+    found = _discoveries(result)
+    relayed = [t for t in found if not any(robot.startswith("CR") for robot in found[t])]
+    assert relayed  # crawlers identified contacts only UUVs sensed: told over the radio
+    started = {
+        (r["robot"], r["task"]): r["t"]
+        for r in result.trace
+        if r["ev"] == "controller" and r["status"] == "start"
+    }
+    for record in result.trace:
+        if record["ev"] == "controller" and record["status"] == "done" and record["task"] in found:
+            assert record["t"] - started[record["robot"], record["task"]] >= scenario.mcm.dwell
+
+
+def test_mcm_waypoint_variant_makes_each_waypoint_a_task() -> None:
+    """The per-waypoint variant, kept for comparison: one VISIT task per waypoint."""
+    scenario = load_scenario(SCENARIOS / "naval_mcm_ci.yaml")
+    scenario = replace(scenario, mcm=replace(scenario.mcm, variant="waypoints"))
+    result = run_scenario(scenario, seed=1)
+    summary = result.summary
+    found = _discoveries(result)
+    assert summary["completed"] and summary["tasks_achieved"] == summary["tasks_total"]
+    assert summary["tasks_total"] == len(scenario.mission.tasks) + len(result.world.markers)
+    assert all(summary["achievers"][str(t)][0].startswith("CR") for t in found)
+    assert summary["mcm"]["coverage"]["visited"] == 25
+    assert not any(record["ev"] == "region" for record in result.trace)
 
 
 def test_mcm_without_communication_every_uuv_covers_everything_and_the_mission_fails() -> None:
-    """§6.3, loss rate 1: each UUV searches the full area; crawlers identify only what
-    their own cameras see, so the identification mission and the mission stay open."""
+    """§6.3, loss rate 1: each UUV cuts one region of every waypoint and searches the
+    full area; crawlers identify only what their own cameras see, so the identification
+    mission and the mission stay open."""
     result = _run("naval_mcm_ci", loss=1.0, time_limit=250)
     summary = result.summary
-    waypoints = len(load_scenario(SCENARIOS / "naval_mcm_ci.yaml").mission.tasks)
-    done = _done_by(result)
+    coverage = summary["mcm"]["coverage"]
     assert not summary["completed"]
-    assert all(done[uuv] == waypoints for uuv in ("UUV1", "UUV2", "UUV4"))
+    assert all(coverage["visits_by_robot"][uuv] == 25 for uuv in ("UUV1", "UUV2", "UUV4"))
     found = _discoveries(result)
     identified = [t for t in found if str(t) in summary["achievers"]]
     assert 0 < len(identified) < len(result.world.markers)
+    assert summary["mcm"]["identification"]["identified"] == len(identified)
     assert all(any(robot.startswith("CR") for robot in found[t]) for t in identified)  # §6.2.3
     assert summary["copies"]["delivered"] == 0
 

@@ -1,0 +1,65 @@
+"""MCM regions (§6.2.1-6.2.2, Eq. 6.1/6.2): how they are cut, named, described, walked."""
+
+from __future__ import annotations
+
+from demircf.regions import (
+    REGION_TYPE,
+    RegionNames,
+    define,
+    members,
+    next_waypoint,
+    region_cost,
+    region_task,
+)
+
+GRID = {i: (float(10 * (i % 5)), float(10 * (i // 5))) for i in range(25)}
+
+
+def test_regions_partition_the_unvisited_waypoints_in_near_equal_shares() -> None:
+    positions = {"U1": (0.0, 0.0), "U2": (40.0, 0.0), "U3": (20.0, 40.0)}
+    cut = define(("U1", "U2", "U3"), positions, GRID)
+    parts = list(cut.values())
+    assert sorted(w for part in parts for w in part) == sorted(GRID)
+    assert sorted(len(part) for part in parts) == [8, 8, 9]
+    assert 0 in cut["U1"] and 4 in cut["U2"] and 22 in cut["U3"]  # each its nearest corner
+
+
+def test_anyone_with_the_same_knowledge_cuts_the_same_regions() -> None:
+    positions = {"U1": (3.0, 1.0), "U2": (5.0, 1.0)}
+    unvisited = {w: p for w, p in GRID.items() if w % 3}
+    assert define(("U1", "U2"), positions, unvisited) == define(
+        ("U1", "U2"), dict(reversed(positions.items())), dict(reversed(unvisited.items()))
+    )
+
+
+def test_a_lone_uuv_takes_every_waypoint_and_fewer_waypoints_than_uuvs_leave_some_none() -> None:
+    assert define(("U1",), {"U1": (0.0, 0.0)}, GRID) == {"U1": tuple(sorted(GRID))}
+    positions = {"U1": (0.0, 0.0), "U2": (1.0, 0.0), "U3": (2.0, 0.0)}
+    cut = define(("U1", "U2", "U3"), positions, {7: GRID[7]})
+    assert list(cut.values()) == [(7,)]
+
+
+def test_region_ids_rank_newer_and_better_informed_definitions_higher() -> None:
+    names = RegionNames(waypoints=121, slots=4)
+    early, informed, later = names.id(10, 5, 3), names.id(10, 40, 0), names.id(11, 0, 0)
+    assert names.epoch(early) < names.epoch(informed) < names.epoch(later)
+    assert names.visited(informed) == 40 and (informed - names.base) % names.slots == 0
+    assert names.is_region(early) and not names.is_region(120)
+
+
+def test_a_region_task_names_its_waypoints_and_bids_by_its_interest_point() -> None:
+    task = region_task(names_id := 1_000_123, (3, 8, 13), GRID, frozenset({"SONAR"}))
+    assert task.id == names_id and task.type == REGION_TYPE and task.reqcap == {"SONAR"}
+    assert members(task) == (3, 8, 13)
+    assert task.relinfo.location == (30.0, 10.0)
+    points = [GRID[w] for w in members(task)]
+    assert region_cost((30.0, -5.0), points) == 5.0  # the nearer end: its first waypoint
+    assert region_cost((0.0, 0.0), []) == 0.0
+
+
+def test_the_walk_leans_toward_a_boundary_waypoint() -> None:
+    """Eq. 6.2 with alpha 2/3: of two waypoints equally near, the robot goes first to
+    the one nearer an end of the region, so that its diameter is travelled once."""
+    row = [(0.0, 0.0), (10.0, 0.0), (20.0, 0.0), (30.0, 0.0), (50.0, 0.0)]
+    assert next_waypoint((15.0, 0.0), row) == 1
+    assert next_waypoint((0.0, 0.0), row) == 0
