@@ -1,0 +1,384 @@
+"""Reproduce Table 6.1 of the thesis (§6.3): the Naval MCM under message loss.
+
+Each run is `scenarios/naval_mcm.yaml` (121 waypoints surveyed by regions, 3 UUVs, 2
+crawlers, UUV3 failing and UUV4 arriving late) in the Box2D simulator with the radio's
+base loss set to each rate, for several seeds, with the scenario's radio and with the
+thesis's (9600 baud, 1 KiB buffers). From each run's summary (`sim.mcm`, the `mcm`
+block): M_C (coverage) and M_I (identification) completion in %, their completion
+times, the mean first-visit time of the waypoints, visits per waypoint, and the copies,
+frames and bytes sent. The report gives mean and standard deviation per loss rate
+beside the thesis's numbers, with the times also as ratios to the time at loss 0 (the
+thesis ran ALWSE-MC, whose vehicles and clock are not ours), a plot, and `--json`.
+
+    .venv/bin/python bench/mcm_loss.py [--quick] [--seeds N] [--losses 0,0.5,1]
+        [--radio scenario|thesis|both] [--variant regions|waypoints] [--jobs J]
+        [--out DIR] [--json FILE] [--no-progress]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import shlex
+import statistics
+import sys
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass, replace
+from pathlib import Path
+from typing import Any
+
+from demircf.mission import MissionError
+from sim.pool import run_all
+from sim.runner import run_scenario
+from sim.scenario import load_scenario
+
+ROOT = Path(__file__).resolve().parents[1]
+RESULTS = ROOT / "docs" / "results"
+SCENARIO = ROOT / "scenarios" / "naval_mcm.yaml"
+QUICK_SCENARIO = ROOT / "scenarios" / "naval_mcm_ci.yaml"
+LOSSES = (0.0, 0.25, 0.5, 0.75, 1.0)
+RADIOS = ("scenario", "thesis")
+THESIS_RADIO = {"baud": 9600.0, "buffer_bytes": 1024}
+"""The thesis's Khepera radio (§5.5.4): 9600 baud, 1 KiB buffers."""
+MAX_JOBS = 2
+
+THESIS: dict[str, tuple[tuple[float, float] | None, ...]] = {
+    "mc_pct": ((100.0, 0.0), (100.0, 0.0), (100.0, 0.0), (100.0, 0.0), (100.0, 0.0)),
+    "mi_pct": ((100.0, 0.0), (100.0, 0.0), (100.0, 0.0), (100.0, 0.0), (12.8, 4.1)),
+    "mc_time": ((3349.4, 60.5), (3683.2, 167.1), (4909.0, 430.1), (5141.2, 938.1), (6304.2, 139.0)),
+    "mi_time": ((2852.8, 35.3), (3227.6, 205.3), (4205.0, 836.9), (5021.2, 692.7), None),
+    "first_visit": (
+        (1380.1, 6.1),
+        (1390.0, 16.3),
+        (1922.0, 92.8),
+        (2256.6, 334.5),
+        (2936.0, 104.5),
+    ),
+    "visits": ((1.0, 0.0), (1.0, 0.0), (1.01, 0.01), (1.09, 0.04), (3.0, 0.0)),
+}
+"""Table 6.1 (mean, std over 10 runs) at the loss rates of `LOSSES`; None: N/A."""
+
+ROWS = (
+    ("mc_pct", "M_C comp. (%)"),
+    ("mi_pct", "M_I comp. (%)"),
+    ("mc_time", "M_C comp. time (s)"),
+    ("mc_ratio", "M_C comp. time / at loss 0"),
+    ("mi_time", "M_I comp. time (s)"),
+    ("mi_ratio", "M_I comp. time / at loss 0"),
+    ("first_visit", "(w) first visit (s)"),
+    ("visits", "(w) # of visits"),
+    ("settled", "run settled (%)"),
+    ("copies", "copies sent"),
+    ("frames", "frames sent"),
+    ("kib", "KiB sent"),
+)
+"""Report rows: Table 6.1's, the time ratios, and ours alone (settled, traffic)."""
+
+
+@dataclass(frozen=True)
+class Case:
+    """One run: scenario file, radio, loss rate, seed, variant and time limit (None: the
+    scenario's)."""
+
+    scenario: str
+    radio: str
+    loss: float
+    seed: int
+    variant: str
+    time_limit: float | None = None
+
+
+def run_case(case: Case) -> dict[str, Any]:
+    """Run `case`; its Table 6.1 figures and traffic."""
+    scenario = load_scenario(case.scenario).with_loss(case.loss)
+    scenario = replace(scenario, mcm=replace(scenario.mcm, variant=case.variant))
+    if case.radio == "thesis":
+        scenario = replace(scenario, radio=replace(scenario.radio, **THESIS_RADIO))
+    if case.time_limit is not None:
+        scenario = replace(scenario, time_limit=case.time_limit)
+    summary = run_scenario(scenario, case.seed).summary
+    mcm = summary["mcm"]
+    coverage, found = mcm["coverage"], mcm["identification"]
+    return {
+        **asdict(case),
+        "mc_pct": 100.0 * coverage["visited"] / coverage["waypoints"],
+        "mi_pct": 100.0 * found["identified"] / found["objects"] if found["objects"] else 100.0,
+        "mc_time": coverage["done_at"],
+        "mi_time": found["done_at"],
+        "first_visit": coverage["first_visit_mean"],
+        "visits": coverage["visits_mean"],
+        "visits_std": coverage["visits_std"],
+        "settled": 100.0 if summary["completed"] else 0.0,
+        "sim_time_s": summary["sim_time_s"],
+        "copies": summary["copies"]["sent"],
+        "frames": summary["frames_sent"],
+        "kib": summary["bytes_sent"] / 1024.0,
+        "definitions": mcm.get("definitions"),
+    }
+
+
+def _stats(values: Sequence[float | None]) -> tuple[float, float] | None:
+    """(mean, std) of the values that are known; None when none is."""
+    known = [v for v in values if v is not None]
+    if not known:
+        return None
+    return statistics.fmean(known), statistics.pstdev(known) if len(known) > 1 else 0.0
+
+
+def aggregate(rows: Sequence[dict[str, Any]], losses: Sequence[float]) -> dict[str, Any]:
+    """Per radio, per report row, per loss rate: (mean, std), None for N/A."""
+    table: dict[str, Any] = {}
+    for radio in sorted({row["radio"] for row in rows}):
+        mine = [row for row in rows if row["radio"] == radio]
+        cells: dict[str, list[tuple[float, float] | None]] = {}
+        for key, _ in ROWS:
+            if key.endswith("_ratio"):
+                continue
+            cells[key] = [_stats([r[key] for r in mine if r["loss"] == loss]) for loss in losses]
+        for ratio, time in (("mc_ratio", "mc_time"), ("mi_ratio", "mi_time")):
+            base = cells[time][0] if losses and losses[0] == 0.0 else None
+            cells[ratio] = [
+                None if cell is None or base is None else (cell[0] / base[0], cell[1] / base[0])
+                for cell in cells[time]
+            ]
+        cells["visits"] = [
+            None if cell is None else (cell[0], _pooled_visits_std(mine, loss))
+            for cell, loss in zip(cells["visits"], losses, strict=True)
+        ]
+        table[radio] = cells
+    return table
+
+
+def _pooled_visits_std(rows: Sequence[dict[str, Any]], loss: float) -> float:
+    """The std of visits per waypoint over every waypoint of every run at `loss` (equal sizes)."""
+    runs = [r for r in rows if r["loss"] == loss]
+    mean = statistics.fmean(r["visits"] for r in runs)
+    spread = statistics.fmean(r["visits_std"] ** 2 + (r["visits"] - mean) ** 2 for r in runs)
+    return math.sqrt(spread)
+
+
+def _thesis_cell(key: str, loss: float) -> str:
+    if loss not in LOSSES:
+        return "-"
+    if key in ("mc_ratio", "mi_ratio"):
+        values = THESIS[key.replace("ratio", "time")]
+        cell, base = values[LOSSES.index(loss)], values[0]
+        return "N/A" if cell is None or base is None else f"{cell[0] / base[0]:.2f}"
+    if key not in THESIS:
+        return "-"
+    cell = THESIS[key][LOSSES.index(loss)]
+    return "N/A" if cell is None else _fmt(cell)
+
+
+def _fmt(cell: tuple[float, float] | None) -> str:
+    if cell is None:
+        return "N/A"
+    mean, std = cell
+    digits = 2 if abs(mean) < 10 else 1
+    return f"{mean:.{digits}f} ± {std:.{digits}f}"
+
+
+def report(
+    table: dict[str, Any], losses: Sequence[float], seeds: int, command: str, scenario: str
+) -> str:
+    """The markdown report: one table per radio, ours beside the thesis's."""
+    lines = [
+        "# Naval MCM under message loss (thesis §6.3, Table 6.1)",
+        "",
+        f"Reproduce with `{command}`. Scenario `{scenario}`, {seeds} seed(s) per loss "
+        "rate; mean ± standard deviation (for visits per waypoint, over all waypoints of "
+        "all runs). Completion times are the simulated time of the last first visit "
+        "(M_C) and of the last identification (M_I), over the runs that completed them; "
+        "N/A when none did. 'run settled' is the share of runs in which every live robot "
+        "came to believe every task settled before the time limit; copies are per "
+        "addressee, a frame is one transmission of `frame_bytes`.",
+        "",
+    ]
+    for radio, cells in table.items():
+        title = "the scenario's radio" if radio == "scenario" else "the thesis's radio"
+        detail = "" if radio == "scenario" else " (9600 baud, 1 KiB buffers)"
+        lines += [f"## With {title}{detail}", ""]
+        header = ["loss rate"]
+        for loss in losses:
+            header += [f"{loss:g} ours", f"{loss:g} thesis"]
+        lines.append("| " + " | ".join(header) + " |")
+        lines.append("|---|" + "--:|" * (len(header) - 1))
+        for key, label in ROWS:
+            row = [label]
+            for index, loss in enumerate(losses):
+                ours = cells[key][index]
+                if key.endswith("_ratio"):
+                    mine = "N/A" if ours is None else f"{ours[0]:.2f}"
+                else:
+                    mine = _fmt(ours)
+                row.append(f"{mine} | {_thesis_cell(key, loss)}")
+            lines.append("| " + " | ".join(row) + " |")
+        lines.append("")
+    return "\n".join(lines)
+
+
+def plot(table: dict[str, Any], losses: Sequence[float], path: Path) -> None:
+    """Completion, time ratios, visits per waypoint and bytes sent against loss rate."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    figure, axes = plt.subplots(2, 2, figsize=(10, 7.5))
+    panels = (
+        (axes[0][0], ("mc_pct", "mi_pct"), "completion (%)"),
+        (axes[0][1], ("mc_ratio", "mi_ratio"), "completion time / at loss 0"),
+        (axes[1][0], ("visits",), "visits per waypoint"),
+        (axes[1][1], ("kib",), "KiB sent per run"),
+    )
+    thesis_losses = [loss for loss in losses if loss in LOSSES]
+    for axis, keys, label in panels:
+        for key in keys:
+            for radio, cells in table.items():
+                points = [(x, c[0]) for x, c in zip(losses, cells[key], strict=True) if c]
+                if points:
+                    xs, ys = zip(*points, strict=True)
+                    axis.plot(xs, ys, marker="o", label=f"{key} ours, {radio} radio")
+            if key in THESIS or key.endswith("_ratio"):
+                values = [_thesis_cell(key, loss) for loss in thesis_losses]
+                points = [
+                    (x, float(v.split(" ")[0]))
+                    for x, v in zip(thesis_losses, values, strict=True)
+                    if v not in ("N/A", "-")
+                ]
+                if points:
+                    xs, ys = zip(*points, strict=True)
+                    axis.plot(xs, ys, "k--", marker="x", label=f"{key} thesis")
+        axis.set_xlabel("message loss rate")
+        axis.set_ylabel(label)
+        axis.grid(alpha=0.3)
+        axis.legend(fontsize=7)
+    figure.suptitle("Naval MCM under message loss (Table 6.1)")
+    figure.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Command-line options."""
+    parser = argparse.ArgumentParser(
+        description="Table 6.1 of the thesis: the Naval MCM under message loss (§6.3).",
+        epilog="Exit status 2 on bad input.",
+    )
+    parser.add_argument(
+        "--quick",
+        action="store_true",
+        help="a small run for tests: naval_mcm_ci, 1 seed, loss 0 and 1, the scenario's "
+        "radio, 300 s",
+    )
+    parser.add_argument("--seeds", type=_positive, default=None, help="seeds 1..N (default 10)")
+    parser.add_argument(
+        "--losses",
+        type=_losses,
+        default=None,
+        help="comma list of loss rates in [0, 1] (default 0,0.25,0.5,0.75,1)",
+    )
+    parser.add_argument(
+        "--radio",
+        choices=("scenario", "thesis", "both"),
+        default=None,
+        help="the scenario file's radio, the thesis's (9600 baud, 1 KiB buffers) or both "
+        "(default both)",
+    )
+    parser.add_argument(
+        "--variant",
+        choices=("regions", "waypoints"),
+        default="regions",
+        help="survey by regions (default) or one task per waypoint",
+    )
+    parser.add_argument(
+        "--scenario", type=Path, default=None, help="scenario file (default naval_mcm.yaml)"
+    )
+    parser.add_argument(
+        "--jobs", type=_jobs, default=MAX_JOBS, help=f"worker processes, 1..{MAX_JOBS} (default 2)"
+    )
+    parser.add_argument(
+        "--out",
+        type=Path,
+        default=None,
+        help="folder for mcm_loss.md and mcm_loss.png (default docs/results, "
+        "out/mcm-quick with --quick)",
+    )
+    parser.add_argument("--json", type=Path, metavar="FILE", help="also write every run as JSON")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    return parser
+
+
+def _positive(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {text}")
+    return value
+
+
+def _jobs(text: str) -> int:
+    value = _positive(text)
+    if value > MAX_JOBS:
+        raise argparse.ArgumentTypeError(f"at most {MAX_JOBS}, got {text}")
+    return value
+
+
+def _losses(text: str) -> tuple[float, ...]:
+    try:
+        values = tuple(float(part) for part in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a comma list of numbers: {text!r}") from None
+    if not values or any(not 0.0 <= v <= 1.0 for v in values):
+        raise argparse.ArgumentTypeError(f"loss rates lie in [0, 1], got {text!r}")
+    return tuple(sorted(set(values)))
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the cases, write the report, the plot and the JSON; print the report."""
+    args = build_parser().parse_args(argv)
+    quick = args.quick
+    scenario = args.scenario or (QUICK_SCENARIO if quick else SCENARIO)
+    try:
+        load_scenario(scenario)
+    except MissionError as error:
+        print(f"bench/mcm_loss.py: {error}", file=sys.stderr)
+        return 2
+    seeds = args.seeds or (1 if quick else 10)
+    losses = args.losses or ((0.0, 1.0) if quick else LOSSES)
+    radio = args.radio or ("scenario" if quick else "both")
+    radios = RADIOS if radio == "both" else (radio,)
+    cases = [
+        Case(str(scenario), r, loss, seed, args.variant, 300.0 if quick else None)
+        for r in radios
+        for loss in losses
+        for seed in range(1, seeds + 1)
+    ]
+    rows = run_all(run_case, cases, jobs=args.jobs, desc="mcm_loss", progress=not args.no_progress)
+    table = aggregate(rows, losses)
+    given = list(argv if argv is not None else sys.argv[1:])
+    command = ("python bench/mcm_loss.py " + shlex.join(given)).strip()
+    shown = (
+        scenario.resolve().relative_to(ROOT)
+        if scenario.resolve().is_relative_to(ROOT)
+        else scenario
+    )
+    text = report(table, losses, seeds, command, str(shown))
+    out = args.out or (Path("out/mcm-quick") if quick else RESULTS)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "mcm_loss.md").write_text(text, encoding="utf-8")
+    plot(table, losses, out / "mcm_loss.png")
+    if args.json:
+        args.json.parent.mkdir(parents=True, exist_ok=True)
+        payload = {"command": command, "losses": list(losses), "runs": rows, "table": table}
+        args.json.write_text(json.dumps(payload, indent=1) + "\n", encoding="utf-8")
+    print(text, end="")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
