@@ -7,8 +7,9 @@ waypoints it believes unvisited into REGION tasks (`demircf.regions.define`, Eq.
 one per UUV it believes active, and hands them to its agent as online tasks, which the
 agents auction like any other. Reasons to cut anew (§6.2.2, §6.3): the first time, once
 a beacon period has passed; a change in the UUVs it believes active (one suspected
-crashed, one heard again or for the first time, such as a late arrival); and news of
-many visited waypoints at once (scenario 3's late UUV4 once it hears them). A region of
+crashed, one heard again or for the first time, such as a late arrival) that has lasted
+a silence timeout; and news of many visited waypoints at once (scenario 3's late UUV4
+once it hears them). A region of
 an older definition is bid for only after every current one, and a UUV executing one
 gives it up when a newer definition reaches it.
 
@@ -49,6 +50,11 @@ WAYPOINT_TYPE = "VISIT"
 
 SUPERSEDED = 1e6
 """Added to a robot's bid for a region of an older definition than the newest it knows."""
+
+STEADY = 1.0
+"""A change in the UUVs a UUV believes active makes it cut anew once the change has
+lasted this share of the silence timeout: a robot falsely suspected under loss and soon
+heard again (Table 4.5's timers fire on silence) leaves the regions alone."""
 
 NEWS = 0.1
 """A report naming at least this share of the waypoints as visited news to a UUV makes it
@@ -106,8 +112,11 @@ class _Knowledge:
 
     visited: set[int] = field(default_factory=set)
     team: tuple[str, ...] = ()
+    seen: tuple[str, ...] = ()
+    since: float = 0.0
     second: int = -1
-    due: bool = True
+    due: str = "start"
+    """Why it is to cut regions anew ("start", "team", "news"), empty for no reason."""
     report: bool = False
     joined: float = 0.0
     newest: int = -1
@@ -127,10 +136,13 @@ class Survey:
         self.names = RegionNames(len(self.points), max(1, len(self.uuvs)))
         self.reach = scenario.reach.get(WAYPOINT_TYPE, scenario.body("").radius)
         self.settle = scenario.timing.beacon or scenario.timing.heartbeat
+        self.steady = STEADY * scenario.timing.silence
         self.world = world
         self.coverage = coverage
         self.known: dict[str, _Knowledge] = {}
         self.defined = 0
+        self.why = ""
+        """Why the latest regions were cut (for the trace)."""
         self._costs: dict[tuple[str, int], tuple[float, float]] = {}
 
     def waypoint_ids(self) -> frozenset[int]:
@@ -153,12 +165,17 @@ class Survey:
             (self.names.epoch(t) for t in agent.specs if self.names.is_region(t)), default=-1
         )
         team = self._team(robot, agent)
-        if me.team and team != me.team:
-            me.due = True
+        if team != me.seen:
+            me.seen, me.since = team, now
+        if me.team and team != me.team and now - me.since >= self.steady:
+            me.due = me.due or "team"
         second = math.floor(now)
         if not me.due or now < me.joined + self.settle or second <= me.second:
             return []
-        me.due, me.team, me.second = False, team, second
+        if me.due == "team" and team == me.team:
+            me.due = ""  # the team changed and changed back: nothing to cut anew
+            return []
+        self.why, me.due, me.team, me.second = me.due, "", team, second
         unvisited = {w: p for w, p in self.points.items() if w not in me.visited}
         if not unvisited:
             return []
@@ -268,7 +285,7 @@ class Survey:
         news = report.visited - me.visited
         me.visited |= news
         if len(news) >= max(1, math.ceil(NEWS * len(self.points))):
-            me.due = True
+            me.due = me.due or "news"
 
     def summary(self) -> dict[str, Any]:
         """How many times regions were cut, and the regions-specific figures."""

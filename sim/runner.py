@@ -401,7 +401,7 @@ class Run:
         for task in self.survey.regions(name, agent, self.now):
             self.specs[task.id] = task
             self._tell(name, task)
-            self._log({"ev": "region", "robot": name, "task": task.id})
+            self._log({"ev": "region", "robot": name, "task": task.id, "why": self.survey.why})
         out: list[Message] = []
         for task in self.survey.outdated(name, agent):
             self._log({"ev": "abandon", "robot": name, "task": task, "reason": "redefined"})
