@@ -78,8 +78,8 @@ ROWS = (
 
 @dataclass(frozen=True)
 class Case:
-    """One run: scenario file, radio, loss rate, seed, variant and time limit (None: the
-    scenario's)."""
+    """One run: scenario file (relative to the repository when inside it), radio, loss
+    rate, seed, variant and time limit (None: the scenario's)."""
 
     scenario: str
     radio: str
@@ -91,7 +91,7 @@ class Case:
 
 def run_case(case: Case) -> dict[str, Any]:
     """Run `case`; its Table 6.1 figures and traffic."""
-    scenario = load_scenario(case.scenario).with_loss(case.loss)
+    scenario = load_scenario(ROOT / case.scenario).with_loss(case.loss)
     scenario = replace(scenario, mcm=replace(scenario.mcm, variant=case.variant))
     if case.radio == "thesis":
         scenario = replace(scenario, radio=replace(scenario.radio, **THESIS_RADIO))
@@ -193,6 +193,13 @@ def report(
         "N/A when none did. 'run settled' is the share of runs in which every live robot "
         "came to believe every task settled before the time limit; copies are per "
         "addressee, a frame is one transmission of `frame_bytes`.",
+        "",
+        "Not the thesis's set-up: ALWSE-MC vehicles, speeds and clock are not ours (our "
+        "UUVs move 3 ft/s, crawlers 1.5 ft/s), so compare times by their ratio to loss 0. "
+        "The scenario is §6.3 scenario 3: UUV3 crashes and UUV4 is released late, so at "
+        "loss 1 the three UUVs that survive each cover everything and UUV3 part of it "
+        "(above 3 visits per waypoint). With no communication a crawler identifies only "
+        "what its own camera sees near where it waits.",
         "",
     ]
     for radio, cells in table.items():
@@ -338,6 +345,12 @@ def _losses(text: str) -> tuple[float, ...]:
     return tuple(sorted(set(values)))
 
 
+def _shown(path: Path) -> str:
+    """`path` relative to the repository when inside it (no machine path in the outputs)."""
+    full = path.resolve()
+    return str(full.relative_to(ROOT)) if full.is_relative_to(ROOT) else str(path)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the cases, write the report, the plot and the JSON; print the report."""
     args = build_parser().parse_args(argv)
@@ -352,8 +365,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     losses = args.losses or ((0.0, 1.0) if quick else LOSSES)
     radio = args.radio or ("scenario" if quick else "both")
     radios = RADIOS if radio == "both" else (radio,)
+    shown = _shown(scenario)
     cases = [
-        Case(str(scenario), r, loss, seed, args.variant, 300.0 if quick else None)
+        Case(shown, r, loss, seed, args.variant, 300.0 if quick else None)
         for r in radios
         for loss in losses
         for seed in range(1, seeds + 1)
@@ -362,12 +376,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     table = aggregate(rows, losses)
     given = list(argv if argv is not None else sys.argv[1:])
     command = ("python bench/mcm_loss.py " + shlex.join(given)).strip()
-    shown = (
-        scenario.resolve().relative_to(ROOT)
-        if scenario.resolve().is_relative_to(ROOT)
-        else scenario
-    )
-    text = report(table, losses, seeds, command, str(shown))
+    text = report(table, losses, seeds, command, shown)
     out = args.out or (Path("out/mcm-quick") if quick else RESULTS)
     out.mkdir(parents=True, exist_ok=True)
     (out / "mcm_loss.md").write_text(text, encoding="utf-8")
