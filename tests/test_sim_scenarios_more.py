@@ -9,6 +9,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from demircf.regions import REGION_BASE, members
+from sim.faults import Blackout, FaultSchedule
 from sim.runner import Result, Run, run_scenario
 from sim.scenario import load_scenario
 
@@ -94,6 +95,27 @@ def test_mcm_regions_are_cut_anew_after_the_crash_and_the_arrival() -> None:
     for record in result.trace:
         if record["ev"] == "controller" and record["status"] == "done" and record["task"] in found:
             assert record["t"] - started[record["robot"], record["task"]] >= scenario.mcm.dwell
+
+
+def test_mcm_late_uuv_cuts_its_regions_anew_once_it_hears_the_visited_waypoints() -> None:
+    """§6.3 scenario 3: UUV4, out of touch when it arrives, cuts regions knowing no
+    waypoint visited; when it hears the others' visit reports it cuts them anew."""
+    scenario = load_scenario(SCENARIOS / "naval_mcm_ci.yaml")
+    scenario = scenario.with_faults(FaultSchedule((Blackout(("UUV4",), 60.0, 75.0),)))
+    run = Run(scenario, seed=1)
+    result = run.run()
+    assert run.survey is not None
+    names = run.survey.names
+    own = [
+        (r["t"], r["why"], names.visited(r["task"]))
+        for r in result.trace
+        if r["ev"] == "region" and r["robot"] == "UUV4"
+    ]
+    assert own[0][:2] == (62.0, "start") and own[0][2] == 0
+    news = [cut for cut in own if cut[1] == "news"]
+    assert news and news[0][0] >= 75.0 and news[0][2] > 0
+    assert result.summary["completed"]
+    assert result.summary["mcm"]["coverage"]["visited"] == 25
 
 
 def test_mcm_waypoint_variant_makes_each_waypoint_a_task() -> None:
