@@ -12,7 +12,7 @@ thesis ran ALWSE-MC, whose vehicles and clock are not ours), a plot, and `--json
 
     .venv/bin/python bench/mcm_loss.py [--quick] [--seeds N] [--losses 0,0.5,1]
         [--radio scenario|thesis|both] [--variant regions|waypoints] [--jobs J]
-        [--out DIR] [--json FILE] [--no-progress]
+        [--out DIR] [--json FILE] [--replay FILE] [--no-progress]
 """
 
 from __future__ import annotations
@@ -68,6 +68,7 @@ ROWS = (
     ("mi_ratio", "M_I comp. time / at loss 0"),
     ("first_visit", "(w) first visit (s)"),
     ("visits", "(w) # of visits"),
+    ("visits_waypoints", "(w) # of visits, std over waypoints"),
     ("settled", "run settled (%)"),
     ("copies", "copies sent"),
     ("frames", "frames sent"),
@@ -133,7 +134,7 @@ def aggregate(rows: Sequence[dict[str, Any]], losses: Sequence[float]) -> dict[s
         mine = [row for row in rows if row["radio"] == radio]
         cells: dict[str, list[tuple[float, float] | None]] = {}
         for key, _ in ROWS:
-            if key.endswith("_ratio"):
+            if key.endswith("_ratio") or key == "visits_waypoints":
                 continue
             cells[key] = [_stats([r[key] for r in mine if r["loss"] == loss]) for loss in losses]
         for ratio, time in (("mc_ratio", "mc_time"), ("mi_ratio", "mi_time")):
@@ -142,7 +143,7 @@ def aggregate(rows: Sequence[dict[str, Any]], losses: Sequence[float]) -> dict[s
                 None if cell is None or base is None else (cell[0] / base[0], cell[1] / base[0])
                 for cell in cells[time]
             ]
-        cells["visits"] = [
+        cells["visits_waypoints"] = [
             None if cell is None else (cell[0], _pooled_visits_std(mine, loss))
             for cell, loss in zip(cells["visits"], losses, strict=True)
         ]
@@ -187,8 +188,9 @@ def report(
         "# Naval MCM under message loss (thesis §6.3, Table 6.1)",
         "",
         f"Reproduce with `{command}`. Scenario `{scenario}`, {seeds} seed(s) per loss "
-        "rate; mean ± standard deviation (for visits per waypoint, over all waypoints of "
-        "all runs). Completion times are the simulated time of the last first visit "
+        "rate; mean ± standard deviation over the runs (and, in its own row, of the "
+        "visits of every waypoint of every run). Completion times are the simulated time "
+        "of the last first visit "
         "(M_C) and of the last identification (M_I), over the runs that completed them; "
         "N/A when none did. 'run settled' is the share of runs in which every live robot "
         "came to believe every task settled before the time limit; copies are per "
@@ -221,6 +223,22 @@ def report(
                     mine = _fmt(ours)
                 row.append(f"{mine} | {_thesis_cell(key, loss)}")
             lines.append("| " + " | ".join(row) + " |")
+        alike = [
+            f"{loss:g}"
+            for index, loss in enumerate(losses)
+            if all(
+                c[index] is None or c[index][1] == 0.0
+                for key, c in cells.items()
+                if key != "visits_waypoints"
+            )
+        ]
+        if alike:
+            lines += [
+                "",
+                f"At loss {', '.join(alike)} every seed gave the same run: the seed drives "
+                "the radio's loss draws and the agents' retry jitter, and the scenario has "
+                "no sensor or odometry noise.",
+            ]
         lines.append("")
     return "\n".join(lines)
 
@@ -310,11 +328,19 @@ def build_parser() -> argparse.ArgumentParser:
         "--out",
         type=Path,
         default=None,
-        help="folder for mcm_loss.md and mcm_loss.png (default docs/results, "
+        help="folder for mcm_loss.md and mcm_loss.png (mcm_loss_waypoints.* for that "
+        "variant; default docs/results, "
         "out/mcm-quick with --quick)",
     )
     parser.add_argument("--json", type=Path, metavar="FILE", help="also write every run as JSON")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    parser.add_argument(
+        "--replay",
+        type=Path,
+        metavar="FILE",
+        help="rebuild the report from an earlier run's --json (same other options) "
+        "without running the cases again",
+    )
     return parser
 
 
@@ -345,6 +371,16 @@ def _losses(text: str) -> tuple[float, ...]:
     return tuple(sorted(set(values)))
 
 
+def _stored(path: Path, cases: Sequence[Case]) -> list[dict[str, Any]]:
+    """The runs of an earlier --json for `cases`, in their order."""
+    stored = json.loads(path.read_text(encoding="utf-8"))["runs"]
+    runs = {Case(**{k: r[k] for k in Case.__dataclass_fields__}): r for r in stored}
+    missing = [case for case in cases if case not in runs]
+    if missing:
+        raise ValueError(f"no run for {asdict(missing[0])} (and {len(missing) - 1} more)")
+    return [runs[case] for case in cases]
+
+
 def _shown(path: Path) -> str:
     """`path` relative to the repository when inside it (no machine path in the outputs)."""
     full = path.resolve()
@@ -372,15 +408,27 @@ def main(argv: Sequence[str] | None = None) -> int:
         for loss in losses
         for seed in range(1, seeds + 1)
     ]
-    rows = run_all(run_case, cases, jobs=args.jobs, desc="mcm_loss", progress=not args.no_progress)
+    if args.replay:
+        try:
+            rows = _stored(args.replay, cases)
+        except (OSError, ValueError, KeyError, TypeError) as error:
+            print(f"bench/mcm_loss.py: {args.replay}: {error}", file=sys.stderr)
+            return 2
+    else:
+        progress = not args.no_progress
+        rows = run_all(run_case, cases, jobs=args.jobs, desc="mcm_loss", progress=progress)
     table = aggregate(rows, losses)
     given = list(argv if argv is not None else sys.argv[1:])
+    if "--replay" in given:
+        at = given.index("--replay")
+        del given[at : at + 2]
     command = ("python bench/mcm_loss.py " + shlex.join(given)).strip()
     text = report(table, losses, seeds, command, shown)
     out = args.out or (Path("out/mcm-quick") if quick else RESULTS)
     out.mkdir(parents=True, exist_ok=True)
-    (out / "mcm_loss.md").write_text(text, encoding="utf-8")
-    plot(table, losses, out / "mcm_loss.png")
+    stem = "mcm_loss" if args.variant == "regions" else f"mcm_loss_{args.variant}"
+    (out / f"{stem}.md").write_text(text, encoding="utf-8")
+    plot(table, losses, out / f"{stem}.png")
     if args.json:
         args.json.parent.mkdir(parents=True, exist_ok=True)
         payload = {"command": command, "losses": list(losses), "runs": rows, "table": table}

@@ -29,6 +29,10 @@ def test_a_quick_run_writes_the_report_the_plot_and_the_json(tmp_path: Path) -> 
     report = (tmp_path / "mcm_loss.md").read_text(encoding="utf-8")
     assert "| M_I comp. (%) | 100.0 ± 0.0 | 100.0 ± 0.0 |" in report
     assert "12.8 ± 4.1" in report and (tmp_path / "mcm_loss.png").stat().st_size > 0
+    again = tmp_path / "again"
+    assert main(["--quick", "--out", str(again), "--replay", str(path)]) == 0
+    assert (again / "mcm_loss.md").read_text(encoding="utf-8").count("|") == report.count("|")
+    assert main(["--quick", "--seeds", "2", "--out", str(again), "--replay", str(path)]) == 2
 
 
 @pytest.mark.parametrize("bad", [["--losses", "0,2"], ["--jobs", "3"], ["--seeds", "0"]])
