@@ -7,7 +7,10 @@ the last tick (achieved, or unachievable when its goal cannot be reached). Its o
 goes on the air as frames: copies that differ only by addressee are one broadcast
 frame. With `discover` rules, what a robot senses becomes online tasks, which it spreads
 as `Discovery` frames (`sim.sensing`); a hostile diver with a weapon range damages the
-robots that come within it, each of which then needs a REPAIR task (§6.4). Then each
+robots that come within it, each of which then needs a REPAIR task (§6.4). With
+``mcm: {variant: regions}`` the mission's VISIT tasks are waypoints, which `sim.mcm`
+has each UUV cut into REGION tasks handed to its agent as online tasks (§6.2), and the
+UUVs tell each other the waypoints they know visited as `VisitReport` frames. Then each
 robot executing a task (task state self_inexec) runs the controller of that task for
 the tick's physics steps; a controller that fails for another reason than an
 unreachable goal (stalled, trapped, its item carried off) makes its robot abandon the
