@@ -181,13 +181,20 @@ def _fmt(cell: tuple[float, float] | None) -> str:
 
 
 def report(
-    table: dict[str, Any], losses: Sequence[float], seeds: int, command: str, scenario: str
+    table: dict[str, Any],
+    losses: Sequence[float],
+    seeds: int,
+    command: str,
+    scenario: str,
+    variant: str,
 ) -> str:
     """The markdown report: one table per radio, ours beside the thesis's."""
+    survey = "by regions" if variant == "regions" else "one task per waypoint"
     lines = [
-        "# Naval MCM under message loss (thesis §6.3, Table 6.1)",
+        f"# Naval MCM under message loss, {survey} (thesis §6.3, Table 6.1)",
         "",
-        f"Reproduce with `{command}`. Scenario `{scenario}`, {seeds} seed(s) per loss "
+        f"Reproduce with `{command}`. Scenario `{scenario}` with `mcm.variant: {variant}`, "
+        f"{seeds} seed(s) per loss "
         "rate; mean ± standard deviation over the runs (and, in its own row, of the "
         "visits of every waypoint of every run). Completion times are the simulated time "
         "of the last first visit "
@@ -423,7 +430,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         at = given.index("--replay")
         del given[at : at + 2]
     command = ("python bench/mcm_loss.py " + shlex.join(given)).strip()
-    text = report(table, losses, seeds, command, shown)
+    text = report(table, losses, seeds, command, shown, args.variant)
     out = args.out or (Path("out/mcm-quick") if quick else RESULTS)
     out.mkdir(parents=True, exist_ok=True)
     stem = "mcm_loss" if args.variant == "regions" else f"mcm_loss_{args.variant}"
