@@ -49,7 +49,7 @@ def measure(name: str, seed: int, thesis_radio: bool) -> dict[str, object]:
     achieved = max(1, int(summary["tasks_achieved"]))
     robots = max(1, len(summary["path_m"]))
     copies = int(summary["copies"]["sent"])
-    on_air = int(summary.get("bytes_on_air", 0))
+    on_air = int(summary["bytes_sent"])
     return {
         "scenario": name,
         "seed": seed,

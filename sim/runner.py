@@ -10,7 +10,10 @@ as `Discovery` frames (`sim.sensing`); a hostile diver with a weapon range damag
 robots that come within it, each of which then needs a REPAIR task and leaves the
 coalition it works in (§6.4). A `search` task is split by its coalition's leader into
 instances, and the robots spread what they searched as `Searched` frames
-(`sim.search`). Then each
+(`sim.search`). With ``mcm: {variant: regions}`` the mission's VISIT tasks are
+waypoints, which `sim.mcm` has each UUV cut into REGION tasks handed to its agent as
+online tasks (§6.2), and the UUVs tell each other the waypoints they know visited as
+`VisitReport` frames. Then each
 robot executing a task (task state self_inexec) runs the controller of that task for
 the tick's physics steps; a controller that fails for another reason than an
 unreachable goal (stalled, trapped, its item carried off) makes its robot abandon the
@@ -36,11 +39,13 @@ from demircf.costs import closest_cost, intercept_expected_time
 from demircf.messages import Message
 from demircf.mission import Mission, MissionError, RelInfo, Robot, Task
 from demircf.network import Partition
+from demircf.regions import REGION_TYPE
 from demircf.rough import RoughPlanner
 from demircf.trace import Line, TraceRecorder, header
 from generated.task_fsm import EXECUTION_TASK_STATES, TaskState
 from sim.controllers import Controller, Outcome
 from sim.faults import Arrive, Blackout, Crash, Loss, OnlineTask, Split, Trap
+from sim.mcm import WAYPOINT_TYPE, Coverage, Survey, VisitReport
 from sim.radio import Blackout as RadioBlackout
 from sim.radio import LossWindow, Radio
 from sim.scenario import Scenario, scenario_warnings
@@ -54,7 +59,7 @@ _REPAIR_PENALTY = 1e6
 """Added to the cost of a REPAIR task for any robot but the damaged one, and to a
 damaged robot's cost of any other task until it is repaired (§6.4)."""
 
-Payload = Message | Discovery | Searched
+Payload = Message | Discovery | Searched | VisitReport
 Record = dict[str, Any]
 
 
@@ -114,8 +119,14 @@ class Run:
         self.on_air: Counter[str] = Counter()
         self.marks: list[dict[str, Any]] = []
         self.frames: list[dict[str, tuple[float, float]]] = []
-        self.released = {t.id for t in scenario.mission.tasks} - scenario.withheld()
+        self.coverage = Coverage(
+            frozenset(t.id for t in scenario.mission.tasks if t.type == WAYPOINT_TYPE)
+        )
+        self.survey = Survey(scenario, self.world, self.coverage) if scenario.mcm.regions else None
+        waypoints = self.survey.waypoint_ids() if self.survey else frozenset()
+        self.released = {t.id for t in scenario.mission.tasks} - scenario.withheld() - waypoints
         self.specs: dict[int, Task] = {t.id: t for t in scenario.mission.tasks}
+        self.achieved_at: dict[int, float] = {}
         self.pending: dict[str, list[Task]] = {}
         self.heard: dict[str, set[int]] = {}
         self.damaged: set[str] = set()
@@ -161,7 +172,9 @@ class Run:
         )
         late = scenario.late() - self.alive - {robot.id}
         present = [r for r in scenario.mission.robots if r.id not in late]
-        tasks = [self.specs[t] for t in sorted(self.released)]
+        # A robot knows the mission's tasks and the discovered ones, not others' regions.
+        known = sorted(t for t in self.released if self.specs[t].type != REGION_TYPE)
+        tasks = [self.specs[t] for t in known]
         try:
             mission = self._mission(tasks, present)
         except MissionError:
@@ -189,7 +202,9 @@ class Run:
         self.alive.add(robot.id)
         self.radio.attach(robot.id)
         self.pending[robot.id] = []
-        self.heard[robot.id] = set(self.released)
+        self.heard[robot.id] = set(known)
+        if self.survey is not None:
+            self.survey.join(robot.id, self.now)
 
     def _mission(self, tasks: list[Task], robots: Sequence[Robot]) -> Mission:
         mission = self.scenario.mission
@@ -206,6 +221,8 @@ class Run:
         a split search costs the way to its nearest unsearched point (`sim.search`)."""
 
         def cost(task: Task) -> float:
+            if task.type == REGION_TYPE and self.survey is not None:
+                return self.survey.cost(robot, task, self.now)
             if task.type == "REPAIR":
                 return plain(task) if task.relinfo.object == robot else _REPAIR_PENALTY
             return plain(task) + (_REPAIR_PENALTY if robot in self.repairing else 0.0)
@@ -307,8 +324,12 @@ class Run:
         self._log({"ev": "fault", "kind": "task", "task": task.id, "type": task.type})
 
     def _new_id(self) -> int:
-        """A task id no mission, operator or discovered task has."""
-        return max(self.specs) + 1
+        """A task id no mission, operator or discovered task has (region ids lie above),
+        nor one sensed this tick and not yet told (two objects sensed at once)."""
+        ids = [t for t, task in self.specs.items() if task.type != REGION_TYPE]
+        if self.sensing is not None:
+            ids += [task.id for task in self.sensing.tasks.values()]
+        return max(ids) + 1
 
     def _tell(self, robot: str, task: Task) -> bool:
         """Hand `task` to `robot`'s next tick as an online task, once; True if new to it."""
@@ -382,9 +403,13 @@ class Run:
                     self._tell(name, envelope.payload.task)
                 elif isinstance(envelope.payload, Searched):
                     self.search.learn(name, envelope.payload)
+                elif isinstance(envelope.payload, VisitReport):
+                    if self.survey is not None:
+                        self.survey.hear(name, envelope.payload)
                 else:
                     out += agent.receive(self.now, envelope.payload)
             news = self._sense(name)
+            out += self._regions(name, agent)
             job = self.jobs.get(name)
             done = job is not None and job.outcome is Outcome.DONE and self._jointly(job.task)
             lost = job is not None and job.reason == "unreachable"
@@ -404,10 +429,45 @@ class Run:
             self._send(name, out)
             self._announce(name, news)
             self._announce_searched(name)
+            self._report(name)
             if done and job and job.task in agent.tasks:
                 newly = {t for t, b in agent.tasks.items() if b.state is TaskState.ACHIEVED}
                 if job.task in newly - before:
                     self._count_achieved(name, job.task)
+
+    def _regions(self, name: str, agent: RobotAgent) -> list[Message]:
+        """§6.2.1-6.2.2: the regions `name` cuts now become its online tasks; regions of
+        an older definition it holds are given up, to be bid for after the current ones."""
+        if self.survey is None:
+            return []
+        for task in self.survey.regions(name, agent, self.now):
+            self.specs[task.id] = task
+            self._tell(name, task)
+            self._log({"ev": "region", "robot": name, "task": task.id, "why": self.survey.why})
+        out: list[Message] = []
+        for task in self.survey.outdated(name, agent):
+            self._log({"ev": "abandon", "robot": name, "task": task, "reason": "redefined"})
+            self.jobs.pop(name, None)
+            out += agent.abandon_task(self.now, task, back_off=0.0)
+        return out
+
+    def _report(self, name: str) -> None:
+        """A UUV tells the other UUVs what it knows visited (`sim.mcm.VisitReport`)."""
+        if self.survey is None:
+            return
+        periodic = _due_every(self.now, self.scenario.timing.rebroadcast, self.scenario.tick)
+        report = self.survey.report(name, periodic)
+        if report is None:
+            return
+        others = [r for r in self.radio.robots if r != name and r in self.survey.uuvs]
+        if others:
+            self.messages[report.type] += 1
+            self._transmit(name, str(report.type), [(dst, report) for dst in others])
+
+    def _transmit(self, src: str, kind: str, copies: Sequence[tuple[str, Payload]]) -> None:
+        """One frame of type `kind` on the air."""
+        self.on_air[kind] += 1
+        self.radio.transmit(src, copies)
 
     def _jointly(self, task: int) -> bool:
         """Spec `JointlyWorked`: a multi-robot task counts as achieved only while reqno
@@ -453,8 +513,7 @@ class Run:
         others = [robot for robot in self.radio.robots if robot != name]
         for task in news:
             self.messages["DISCOVERY"] += 1
-            self.on_air["DISCOVERY"] += 1
-            self.radio.transmit(name, [(dst, Discovery(task)) for dst in others])
+            self._transmit(name, "DISCOVERY", [(dst, Discovery(task)) for dst in others])
 
     def _announce_searched(self, name: str) -> None:
         """Broadcast what `name` knows searched when it grew, and every `rebroadcast` s."""
@@ -462,8 +521,7 @@ class Run:
         others = [robot for robot in self.radio.robots if robot != name]
         for frame in self.search.news(name, self.agents[name], periodic):
             self.messages[frame.type] += 1
-            self.on_air[frame.type] += 1
-            self.radio.transmit(name, [(dst, frame) for dst in others])
+            self._transmit(name, str(frame.type), [(dst, frame) for dst in others])
 
     def _count_achieved(self, robot: str, task: int) -> None:
         self.achieved_by[robot] += 1
@@ -480,8 +538,7 @@ class Run:
                 {"ev": "send", "src": src, "dst": msg.dst, "type": str(msg.type), "task": msg.task}
             )
         for frame, copies in frames.items():
-            self.on_air[str(frame.type)] += 1
-            self.radio.transmit(src, copies)
+            self._transmit(src, str(frame.type), copies)
 
     def _controllers(self, steps: int) -> None:
         for name in sorted(self.alive):
@@ -513,6 +570,8 @@ class Run:
         self._hand_over(name, spec)
         if self.search.handles(spec):
             controller: Controller = self.search.controller(name, agent, spec)
+        elif spec.type == REGION_TYPE and self.survey is not None:
+            controller = self.survey.controller(name, agent, spec)
         else:
             controller = controller_for(self.scenario, self.world, name, spec, rank, len(team))
         self.jobs[name] = Job(task, controller)
@@ -543,8 +602,11 @@ class Run:
         spec = self.specs[job.task]
         if job.outcome is Outcome.DONE and spec.type == "REPAIR" and spec.relinfo.object == name:
             self.repairing.discard(name)  # back at the ship, repaired
+        if job.outcome is Outcome.DONE and spec.type == WAYPOINT_TYPE:
+            self.coverage.visit(name, job.task, self.now)
         if job.outcome is Outcome.DONE and job.task not in self.truth:
             self.truth.add(job.task)
+            self.achieved_at[job.task] = self.now
             team = self.agents[name].coal | {name}
             self.achievers[job.task] = sorted(team & set(self.jobs))
             caught = self.specs[job.task].relinfo.object
@@ -556,7 +618,9 @@ class Run:
 
     def _complete(self) -> bool:
         """Every released task is achieved or unachievable and every live robot believes
-        so, at least one task was achieved, and no task, release or arrival is to come."""
+        so, at least one task was achieved, and no task, release or arrival is to come.
+        A region no live UUV knows of (one a UUV cut and crashed before telling) is no
+        task of the team's."""
         if not self.alive or not self.truth:
             return False
         coming = self.scenario.faults.of(OnlineTask) + self.scenario.faults.of(Arrive)
@@ -564,6 +628,10 @@ class Run:
             return False
         for task in self.released:
             beliefs = [self.agents[r].tasks.get(task) for r in self.alive]
+            if self.survey is not None and self.specs[task].type == REGION_TYPE:
+                uuvs = self.alive & set(self.survey.uuvs)
+                if all(task not in self.agents[r].tasks for r in uuvs):
+                    continue
             if any(b is None or b.state not in _SETTLED for b in beliefs):
                 return False
             if task not in self.truth and task not in self.unreachable:
@@ -575,8 +643,11 @@ class Run:
     def _radio_trace(self) -> None:
         for event in self.radio.trace:
             payload = event.payload
-            assert isinstance(payload, Message | Discovery | Searched)
-            task = payload.task.id if isinstance(payload, Discovery) else payload.task
+            assert isinstance(payload, Message | Discovery | Searched | VisitReport)
+            if isinstance(payload, VisitReport):
+                task = None
+            else:
+                task = payload.task.id if isinstance(payload, Discovery) else payload.task
             record: Record = {
                 "t": round(event.time, 6),
                 "ev": event.kind,
@@ -606,16 +677,44 @@ class Run:
             "path_m": {r: round(world.path_length(r), 4) for r in sorted(world.robots)},
             "achievers": {str(t): self.achievers[t] for t in sorted(self.achievers)},
             "messages": dict(sorted(self.messages.items())),
+            "frames_sent": sum(self.on_air.values()),
+            "bytes_sent": sum(self.on_air.values()) * self.scenario.radio.frame_bytes,
             "copies": {
                 "sent": sum(self.messages.values()),
                 "delivered": sum(1 for e in self.radio.trace if e.kind == "deliver"),
                 "dropped": dict(sorted(drops.items())),
             },
             "frames": dict(sorted(self.on_air.items())),
-            "bytes_on_air": sum(self.on_air.values()) * self.radio.config.frame_bytes,
             "faults": {"scheduled": self.scenario.faults.describe(), "applied": self.marks},
             "warnings": scenario_warnings(self.scenario),
+            **self._mcm_summary(),
         }
+
+    def _mcm_summary(self) -> dict[str, Any]:
+        """Table 6.1's figures when the mission has waypoints: M_C (coverage) and M_I
+        (identification of the world's mine-like objects, by the discovered tasks)."""
+        if not self.coverage.waypoints:
+            return {}
+        made = {rule.type for rule in self.scenario.discover}
+        identified = [
+            t
+            for t in self.truth
+            if self.specs[t].type in made and self.specs[t].relinfo.object in self.world.markers
+        ]
+        objects = len(self.world.markers)
+        times = [self.achieved_at[t] for t in identified]
+        mcm: dict[str, Any] = {
+            "variant": self.scenario.mcm.variant,
+            "coverage": self.coverage.summary(),
+            "identification": {
+                "objects": objects,
+                "identified": len(identified),
+                "done_at": max(times) if times and len(identified) == objects else None,
+            },
+        }
+        if self.survey is not None:
+            mcm.update(self.survey.summary())
+        return {"mcm": mcm}
 
 
 def _at(fault: object) -> float | None:
