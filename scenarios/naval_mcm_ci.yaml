@@ -71,12 +71,10 @@ discover:
   - {sensed: mine_like, type: IDENTIFY, reqcap: [CAMERA]}
 mcm: {variant: regions, dwell: 10}
 bodies: {radius: 1.0, max_force: 4.0, mass: 1.0, sensor_range: 30}
-# One task per waypoint (`variant: waypoints`) makes every robot re-broadcast over a
-# hundred ACHIEVED copies every `rebroadcast` seconds (§4.8.2); the thesis's 9600-baud
-# radio with 1 KiB buffers drops most of them (which is why §6.2.1 negotiates regions
-# instead), so this radio is faster and buffers more. bench/mcm_loss.py --radio thesis
-# runs the regions at 9600 baud with 1 KiB buffers.
-radio: {range_m: 150, loss: 0.0, latency: 0.02, baud: 38400, frame_bytes: 32, buffer_bytes: 8192}
+# The thesis's radio: 9600 baud, 1 KiB buffers. Before the frugal bucket brigade every
+# robot re-broadcast every task it knew achieved each `rebroadcast` seconds and this
+# radio dropped most of it (docs/radio-budget.md).
+radio: {range_m: 150, loss: 0.0, latency: 0.02, baud: 9600, frame_bytes: 32, buffer_bytes: 1024}
 timing: {silence: 10, holder_timeout: 12, beacon: 2, rebroadcast: 10}
 faults:
   - {kind: crash, robot: UUV3, at: 38}
