@@ -465,24 +465,28 @@ def plot_precautions(rows: Sequence[dict[str, Any]], path: Path) -> None:
 def decision_times(seed: int, targets: int = 100, robots: int = 10) -> dict[str, dict[str, float]]:
     """What a robot's decisions cost in one headless run of a `robots` x `targets`
     instance, per bid rule (path objective): every call of a planner, as Algorithm 4's
-    selection or as the cost of a task (a bid, the cost a copy carries), timed.
+    selection or as the cost of a task (a bid, the cost a copy carries), timed by the
+    wall clock and by the CPU time of the calling thread (the machine may be shared).
 
-    Returns, per rule, the number of calls, their median, mean, 99th percentile and
-    maximum in milliseconds, the first call (the team plan made anew, nothing memoized,
-    for the insertion rule), the largest later call and how many later calls took more
-    than 1 ms."""
+    Returns, per rule, the number of calls and, for each clock (`wall`, `cpu`), their
+    median, mean, 99th percentile and maximum in milliseconds, the first call, the
+    largest later call and how many calls took more than 1 ms."""
     instance = generate(robots, targets, 0, seed)
     times: dict[str, dict[str, float]] = {}
     for rule in BidRule:
-        samples: list[float] = []
+        wall: list[float] = []
+        cpu: list[float] = []
 
-        def timed(method: Callable[..., Any], samples: list[float] = samples) -> Callable[..., Any]:
+        def timed(
+            method: Callable[..., Any], wall: list[float] = wall, cpu: list[float] = cpu
+        ) -> Callable[..., Any]:
             def call(*args: Any) -> Any:
-                started = time.perf_counter()
+                started, used = time.perf_counter_ns(), time.thread_time_ns()
                 try:
                     return method(*args)
                 finally:
-                    samples.append(1000.0 * (time.perf_counter() - started))
+                    cpu.append((time.thread_time_ns() - used) / 1e6)
+                    wall.append((time.perf_counter_ns() - started) / 1e6)
 
             return call
 
@@ -492,18 +496,37 @@ def decision_times(seed: int, targets: int = 100, robots: int = 10) -> dict[str,
             patch.object(RoughPlanner, "cost", timed(RoughPlanner.cost)),
         ):
             headless(rule, Objective.PATH)(instance, seed)
-        ordered = sorted(samples)
-        times[rule.value] = {
-            "calls": len(samples),
-            "median": statistics.median(samples),
-            "mean": statistics.fmean(samples),
-            "p99": ordered[min(len(ordered) - 1, int(0.99 * len(ordered)))],
-            "max": ordered[-1],
-            "first": samples[0],
-            "later max": max(samples[1:], default=0.0),
-            "over 1 ms": sum(s > 1.0 for s in samples[1:]),
-        }
+        times[rule.value] = {"calls": len(wall)}
+        for clock, samples in (("wall", wall), ("cpu", cpu)):
+            ordered = sorted(samples)
+            times[rule.value] |= {
+                f"{clock} median": statistics.median(samples),
+                f"{clock} mean": statistics.fmean(samples),
+                f"{clock} p99": ordered[min(len(ordered) - 1, int(0.99 * len(ordered)))],
+                f"{clock} max": ordered[-1],
+                f"{clock} first": samples[0],
+                f"{clock} later max": max(samples[1:], default=0.0),
+                f"{clock} over 1 ms": sum(s > 1.0 for s in samples),
+            }
     return times
+
+
+def decision_table(decisions: dict[str, dict[str, float]]) -> list[str]:
+    """`decision_times` as markdown rows, one per bid rule and clock."""
+    rows = [
+        "| bid rule | clock | calls | median ms | mean ms | 99th percentile ms | max ms "
+        "| first call ms | calls over 1 ms |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for rule, d in decisions.items():
+        for clock in ("wall", "cpu"):
+            rows.append(
+                f"| {rule} | {clock} | {d['calls']:.0f} | {d[f'{clock} median']:.3f} | "
+                f"{d[f'{clock} mean']:.3f} | {d[f'{clock} p99']:.3f} | "
+                f"{d[f'{clock} max']:.3f} | {d[f'{clock} first']:.3f} | "
+                f"{d[f'{clock} over 1 ms']:.0f} |"
+            )
+    return rows
 
 
 @dataclass
@@ -786,18 +809,11 @@ def report(result: dict[str, Any], plan: Plan, out: Path, command: str) -> str:
         "rule makes the team plan anew (SSI and the iterated repair); every later call "
         "keeps the robot's plan and changes it only as far as the robot's beliefs changed.",
         "",
-        "| bid rule | calls | median ms | mean ms (amortized) | 99th percentile ms "
-        "| first call ms | largest later call ms | later calls over 1 ms |",
-        "|---|---|---|---|---|---|---|---|",
-        *(
-            f"| {rule} | {d['calls']:.0f} | {d['median']:.3f} | {d['mean']:.3f} | "
-            f"{d['p99']:.3f} | {d['first']:.1f} | {d['later max']:.1f} | "
-            f"{d['over 1 ms']:.0f} |"
-            for rule, d in decisions.items()
-        ),
+        *decision_table(decisions),
         "",
-        "The machine is shared: the largest calls include the process being descheduled "
-        "or collecting garbage (the CC rule's cost is one distance).",
+        "The machine is shared: wall-clock figures include the process being descheduled; "
+        "CPU figures (the calling thread's CPU time) do not, but still include garbage "
+        "collection.",
     ]
     result["decisions"] = decisions
     big = max(result["grid"], key=lambda i: (i.robots * i.targets, i.targets, -i.index))
@@ -903,6 +919,12 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.add_argument(
+        "--decisions",
+        action="store_true",
+        help="only time every planner call of one run per bid rule (the first of --robots "
+        "and --targets, default 10 x 100) and print that table; writes no file",
+    )
+    parser.add_argument(
         "--replay",
         type=Path,
         metavar="FILE",
@@ -934,6 +956,11 @@ def main(argv: Sequence[str] | None = None) -> int:
             file=sys.stderr,
         )
         return 2
+    if args.decisions:
+        robots, targets = (args.robots or [10])[0], (args.targets or [100])[0]
+        print(f"Decisions of r{robots}-t{targets}-0, seed {args.seed}, path objective\n")
+        print("\n".join(decision_table(decision_times(args.seed, targets, robots))))
+        return 0
     quick = args.quick
     instances = 2 if quick and args.instances == 10 else args.instances
     plan = Plan(
