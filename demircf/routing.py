@@ -15,7 +15,7 @@ search, the perturbation of iterated Lin-Kernighan). Table 5.1 applies no such r
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Generator, Sequence
 from typing import Literal, get_args
 
 import numpy as np
@@ -99,14 +99,44 @@ def improve(points: ArrayLike, route: Sequence[int], kicks: int = 0, seed: int =
     return best
 
 
+Steps = Generator[int, None, bool]
+"""Work in bounded steps: each item is how many candidate moves the step evaluated (its
+elementary operations, what `demircf.anytime` budgets); the return value tells whether
+the work changed anything."""
+
+
+def finish(steps: Steps) -> bool:
+    """Run `steps` to the end; whether they changed anything."""
+    while True:
+        try:
+            next(steps)
+        except StopIteration as stop:
+            return bool(stop.value)
+
+
 def local_search(apart: NDArray[np.float64], route: list[int]) -> list[int]:
     """Apply the best 2-opt move, else the best Or-opt move, until none shortens `route`.
 
     `apart` is the distance matrix; the first element of `route` stays first.
     """
-    while _best_two_opt(apart, route) or _best_or_opt(apart, route):
-        pass
+    finish(local_search_steps(apart, route))
     return route
+
+
+def local_search_steps(apart: NDArray[np.float64], route: list[int]) -> Steps:
+    """`local_search` in steps: one 2-opt move, or the Or-opt moves of one run length.
+
+    `route` changes in place, move by move, so that it is a whole route between steps.
+    """
+    changed = False
+    while True:
+        moved = _best_two_opt(apart, route)
+        yield max(1, len(route) - 1) ** 2
+        if not moved:
+            moved = yield from _or_opt_steps(apart, route)
+        if not moved:
+            return changed
+        changed = True
 
 
 def _length(apart: NDArray[np.float64], route: Sequence[int]) -> float:
@@ -154,34 +184,17 @@ def _best_two_opt(apart: NDArray[np.float64], route: list[int]) -> bool:
     return True
 
 
-def _best_or_opt(apart: NDArray[np.float64], route: list[int]) -> bool:
-    """Move the run of up to three targets, possibly reversed, whose move gains most.
-
-    Returns False when no such move shortens the route; `route` is changed in place.
-    """
-    n = len(route)
+def _or_opt_steps(apart: NDArray[np.float64], route: list[int]) -> Steps:
+    """Move the run of up to three targets, possibly reversed, whose move gains most; one
+    step per run length. Returns False when no such move shortens the route; `route` is
+    changed in place."""
     best_gain, best_move = _EPS, None
     r = np.asarray(route)
     for length in range(1, OR_OPT_MAX_SEGMENT + 1):
-        for i in range(1, n - length + 1):
-            head, tail = r[i], r[i + length - 1]
-            rest = np.concatenate([r[:i], r[i + length :]])
-            removed = apart[rest[i - 1], head]
-            if i < len(rest):
-                removed += apart[tail, rest[i]] - apart[rest[i - 1], rest[i]]
-            left = rest
-            right = np.append(rest[1:], -1)
-            closing = right >= 0
-            safe_right = np.where(closing, right, 0)
-            base = np.where(closing, apart[left, safe_right], 0.0)
-            forward = apart[left, head] + np.where(closing, apart[tail, safe_right], 0.0) - base
-            backward = apart[left, tail] + np.where(closing, apart[head, safe_right], 0.0) - base
-            forward[i - 1] = np.inf  # putting the run back where it was
-            for added, reverse in ((forward, False), (backward, True)):
-                k = int(np.argmin(added))
-                gain = removed - added[k]
-                if gain > best_gain:
-                    best_gain, best_move = gain, (i, length, k + 1, reverse)
+        found = _best_run_move(apart, r, length)
+        yield 2 * max(1, len(route) - length) ** 2
+        if found is not None and found[0] > best_gain:
+            best_gain, best_move = found
     if best_move is None:
         return False
     i, length, k, reverse = best_move
@@ -189,3 +202,40 @@ def _best_or_opt(apart: NDArray[np.float64], route: list[int]) -> bool:
     kept = route[:i] + route[i + length :]
     route[:] = kept[:k] + (run[::-1] if reverse else run) + kept[k:]
     return True
+
+
+def _best_run_move(
+    apart: NDArray[np.float64], r: NDArray[np.intp], length: int
+) -> tuple[float, tuple[int, int, int, bool]] | None:
+    """The best Or-opt move of a run of `length` targets of route `r`: (gain, (start of
+    the run, length, where it goes in the route without it, reversed)); the first best
+    in the order (start, forward before reversed, place). None without such a run.
+
+    Row i - 1 is the run r[i : i + length]; column k, the place after the k-th node of
+    the route without the run (`rest`), before the next one if any."""
+    n = len(r)
+    m = n - length
+    if m < 1:
+        return None
+    i = np.arange(1, m + 1)[:, None]
+    k = np.arange(m)[None, :]
+    head, tail = r[i[:, 0]], r[i[:, 0] + length - 1]
+    left = r[np.where(k < i, k, k + length)]
+    closing = k + 1 < m
+    right = r[np.where(k + 1 < i, k + 1, np.minimum(k + 1 + length, n - 1))]
+    removed = apart[r[i[:, 0] - 1], head]
+    inner = i[:, 0] < m
+    after = r[np.minimum(i[:, 0] + length, n - 1)]
+    removed = removed + np.where(inner, apart[tail, after] - apart[r[i[:, 0] - 1], after], 0.0)
+    base = np.where(closing, apart[left, right], 0.0)
+    forward = apart[left, head[:, None]] + np.where(closing, apart[tail[:, None], right], 0.0)
+    forward = forward - base
+    backward = apart[left, tail[:, None]] + np.where(closing, apart[head[:, None], right], 0.0)
+    backward = backward - base
+    forward[np.arange(m), np.arange(m)] = np.inf  # putting the run back where it was
+    where = np.stack([np.argmin(forward, axis=1), np.argmin(backward, axis=1)], axis=1)
+    least = np.stack([forward.min(axis=1), backward.min(axis=1)], axis=1)
+    gain = removed[:, None] - least
+    flat = int(np.argmax(gain))
+    row, reverse = divmod(flat, 2)
+    return float(gain.flat[flat]), (row + 1, length, int(where[row, reverse]) + 1, bool(reverse))
