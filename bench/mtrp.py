@@ -50,7 +50,7 @@ from bench.mtrp_instances import (
 from demircf.agent import Timing
 from demircf.network import LinkModel
 from demircf.objectives import Objective
-from demircf.rough import BidRule, RoughPlanner, team_plan
+from demircf.rough import BidRule, RoughPlanner
 from demircf.team import Summary, run_team
 
 ROBOTS = (1, 2, 3, 5, 10, 15)
@@ -490,7 +490,6 @@ def decision_times(seed: int, targets: int = 100, robots: int = 10) -> dict[str,
 
             return call
 
-        team_plan.cache_clear()
         with (
             patch.object(RoughPlanner, "__call__", timed(RoughPlanner.__call__)),
             patch.object(RoughPlanner, "cost", timed(RoughPlanner.cost)),
@@ -805,9 +804,10 @@ def report(result: dict[str, Any], plan: Plan, out: Path, command: str) -> str:
         "",
         f"Every call of a robot's planner in one headless run of r{robots}-t{targets}-0 "
         "(path objective), timed: Algorithm 4's selection, or the cost of a task (a bid, or "
-        "the cost a copy carries). First: the first call of the run, where the insertion "
-        "rule makes the team plan anew (SSI and the iterated repair); every later call "
-        "keeps the robot's plan and changes it only as far as the robot's beliefs changed.",
+        "the cost a copy carries); first: the first call of the run. Under the insertion "
+        "rule a robot keeps its team plan between calls; each call folds in what changed "
+        "and does a bounded slice of the work the plan owes (SSI, 2-opt/Or-opt, moves "
+        "between routes, kicks: `demircf.anytime`), then answers with the best plan known.",
         "",
         *decision_table(decisions),
         "",

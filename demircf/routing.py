@@ -104,6 +104,10 @@ Steps = Generator[int, None, bool]
 elementary operations, what `demircf.anytime` budgets); the return value tells whether
 the work changed anything."""
 
+STEP_OPS = 6_000
+"""What one step's fixed part (a pass of numpy calls) costs, counted in candidate moves
+(measured: about 40 us against 0.0066 us a move at 100 targets)."""
+
 
 def finish(steps: Steps) -> bool:
     """Run `steps` to the end; whether they changed anything."""
@@ -127,7 +131,10 @@ def local_search_steps(apart: NDArray[np.float64], route: list[int]) -> Steps:
     """`local_search` in steps: one 2-opt move, or the Or-opt moves of one run length.
 
     `route` changes in place, move by move, so that it is a whole route between steps.
+    A route of one target or none (after its fixed first node) takes no step.
     """
+    if len(route) <= 2:
+        return False
     changed = False
     while True:
         moved = _best_two_opt(apart, route)

@@ -7,7 +7,8 @@ it starts, the distance from where it stands then to the task over its speed, in
 (at least one); the stand-in moves it there and counts its path. Each robot's costs,
 rough schedule and selection come from a `demircf.rough.RoughPlanner` under the bid rule
 and objective of the run, reading robots' latest positions (and, for the time objective,
-the lengths they have driven) from the stand-in. Same
+the lengths they have driven) from the stand-in; after its tick a robot's planner works
+on its plan for a bounded slice (`RoughPlanner.think`). Same
 mission, seed and faults → same run. The Box2D simulator replaces the stand-in later.
 """
 
@@ -115,8 +116,9 @@ def run_team(
 
     visiting = all(task.relinfo.location is not None for task in mission.tasks)
     agents: dict[str, RobotAgent] = {}
+    planners: dict[str, RoughPlanner] = {}
     for name, robot in robots.items():
-        planner = RoughPlanner(name, bid, objective, positions, driven)
+        planner = planners[name] = RoughPlanner(name, bid, objective, positions, driven)
         selector = planner if visiting else DptssSelector(rule)
         responder = planner.cancels if visiting else None
         agents[name] = RobotAgent(
@@ -139,6 +141,8 @@ def run_team(
                 for m in agent.receive(now, env.payload)
             ]
             out += agent.tick(now, world.perceive(name, agents, alive))
+            if visiting:
+                planners[name].think()
             for msg in out:
                 network.post(name, msg.dst, msg)
         for task in world.done - finished.keys():

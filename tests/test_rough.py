@@ -1,14 +1,17 @@
-"""demircf.rough: the team plan a robot keeps between decisions (insertion bid rule)."""
+"""demircf.rough and demircf.anytime: the team plan a robot keeps between decisions
+(insertion bid rule), and the responses of Algorithms 5 and 6."""
 
 from __future__ import annotations
 
 import random
 
 from demircf.agent import RobotAgent
+from demircf.anytime import AnytimePlan, replan
 from demircf.messages import Message
 from demircf.mission import Mission, RelInfo, Robot, Task
 from demircf.objectives import BidRule, Objective
-from demircf.rough import Point, RoughPlanner, replan, team_plan
+from demircf.rough import Point, RoughPlanner
+from demircf.teamplan import team_plan
 from generated.messages import MsgType
 from generated.task_fsm import TaskState
 
@@ -25,9 +28,22 @@ def _visited_once(plan: dict[str, tuple[int, ...]], targets: dict[int, Point]) -
     return sorted(t for route in plan.values() for t in route) == sorted(targets)
 
 
-def test_a_first_plan_is_the_team_plan_made_anew() -> None:
+def _converged(
+    starts: dict[str, Point],
+    targets: dict[int, Point],
+    objective: Objective,
+    leads: dict[str, float] | None = None,
+) -> AnytimePlan:
+    """The plan of repeated decisions on unchanged beliefs, once it owes no work."""
+    kept = replan(None, starts, targets, objective, leads)
+    while not kept.done:
+        kept = replan(kept, starts, targets, objective, leads)
+    return kept
+
+
+def test_a_first_plan_converges_to_the_team_plan_made_anew() -> None:
     targets = _targets(12)
-    kept = replan(None, STARTS, targets, Objective.PATH)
+    kept = _converged(STARTS, targets, Objective.PATH)
     fresh = team_plan(tuple(sorted(STARTS.items())), tuple(sorted(targets.items())), Objective.PATH)
     assert list(kept.plan.values()) == list(fresh)
     assert _visited_once(dict(kept.plan), targets)
@@ -35,25 +51,28 @@ def test_a_first_plan_is_the_team_plan_made_anew() -> None:
 
 def test_unchanged_beliefs_keep_the_plan() -> None:
     targets = _targets(12)
-    kept = replan(None, STARTS, targets, Objective.PATH)
-    assert replan(kept, dict(STARTS), dict(targets), Objective.PATH) is kept
+    kept = _converged(STARTS, targets, Objective.PATH)
+    plan, ops = dict(kept.plan), kept.ops
+    again = replan(kept, dict(STARTS), dict(targets), Objective.PATH)
+    assert again is kept and dict(again.plan) == plan and again.ops == ops
 
 
 def test_a_robot_on_its_first_target_keeps_the_rest_of_its_route_and_the_others_theirs() -> None:
     targets = _targets(15)
-    kept = replan(None, STARTS, targets, Objective.PATH)
-    robot = next(r for r, route in kept.plan.items() if len(route) >= 2)
-    first = kept.plan[robot][0]
+    kept = _converged(STARTS, targets, Objective.PATH)
+    before = dict(kept.plan)
+    robot = next(r for r, route in before.items() if len(route) >= 2)
+    first = before[robot][0]
     starts = {**STARTS, robot: targets[first]}
     left = {t: p for t, p in targets.items() if t != first}
     after = replan(kept, starts, left, Objective.PATH)
-    assert after.plan[robot] == kept.plan[robot][1:]
-    assert all(after.plan[r] == kept.plan[r] for r in STARTS if r != robot)
+    assert after.plan[robot] == before[robot][1:]
+    assert all(after.plan[r] == before[r] for r in STARTS if r != robot)
 
 
 def test_a_new_target_is_inserted_into_one_route() -> None:
     targets = _targets(12)
-    kept = replan(None, STARTS, targets, Objective.PATH)
+    kept = _converged(STARTS, targets, Objective.PATH)
     more = {**targets, 99: (50.0, 50.0)}
     after = replan(kept, STARTS, more, Objective.PATH)
     assert _visited_once(dict(after.plan), more)
@@ -63,7 +82,7 @@ def test_a_new_target_is_inserted_into_one_route() -> None:
 def test_a_target_taken_out_of_the_middle_of_a_route_leaves_only_that_route() -> None:
     targets = _targets(15)
     for objective in Objective:
-        kept = replan(None, STARTS, targets, objective)
+        kept = _converged(STARTS, targets, objective)
         robot = max(kept.plan, key=lambda r: len(kept.plan[r]))
         middle = kept.plan[robot][len(kept.plan[robot]) // 2]
         left = {t: p for t, p in targets.items() if t != middle}
@@ -73,7 +92,7 @@ def test_a_target_taken_out_of_the_middle_of_a_route_leaves_only_that_route() ->
 
 def test_a_robot_gone_makes_the_plan_anew_over_the_others() -> None:
     targets = _targets(12)
-    kept = replan(None, STARTS, targets, Objective.TIME)
+    kept = _converged(STARTS, targets, Objective.TIME)
     two = {r: p for r, p in STARTS.items() if r != "R3"}
     after = replan(kept, two, targets, Objective.TIME)
     assert set(after.plan) == set(two)
@@ -81,35 +100,36 @@ def test_a_robot_gone_makes_the_plan_anew_over_the_others() -> None:
 
 
 def test_the_same_changes_give_the_same_plan() -> None:
-    def run() -> dict[str, tuple[int, ...]]:
+    def run() -> list[dict[str, tuple[int, ...]]]:
         targets = _targets(20, seed=3)
         kept = replan(None, STARTS, targets, Objective.PATH)
         starts = dict(STARTS)
-        for step in range(5):
+        plans = []
+        for step in range(40):
             robot = sorted(starts)[step % 3]
             route = kept.plan[robot]
-            if not route:
-                continue
-            starts[robot] = targets.pop(route[-1])
+            if route and step % 4 == 0:
+                starts[robot] = targets.pop(route[-1])
             kept = replan(kept, starts, targets, Objective.PATH)
-        return dict(kept.plan)
+            plans.append(dict(kept.plan))
+        return plans
 
     assert run() == run()
 
 
 def test_a_long_lead_keeps_targets_off_that_robot_under_the_time_objective() -> None:
     targets = _targets(12)
-    even = replan(None, STARTS, targets, Objective.TIME)
+    even = _converged(STARTS, targets, Objective.TIME)
     assert even.plan["R1"]
-    far = replan(None, STARTS, targets, Objective.TIME, {"R1": 1000.0})
+    far = _converged(STARTS, targets, Objective.TIME, {"R1": 1000.0})
     assert far.plan["R1"] == ()
     assert _visited_once(dict(far.plan), targets)
 
 
 def test_a_lead_changes_nothing_under_the_path_objective() -> None:
     targets = _targets(12)
-    even = replan(None, STARTS, targets, Objective.PATH)
-    far = replan(None, STARTS, targets, Objective.PATH, {"R1": 1000.0})
+    even = _converged(STARTS, targets, Objective.PATH)
+    far = _converged(STARTS, targets, Objective.PATH, {"R1": 1000.0})
     assert far.plan == even.plan
 
 
