@@ -62,6 +62,7 @@ class AnytimePlan:
     ) -> None:
         self.objective = objective
         self.me = me
+        self.stalled = True
         self.robots = tuple(sorted(starts))
         self.starts = dict(starts)
         self.targets = dict(targets)
@@ -113,18 +114,19 @@ class AnytimePlan:
         self.__dict__.pop("routes", None)
         self.__dict__.pop("plan", None)
 
-    def advance(self, budget: int = DECISION_OPS) -> None:
+    def advance(self, budget: int = DECISION_OPS, stalled: bool = True) -> None:
         """Do at most `budget` operations of the work owed (the step that crosses the
         budget ends first; each step counts `STEP_OPS` more than its candidate moves).
 
         Once the plan's own work is over, a plan that was changed since it was made
-        anew is made anew in the background while `me`'s route in it is empty (`me`
+        anew is made anew in the background while the team is `stalled` (the robot
+        believes no target held by any robot) and `me`'s route in it is empty (`me`
         None: always), and replaces it when done: robots with nothing to do that
         believe the same things then hold the same plan (`team_plan` of those beliefs),
         whatever their histories; else two idle robots can each leave targets to the
-        other for ever. A robot with a route of its own needs no such plan: it ends its
-        route, and then has one made.
+        other for ever. While any robot works, plans stay as their changes left them.
         """
+        self.stalled = stalled
         if self.work.pending:
             self._changed()
             self.ops += self._run(budget)
@@ -143,7 +145,8 @@ class AnytimePlan:
 
     def _settles(self) -> bool:
         """Whether a plan made anew is due (see `advance`)."""
-        return not self.canonical and (self.me is None or not self.plan[self.me])
+        due = not self.canonical and self.stalled
+        return due and (self.me is None or not self.plan[self.me])
 
     def _run(self, budget: int) -> int:
         """At most `budget` operations of the plan's own work; the operations done."""
@@ -228,15 +231,17 @@ def replan(
     leads: Mapping[str, float] | None = None,
     budget: int = DECISION_OPS,
     me: str | None = None,
+    stalled: bool = True,
 ) -> AnytimePlan:
     """One decision of robot `me`: `kept` with the new beliefs folded in, made anew when
     there is none or the robots are not the kept ones; then `budget` operations of the
-    work it owes."""
+    work it owes (`AnytimePlan.advance`, with `stalled`)."""
     if kept is None or tuple(sorted(starts)) != kept.robots or objective is not kept.objective:
         kept = AnytimePlan(starts, targets, objective, leads, me)
     else:
         kept.update(starts, targets, leads)
-    kept.advance(budget)
+        kept.me = me
+    kept.advance(budget, stalled)
     return kept
 
 

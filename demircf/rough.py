@@ -291,7 +291,8 @@ class RoughPlanner:
         that target, which leaves the plan's targets; the target this robot auctions
         stays in them. For the time objective a route counts from its robot's lead: the
         way it still drives to that target from its latest position, plus the length it
-        has driven (with `driven`).
+        has driven (with `driven`). The team is stalled when no robot holds or auctions
+        a target (`AnytimePlan.advance`).
         """
         beliefs = self._beliefs()
         positions = self.positions()
@@ -320,7 +321,10 @@ class RoughPlanner:
             starts[holder] = location
             if timed:
                 leads[holder] += math.dist(positions[holder], location)
-        self._kept = replan(self._kept, starts, targets, self.objective, leads, budget, self.me)
+        held = any(getattr(b, "state", None) in _HELD | _MINE for b in beliefs.tasks.values())
+        self._kept = replan(
+            self._kept, starts, targets, self.objective, leads, budget, self.me, not held
+        )
         return self._kept
 
     # ---- beliefs ----

@@ -86,3 +86,24 @@ def test_the_same_decisions_give_the_same_plans_and_operations() -> None:
         return trace
 
     assert run() == run()
+
+
+def test_a_changed_plan_is_made_anew_only_for_a_robot_without_a_route_in_a_stalled_team() -> None:
+    starts, targets = _starts(3, 7), _targets(20, 8)
+    plan = replan(None, starts, targets, Objective.PATH)
+    while not plan.done:
+        plan = replan(plan, starts, targets, Objective.PATH)
+    busy = max(plan.plan, key=lambda r: len(plan.plan[r]))
+    del targets[plan.plan[busy][len(plan.plan[busy]) // 2]]
+    for me, stalled in ((None, False), (busy, True)):
+        for _ in range(50):
+            plan = replan(plan, starts, targets, Objective.PATH, me=me, stalled=stalled)
+        assert plan.ready and not plan.canonical and plan.plan[busy]
+        ops = plan.ops
+        plan = replan(plan, starts, targets, Objective.PATH, me=me, stalled=stalled)
+        assert plan.ops == ops  # no work owed: the plan stays as the change left it
+    plan = replan(plan, starts, targets, Objective.PATH, stalled=True)
+    while not plan.done:
+        plan = replan(plan, starts, targets, Objective.PATH, stalled=True)
+    assert plan.canonical
+    assert list(plan.plan.values()) == _made_anew(starts, targets, Objective.PATH)
