@@ -25,6 +25,7 @@ in `--out` (docs/results by default), and to `--json`.
 from __future__ import annotations
 
 import argparse
+import gc
 import json
 import math
 import shlex
@@ -466,37 +467,50 @@ def decision_times(seed: int, targets: int = 100, robots: int = 10) -> dict[str,
     """What a robot's decisions cost in one headless run of a `robots` x `targets`
     instance, per bid rule (path objective): every call of a planner, as Algorithm 4's
     selection or as the cost of a task (a bid, the cost a copy carries), timed by the
-    wall clock and by the CPU time of the calling thread (the machine may be shared).
+    wall clock, by the CPU time of the calling thread (the machine may be shared), and
+    by that CPU time less what the garbage collector spent within the call.
 
-    Returns, per rule, the number of calls and, for each clock (`wall`, `cpu`), their
-    median, mean, 99th percentile and maximum in milliseconds, the first call, the
-    largest later call and how many calls took more than 1 ms."""
+    Returns, per rule, the number of calls and, for each clock (`wall`, `cpu`, `cpu
+    outside gc`), their median, mean, 99th percentile and maximum in milliseconds, the
+    first call, the largest later call and how many calls took more than 1 ms."""
     instance = generate(robots, targets, 0, seed)
     times: dict[str, dict[str, float]] = {}
+    collector = _GcClock()
     for rule in BidRule:
         wall: list[float] = []
         cpu: list[float] = []
+        own: list[float] = []
 
         def timed(
-            method: Callable[..., Any], wall: list[float] = wall, cpu: list[float] = cpu
+            method: Callable[..., Any],
+            wall: list[float] = wall,
+            cpu: list[float] = cpu,
+            own: list[float] = own,
         ) -> Callable[..., Any]:
             def call(*args: Any) -> Any:
                 started, used = time.perf_counter_ns(), time.thread_time_ns()
+                collected = collector.spent
                 try:
                     return method(*args)
                 finally:
-                    cpu.append((time.thread_time_ns() - used) / 1e6)
+                    spent = time.thread_time_ns() - used
+                    cpu.append(spent / 1e6)
+                    own.append((spent - (collector.spent - collected)) / 1e6)
                     wall.append((time.perf_counter_ns() - started) / 1e6)
 
             return call
 
-        with (
-            patch.object(RoughPlanner, "__call__", timed(RoughPlanner.__call__)),
-            patch.object(RoughPlanner, "cost", timed(RoughPlanner.cost)),
-        ):
-            headless(rule, Objective.PATH)(instance, seed)
+        gc.callbacks.append(collector)
+        try:
+            with (
+                patch.object(RoughPlanner, "__call__", timed(RoughPlanner.__call__)),
+                patch.object(RoughPlanner, "cost", timed(RoughPlanner.cost)),
+            ):
+                headless(rule, Objective.PATH)(instance, seed)
+        finally:
+            gc.callbacks.remove(collector)
         times[rule.value] = {"calls": len(wall)}
-        for clock, samples in (("wall", wall), ("cpu", cpu)):
+        for clock, samples in (("wall", wall), ("cpu", cpu), (CPU_OUTSIDE_GC, own)):
             ordered = sorted(samples)
             times[rule.value] |= {
                 f"{clock} median": statistics.median(samples),
@@ -510,6 +524,23 @@ def decision_times(seed: int, targets: int = 100, robots: int = 10) -> dict[str,
     return times
 
 
+CPU_OUTSIDE_GC = "cpu outside gc"
+
+
+class _GcClock:
+    """The CPU time the garbage collector spends, summed (a `gc.callbacks` entry)."""
+
+    def __init__(self) -> None:
+        self.spent = 0
+        self._began = 0
+
+    def __call__(self, phase: str, info: dict[str, int]) -> None:
+        if phase == "start":
+            self._began = time.thread_time_ns()
+        else:
+            self.spent += time.thread_time_ns() - self._began
+
+
 def decision_table(decisions: dict[str, dict[str, float]]) -> list[str]:
     """`decision_times` as markdown rows, one per bid rule and clock."""
     rows = [
@@ -518,7 +549,7 @@ def decision_table(decisions: dict[str, dict[str, float]]) -> list[str]:
         "|---|---|---|---|---|---|---|---|---|",
     ]
     for rule, d in decisions.items():
-        for clock in ("wall", "cpu"):
+        for clock in ("wall", "cpu", CPU_OUTSIDE_GC):
             rows.append(
                 f"| {rule} | {clock} | {d['calls']:.0f} | {d[f'{clock} median']:.3f} | "
                 f"{d[f'{clock} mean']:.3f} | {d[f'{clock} p99']:.3f} | "
@@ -812,8 +843,8 @@ def report(result: dict[str, Any], plan: Plan, out: Path, command: str) -> str:
         *decision_table(decisions),
         "",
         "The machine is shared: wall-clock figures include the process being descheduled; "
-        "CPU figures (the calling thread's CPU time) do not, but still include garbage "
-        "collection.",
+        "CPU figures (the calling thread's CPU time) do not, but include the garbage "
+        "collections that fell into a call; the last clock leaves those out.",
     ]
     result["decisions"] = decisions
     big = max(result["grid"], key=lambda i: (i.robots * i.targets, i.targets, -i.index))

@@ -26,10 +26,10 @@ from demircf.objectives import Objective
 from demircf.routing import STEP_OPS, Steps
 from demircf.teamplan import Point, distance_matrix, distances_from, fresh_work, work_steps
 
-DECISION_OPS = 30_000
+DECISION_OPS = 15_000
 """Elementary operations (candidate moves evaluated) of plan work per decision; each
 step counts `STEP_OPS` on top of its moves, so that many small steps are bounded too."""
-TICK_OPS = 100 * DECISION_OPS
+TICK_OPS = 3_000_000
 """Operations of plan work a robot does between decisions, per tick of its runner."""
 
 
