@@ -49,8 +49,8 @@ def distances(origin: ArrayLike, points: ArrayLike) -> NDArray[np.float64]:
 def pairwise_distances(points: ArrayLike) -> NDArray[np.float64]:
     """Symmetric matrix of Euclidean distances between all rows of `points`."""
     array = as_points(points)
-    delta = array[:, None, :] - array[None, :, :]
-    return np.hypot(delta[..., 0], delta[..., 1])
+    x, y = array[:, 0], array[:, 1]
+    return np.hypot(x[:, None] - x[None, :], y[:, None] - y[None, :])
 
 
 def relative_distances(
