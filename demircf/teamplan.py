@@ -217,10 +217,13 @@ class Insertion:
         assert self.bids is not None and self.where is not None
         best = np.argmin(self.bids, axis=0)
         places = self.where[best, np.arange(len(best))]
-        before = np.asarray([routes[r][p - 1] for r, p in zip(best, places, strict=True)])
-        near = self.apart[before, np.asarray(left, dtype=np.intp)]
-        for j in sorted(range(len(left)), key=lambda j: (-places[j], -near[j], -j)):
-            routes[int(best[j])].insert(int(places[j]), left[j])
+        starts = np.cumsum([0] + [len(route) for route in routes])
+        flat = np.concatenate([np.asarray(route, dtype=np.intp) for route in routes])
+        near = self.apart[flat[starts[best] + places - 1], np.asarray(left, dtype=np.intp)]
+        order = np.lexsort((-np.arange(len(left)), -near, -places))
+        moves = zip(best[order].tolist(), places[order].tolist(), order.tolist(), strict=True)
+        for r, place, j in moves:
+            routes[r].insert(place, left[j])
         return routes
 
 
