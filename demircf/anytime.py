@@ -10,8 +10,9 @@ most `DECISION_OPS` elementary operations of the work the plan still owes (SSI, 
 2-opt/Or-opt, moves between routes and the kicks of the iterated repair, in that order),
 and answers with the best plan known: while SSI runs, the targets not inserted yet sit
 where their best bid would put them. The budget counts operations, not time, so that a
-seed gives one trace; with no new beliefs the plan converges to the one-shot plan
-(`team_plan`), step for step.
+seed gives one trace. With no new beliefs a plan made anew converges to the one-shot
+plan (`team_plan`) step for step; a changed plan is made anew in the background while
+the team is stalled (`AnytimePlan.advance`).
 """
 
 from __future__ import annotations
