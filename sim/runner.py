@@ -128,6 +128,7 @@ class Run:
         self.specs: dict[int, Task] = {t.id: t for t in scenario.mission.tasks}
         self.achieved_at: dict[int, float] = {}
         self.pending: dict[str, list[Task]] = {}
+        self.planners: dict[str, RoughPlanner] = {}
         self.heard: dict[str, set[int]] = {}
         self.damaged: set[str] = set()
         self.repairing: set[str] = set()
@@ -197,6 +198,7 @@ class Run:
                 responder=planner.cancels,
             )
             planner.bind(agent)
+            self.planners[robot.id] = planner
         agent.add_hook(self.recorder.hook(robot.id))
         self.agents[robot.id] = agent
         self.alive.add(robot.id)
@@ -424,6 +426,8 @@ class Run:
             self.pending[name] = []
             before = {t for t, b in agent.tasks.items() if b.state is TaskState.ACHIEVED}
             out += agent.tick(self.now, seen)
+            if name in self.planners:
+                self.planners[name].think()  # the anytime plan's work between decisions
             if self.search.active:
                 out += self.search.resplit(name, agent, self.now)
             self._send(name, out)
