@@ -21,20 +21,10 @@ from pathlib import Path
 
 from tqdm import tqdm
 
+from bench.trace_validation import CI_SCENARIOS as ALL
+from bench.trace_validation import SCENARIOS
 from sim.outputs import Overrides, prepare, run_to
 
-SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
-ALL = [
-    "reference",
-    "mtrp_3x10",
-    "walled_target",
-    "heavy_box",
-    "box_mailing",
-    *(f"realrobot_s{k}" for k in range(1, 6)),
-    "naval_mcm_ci",
-    "pickup_delivery",
-    "homeland_security",
-]
 QUICK = ["reference", "walled_target"]
 
 
