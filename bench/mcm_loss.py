@@ -28,6 +28,7 @@ from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import Any
 
+from bench.options import positive_int
 from demircf.mission import MissionError
 from sim.pool import run_all
 from sim.runner import run_scenario
@@ -305,7 +306,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="a small run for tests: naval_mcm_ci, 1 seed, loss 0 and 1, the scenario's "
         "radio, 300 s",
     )
-    parser.add_argument("--seeds", type=_positive, default=None, help="seeds 1..N (default 10)")
+    parser.add_argument("--seeds", type=positive_int, default=None, help="seeds 1..N (default 10)")
     parser.add_argument(
         "--losses",
         type=_losses,
@@ -351,18 +352,8 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _positive(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be at least 1, got {text}")
-    return value
-
-
 def _jobs(text: str) -> int:
-    value = _positive(text)
+    value = positive_int(text)
     if value > MAX_JOBS:
         raise argparse.ArgumentTypeError(f"at most {MAX_JOBS}, got {text}")
     return value

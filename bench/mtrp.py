@@ -48,6 +48,7 @@ from bench.mtrp_instances import (
     path_cost,
     route_lengths,
 )
+from bench.options import positive_int
 from demircf.agent import Timing
 from demircf.network import LinkModel
 from demircf.objectives import Objective
@@ -898,13 +899,13 @@ def build_parser() -> argparse.ArgumentParser:
         help="a small run for tests: R in {1, 3}, T in {10, 20}, 2 instances",
     )
     parser.add_argument(
-        "--instances", type=_positive, default=10, help="instances per (R, T) cell (default 10)"
+        "--instances", type=positive_int, default=10, help="instances per (R, T) cell (default 10)"
     )
     parser.add_argument(
-        "--robots", type=_positive, nargs="+", help=f"team sizes (default {ROBOTS})"
+        "--robots", type=positive_int, nargs="+", help=f"team sizes (default {ROBOTS})"
     )
     parser.add_argument(
-        "--targets", type=_positive, nargs="+", help=f"target counts (default {TARGETS})"
+        "--targets", type=positive_int, nargs="+", help=f"target counts (default {TARGETS})"
     )
     parser.add_argument("--seed", type=int, default=0, help="instance and run seed (default 0)")
     parser.add_argument(
@@ -921,7 +922,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument(
         "--sweep-instances",
-        type=_positive,
+        type=positive_int,
         default=None,
         help="robot placements per team size in Fig. 5.14/5.15 (default --instances)",
     )
@@ -963,16 +964,6 @@ def build_parser() -> argparse.ArgumentParser:
         "without running the methods again",
     )
     return parser
-
-
-def _positive(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be at least 1, got {text}")
-    return value
 
 
 def main(argv: Sequence[str] | None = None) -> int:
