@@ -723,12 +723,10 @@ class RobotAgent:
             for task, belief in self.tasks.items():
                 if belief.state is not TaskState.ACHIEVED:
                     continue
-                unsure = sorted(set(self.robots) - belief.agreed - failed)
-                if unsure:
+                known = belief.agreed | failed
+                if set(self.robots) - known:
                     with self._action("RobotRebroadcastAchieved", task):
-                        arg = self._arg(MsgType.ACHIEVED, task)
-                        for dst in unsure:
-                            self._emit(self._copy(MsgType.ACHIEVED, dst, task, arg))
+                        self._broadcast(MsgType.ACHIEVED, task, skip=known)
         if self.now >= self._due.query:
             self._due.query = self.now + timing.query
             for task, belief in self.tasks.items():
