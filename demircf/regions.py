@@ -4,7 +4,8 @@ Instead of one task per waypoint, each UUV cuts the waypoints it believes unvisi
 one region per UUV it believes active and offers the regions for auction like any task.
 This module holds the pure part: how regions are cut (`define`), named (`RegionNames`),
 described (`region_task`, `members`) and priced and walked (`region_cost`,
-`next_waypoint`). Deciding when to cut, and what is known visited, is the caller's.
+`next_waypoint`), and the small area a crawler told of no contact searches by itself
+(`local_cells`, §6.3). Deciding when to cut, and what is known visited, is the caller's.
 
 A region's task id says when it was defined and how many visited waypoints its definer
 knew of, so that robots that cut at the same second with the same knowledge name the
@@ -14,6 +15,7 @@ better-informed definition ranks above an older one.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
@@ -124,3 +126,25 @@ def region_cost(robot: Point, points: Sequence[Point]) -> float:
         return 0.0
     first = next_waypoint(robot, points)
     return float(distances(robot, [points[first]])[0])
+
+
+def local_cells(anchor: Point, radius: float, spacing: float, size: Point) -> tuple[Point, ...]:
+    """A crawler's small area (§6.3, loss rate 1): the centres of the `spacing`-wide
+    cells that tile the `size` area from its origin (the last of a row or column may be
+    narrower) and lie within `radius` of `anchor`, row by row from the bottom. A camera
+    of range `spacing / 2` driven through a cell's centre sees the whole cell's width."""
+    if radius <= 0.0 or spacing <= 0.0:
+        return ()
+    cols, rows = (_centres(extent, spacing) for extent in size)
+    return tuple(
+        (round(x, 6), round(y, 6))
+        for y in rows
+        for x in cols
+        if math.dist((x, y), anchor) <= radius
+    )
+
+
+def _centres(extent: float, spacing: float) -> list[float]:
+    """Centres of the `spacing`-wide cells of [0, extent]; the last one may be narrower."""
+    count = math.ceil(extent / spacing)
+    return [(i * spacing + min((i + 1) * spacing, extent)) / 2.0 for i in range(count)]

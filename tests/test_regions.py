@@ -1,4 +1,5 @@
-"""MCM regions (§6.2.1-6.2.2, Eq. 6.1/6.2): how they are cut, named, described, walked."""
+"""MCM regions (§6.2.1-6.2.2, Eq. 6.1/6.2): how they are cut, named, described, walked;
+and the small area a crawler cut off from the team searches (§6.3)."""
 
 from __future__ import annotations
 
@@ -6,6 +7,7 @@ from demircf.regions import (
     REGION_TYPE,
     RegionNames,
     define,
+    local_cells,
     members,
     next_waypoint,
     region_cost,
@@ -63,3 +65,15 @@ def test_the_walk_leans_toward_a_boundary_waypoint() -> None:
     row = [(0.0, 0.0), (10.0, 0.0), (20.0, 0.0), (30.0, 0.0), (50.0, 0.0)]
     assert next_waypoint((15.0, 0.0), row) == 1
     assert next_waypoint((0.0, 0.0), row) == 0
+
+
+def test_a_crawlers_small_area_is_the_cells_whose_centres_lie_within_its_radius() -> None:
+    """§6.3 at loss 1: 40-wide cells (two 20 ft camera ranges) tile the area from its
+    origin; a crawler deployed in the corner gets the 2 x 2 block within 80 of it."""
+    cells = local_cells((4.0, 4.0), 80.0, 40.0, (200.0, 200.0))
+    assert cells == ((20.0, 20.0), (60.0, 20.0), (20.0, 60.0), (60.0, 60.0))
+    assert local_cells((4.0, 4.0), 0.0, 40.0, (200.0, 200.0)) == ()
+    # The last cell of a row or column is narrower when the area is not a multiple.
+    assert local_cells((95.0, 95.0), 10.0, 40.0, (100.0, 100.0)) == ((90.0, 90.0),)
+    middle = local_cells((100.0, 100.0), 50.0, 40.0, (200.0, 200.0))
+    assert (100.0, 100.0) in middle and len(middle) == 5  # the centre cell and its four sides
