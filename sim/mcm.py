@@ -17,7 +17,9 @@ knows visited, and tells the other UUVs what it knows visited in a `VisitReport`
 after each visit (on `REPEAT` ticks running) and every `rebroadcast` period
 (bucket-brigade style, §6.2.2). With a `dwell`, a robot identifying a contact surveys
 its location for that long (§6.2.3).
-`Coverage` measures both variants alike for Table 6.1.
+`Coverage` measures both variants alike for Table 6.1. With a `local_search` radius, a
+crawler no robot has told of a contact searches a small area by itself (`LocalSearch`,
+§6.3 at loss rate 1), in either variant.
 """
 
 from __future__ import annotations
@@ -25,6 +27,7 @@ from __future__ import annotations
 import math
 import statistics
 from collections import Counter
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -33,6 +36,7 @@ from demircf.mission import Task
 from demircf.regions import (
     RegionNames,
     define,
+    local_cells,
     members,
     next_waypoint,
     region_cost,
@@ -40,8 +44,9 @@ from demircf.regions import (
 )
 from generated.task_fsm import TaskState
 from sim.controllers import DONE, RUNNING, GoTo, Outcome, Status
+from sim.perception import DEFAULT_SENSORS
 from sim.scenario import Scenario
-from sim.world import World
+from sim.world import World, distance
 
 Point = tuple[float, float]
 
@@ -339,3 +344,138 @@ class SurveyRegion:
             self.target = self.leg = None
             return RUNNING
         return status
+
+
+@dataclass
+class _Crawler:
+    """One crawler's small area and how far it got (`LocalSearch`)."""
+
+    cells: tuple[Point, ...]
+    searched: set[Point] = field(default_factory=set)
+    skipped: set[Point] = field(default_factory=set)
+    sensed: set[int] = field(default_factory=set)
+    informed_at: float | None = None
+    started: bool = False
+    done: bool = False
+    leg: GoTo | None = None
+
+
+class LocalSearch:
+    """Crawlers cut off from the team search a small area by themselves (§6.3, loss 1).
+
+    A crawler is a robot that can execute the tasks of the `discover` rules and surveys
+    no waypoint. Its small area is the cells two camera ranges wide whose centres lie
+    within `mcm.local_search` of where it was deployed (`demircf.regions.local_cells`).
+    While it believes every other robot failed (none heard for a silence timeout, Table
+    4.5) and none has told it of a contact (a discovered task it did not sense itself),
+    and it executes, auctions or is awarded nothing, it drives through the centres of the
+    cells it has not searched, in Eq. 6.2 order, then holds its place. What its camera
+    finds becomes its own task, identified and announced like any other (§6.2.3). A
+    crawler that hears the team waits for the contacts the UUVs detect, as before, and
+    once told of one it follows the contacts for good.
+    """
+
+    def __init__(
+        self, scenario: Scenario, world: World, log: Callable[[dict[str, Any]], None]
+    ) -> None:
+        rules = scenario.discover
+        self.types = frozenset(rule.type for rule in rules)
+        reqcap = frozenset().union(*(rule.reqcap for rule in rules))
+        survey = [t.reqcap for t in scenario.mission.tasks if t.type == WAYPOINT_TYPE]
+        sonar = frozenset().union(*survey) if survey else None
+        self.crawlers = frozenset(
+            r.id
+            for r in scenario.mission.robots
+            if reqcap <= r.capabilities and not (sonar is not None and sonar <= r.capabilities)
+        )
+        self.radius = scenario.mcm.local_search
+        self.spacing = 2.0 * camera_range(scenario, reqcap)
+        self.reach = min((scenario.reach.get(t, math.inf) for t in self.types), default=math.inf)
+        if not math.isfinite(self.reach):
+            self.reach = scenario.body("").radius
+        self.size = scenario.size
+        self.world = world
+        self.log = log
+        self.known: dict[str, _Crawler] = {}
+
+    def join(self, robot: str) -> None:
+        """`robot` is deployed (or arrives) where it is now: its small area lies around."""
+        if robot in self.crawlers:
+            here = self.world.position(robot)
+            self.known[robot] = _Crawler(local_cells(here, self.radius, self.spacing, self.size))
+
+    def sensed(self, robot: str, tasks: list[Task]) -> None:
+        """`robot`'s own sensors found `tasks`: they tell it of nothing."""
+        me = self.known.get(robot)
+        if me is not None:
+            me.sensed.update(task.id for task in tasks)
+
+    def searching(self, robot: str, agent: RobotAgent, busy: bool, now: float) -> bool:
+        """Whether `robot` searches its small area this tick: a crawler cut off from the
+        team and told of no contact, with no task to execute (`busy`) and no auction or
+        award of its own."""
+        me = self.known.get(robot)
+        if me is None or me.informed_at is not None:
+            return False
+        if self._told(me, agent):
+            me.informed_at = now
+            self.log({"ev": "local_search", "robot": robot, "status": "informed"})
+            return False
+        alone = agent.failed() >= agent.robots.keys()
+        idle = alone and not busy and agent.current() is None and not me.done
+        if idle and not me.started:
+            me.started = True
+            self.log({"ev": "local_search", "robot": robot, "status": "start"})
+        if not idle:
+            me.leg = None  # re-planned from wherever it is when it resumes
+        return idle
+
+    def _told(self, me: _Crawler, agent: RobotAgent) -> bool:
+        """Whether the agent knows a discovered task its own sensors did not find."""
+        return any(t not in me.sensed for t, spec in agent.specs.items() if spec.type in self.types)
+
+    def step(self, robot: str) -> None:
+        """One physics step of `robot`'s search: on to the next cell centre, or done."""
+        me = self.known[robot]
+        if me.done:
+            return
+        here = self.world.position(robot)
+        me.searched.update(c for c in me.cells if distance(here, c) <= self.reach)
+        if me.leg is None:
+            left = [c for c in me.cells if c not in me.searched and c not in me.skipped]
+            if not left:
+                me.done = True
+                self.log({"ev": "local_search", "robot": robot, "status": "done"})
+                return
+            target = left[next_waypoint(here, left)]
+            me.leg = GoTo(robot, target, tolerance=self.reach)
+        status = me.leg.step(self.world)
+        if status.outcome is Outcome.DONE:
+            me.searched.add(me.leg.point)
+            me.leg = None
+        elif status.outcome is Outcome.FAILED:
+            me.skipped.add(me.leg.point)
+            me.leg = None
+
+    def summary(self) -> dict[str, Any]:
+        """Per crawler: the cells of its small area, how many it searched, and when it
+        was first told of a contact (None: never)."""
+        return {
+            robot: {
+                "cells": len(me.cells),
+                "searched": len(me.searched),
+                "informed_at": me.informed_at,
+            }
+            for robot, me in sorted(self.known.items())
+        }
+
+
+def camera_range(scenario: Scenario, reqcap: frozenset[str]) -> float:
+    """The longest range of the sensors among `reqcap` (the crawlers' cameras, §6.3), or
+    the default body's sensor range when none of them is a sensor."""
+    ranges = [
+        scenario.sensors.get(cap, DEFAULT_SENSORS[cap].range)
+        for cap in sorted(reqcap)
+        if cap in DEFAULT_SENSORS
+    ]
+    return max(ranges, default=scenario.body("").sensor_range)

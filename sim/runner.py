@@ -13,7 +13,8 @@ instances, and the robots spread what they searched as `Searched` frames
 (`sim.search`). With ``mcm: {variant: regions}`` the mission's VISIT tasks are
 waypoints, which `sim.mcm` has each UUV cut into REGION tasks handed to its agent as
 online tasks (§6.2), and the UUVs tell each other the waypoints they know visited as
-`VisitReport` frames. Then each
+`VisitReport` frames; with an ``mcm.local_search`` radius, crawlers no robot has told of
+a contact search a small area by themselves (`sim.mcm.LocalSearch`). Then each
 robot executing a task (task state self_inexec) runs the controller of that task for
 the tick's physics steps; a controller that fails for another reason than an
 unreachable goal (stalled, trapped, its item carried off) makes its robot abandon the
@@ -45,7 +46,7 @@ from demircf.trace import Line, TraceRecorder, header
 from generated.task_fsm import EXECUTION_TASK_STATES, TaskState
 from sim.controllers import Controller, Outcome
 from sim.faults import Arrive, Blackout, Crash, Loss, OnlineTask, Split, Trap
-from sim.mcm import WAYPOINT_TYPE, Coverage, Survey, VisitReport
+from sim.mcm import WAYPOINT_TYPE, Coverage, LocalSearch, Survey, VisitReport
 from sim.radio import Blackout as RadioBlackout
 from sim.radio import LossWindow, Radio
 from sim.scenario import Scenario, scenario_warnings
@@ -135,6 +136,11 @@ class Run:
         self.shots: Counter[str] = Counter()
         self.search = SearchTeam(scenario, self.world)
         self.sensing = Sensing(scenario, self.world, self._new_id) if scenario.discover else None
+        self.local = (
+            LocalSearch(scenario, self.world, self._log)
+            if self.sensing is not None and scenario.mcm.local_search > 0
+            else None
+        )
         self.now = 0.0
         self.observer: Callable[[Run], None] | None = None
         late = scenario.late()
@@ -207,6 +213,8 @@ class Run:
         self.heard[robot.id] = set(known)
         if self.survey is not None:
             self.survey.join(robot.id, self.now)
+        if self.local is not None:
+            self.local.join(robot.id)
 
     def _mission(self, tasks: list[Task], robots: Sequence[Robot]) -> Mission:
         mission = self.scenario.mission
@@ -496,7 +504,10 @@ class Run:
         """The online tasks `name` senses that are new to it (§6.2.2-6.2.3)."""
         if self.sensing is None:
             return []
-        news = [task for task in self.sensing.sense(name) if self._tell(name, task)]
+        sensed = self.sensing.sense(name)
+        if self.local is not None:
+            self.local.sensed(name, sensed)
+        news = [task for task in sensed if self._tell(name, task)]
         for task in news:
             found = {"robot": name, "task": task.id, "object": task.relinfo.object}
             self._log({"ev": "discover", **found})
@@ -547,6 +558,7 @@ class Run:
     def _controllers(self, steps: int) -> None:
         for name in sorted(self.alive):
             self._assign(name)
+        local, searching = self.local, self._searching()
         for _ in range(steps):
             for name, job in sorted(self.jobs.items()):
                 if job.outcome is not Outcome.RUNNING:
@@ -555,7 +567,20 @@ class Run:
                 if status.outcome is not Outcome.RUNNING:
                     job.outcome, job.reason = status.outcome, status.reason
                     self._settle(name, job)
+            if local is not None:
+                for name in searching:
+                    local.step(name)
             self.world.step()
+
+    def _searching(self) -> list[str]:
+        """The crawlers that search their small area this tick (`sim.mcm.LocalSearch`)."""
+        if self.local is None:
+            return []
+        return [
+            name
+            for name in sorted(self.alive)
+            if self.local.searching(name, self.agents[name], name in self.jobs, self.now)
+        ]
 
     def _assign(self, name: str) -> None:
         """Start, keep or drop the controller of the task the agent executes."""
@@ -718,6 +743,8 @@ class Run:
         }
         if self.survey is not None:
             mcm.update(self.survey.summary())
+        if self.local is not None:
+            mcm["local_search"] = self.local.summary()
         return {"mcm": mcm}
 
 

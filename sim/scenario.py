@@ -111,10 +111,14 @@ class McmConfig:
         variant: ``regions``: the mission's VISIT tasks are waypoints that the UUVs cut
             into REGION tasks (Eq. 6.1, 6.2); ``waypoints``: each VISIT task is a task.
         dwell: seconds a robot surveys a contact's location to identify it (§6.2.3).
+        local_search: radius of the small area around where it was deployed that a
+            crawler told of no contact searches by itself (§6.3, `sim.mcm.LocalSearch`);
+            0 for none: such a crawler waits where it is.
     """
 
     variant: str = "waypoints"
     dwell: float = 0.0
+    local_search: float = 0.0
 
     @property
     def regions(self) -> bool:

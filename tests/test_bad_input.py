@@ -277,3 +277,4 @@ def test_mcm_variant_must_be_known_and_regions_need_waypoints(tmp_path: Path) ->
     message = _error(tmp_path, HEAVY + "mcm: {variant: regions}\n")
     assert ": mcm.variant: the regions variant needs VISIT tasks" in message
     assert ": mcm.dwell: " in _error(tmp_path, S1 + "mcm: {dwell: -1}\n")
+    assert ": mcm.local_search: " in _error(tmp_path, S1 + "mcm: {local_search: -5}\n")
