@@ -10,8 +10,11 @@
 # mines by itself), surveying each location for `dwell` seconds (§6.2.3). Mine
 # positions are unknown to the robots. UUV3 fails and UUV4 is released late from the
 # deployment area (scenario 3, Figure 6.4). Positions are ours.
-# With --loss 1 nothing is communicated: every UUV visits every waypoint and the
-# crawlers identify only what their own cameras see, so the mission cannot complete.
+# With --loss 1 nothing is communicated: every UUV visits every waypoint, and each
+# crawler, hearing no one and told of no contact, searches its small area by itself
+# (`local_search`: the 40 x 40 ft cells, two camera ranges wide, within 80 ft of where it
+# was deployed; four cells, 16 % of the area, from this corner) and identifies what its
+# own camera finds there; the mission cannot complete (§6.3).
 scenario: 1
 name: naval-mcm
 mission:
@@ -173,7 +176,7 @@ discover:
   - {sensed: contact, type: IDENTIFY, reqcap: [CAMERA]}
   - {sensed: mine, type: IDENTIFY, reqcap: [CAMERA]}
   - {sensed: mine_like, type: IDENTIFY, reqcap: [CAMERA]}
-mcm: {variant: regions, dwell: 10}
+mcm: {variant: regions, dwell: 10, local_search: 80}
 bodies: {radius: 1.0, max_force: 4.0, mass: 1.0, sensor_range: 30}
 # The thesis's radio: 9600 baud, 1 KiB buffers. Before the frugal bucket brigade every
 # robot re-broadcast every task it knew achieved each `rebroadcast` seconds and this

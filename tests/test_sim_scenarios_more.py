@@ -137,8 +137,8 @@ def test_mcm_waypoint_variant_makes_each_waypoint_a_task() -> None:
 
 def test_mcm_without_communication_every_uuv_covers_everything_and_the_mission_fails() -> None:
     """§6.3, loss rate 1: each UUV cuts one region of every waypoint and searches the
-    full area; crawlers identify only what their own cameras see, so the identification
-    mission and the mission stay open."""
+    full area; crawlers identify only what their own cameras find in their small areas,
+    so the identification mission and the mission stay open."""
     result = _run("naval_mcm_ci", loss=1.0, time_limit=250)
     summary = result.summary
     coverage = summary["mcm"]["coverage"]
