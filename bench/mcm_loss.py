@@ -2,8 +2,9 @@
 
 Each run is `scenarios/naval_mcm.yaml` (121 waypoints surveyed by regions, 3 UUVs, 2
 crawlers, UUV3 failing and UUV4 arriving late) in the Box2D simulator with the radio's
-base loss set to each rate, for several seeds, with the scenario's radio and with the
-thesis's (9600 baud, 1 KiB buffers). From each run's summary (`sim.mcm`, the `mcm`
+base loss set to each rate, for several seeds, with the thesis's radio (9600 baud, 1 KiB
+buffers, the scenario files' own) and with a faster one (38 400 baud, 8 KiB buffers, the
+files' radio before they took the thesis's). From each run's summary (`sim.mcm`, the `mcm`
 block): M_C (coverage) and M_I (identification) completion in %, their completion
 times, the mean first-visit time of the waypoints, visits per waypoint, and the copies,
 frames and bytes sent. The report gives mean and standard deviation per loss rate
@@ -11,7 +12,7 @@ beside the thesis's numbers, with the times also as ratios to the time at loss 0
 thesis ran ALWSE-MC, whose vehicles and clock are not ours), a plot, and `--json`.
 
     .venv/bin/python bench/mcm_loss.py [--quick] [--seeds N] [--losses 0,0.5,1]
-        [--radio scenario|thesis|both] [--variant regions|waypoints] [--jobs J]
+        [--radio scenario|thesis|fast|both] [--variant regions|waypoints] [--jobs J]
         [--out DIR] [--json FILE] [--replay FILE] [--no-progress]
 """
 
@@ -39,9 +40,20 @@ RESULTS = ROOT / "docs" / "results"
 SCENARIO = ROOT / "scenarios" / "naval_mcm.yaml"
 QUICK_SCENARIO = ROOT / "scenarios" / "naval_mcm_ci.yaml"
 LOSSES = (0.0, 0.25, 0.5, 0.75, 1.0)
-RADIOS = ("scenario", "thesis")
-THESIS_RADIO = {"baud": 9600.0, "buffer_bytes": 1024}
-"""The thesis's Khepera radio (§5.5.4): 9600 baud, 1 KiB buffers."""
+RADIOS = ("fast", "thesis")
+"""The radios `--radio both` runs."""
+RADIO_SETTINGS: dict[str, dict[str, float]] = {
+    "thesis": {"baud": 9600.0, "buffer_bytes": 1024},
+    "fast": {"baud": 38400.0, "buffer_bytes": 8192},
+}
+"""The thesis's Khepera radio (§5.5.4): 9600 baud, 1 KiB buffers; and a faster one, the
+naval scenario files' radio before they took the thesis's. ``scenario``: the file's own."""
+RADIO_TITLES = {
+    "scenario": "the scenario's radio",
+    "thesis": "the thesis's radio (9600 baud, 1 KiB buffers)",
+    "fast": "a faster radio (38 400 baud, 8 KiB buffers; the naval scenario files' radio "
+    "before they took the thesis's)",
+}
 MAX_JOBS = 2
 
 THESIS: dict[str, tuple[tuple[float, float] | None, ...]] = {
@@ -95,8 +107,9 @@ def run_case(case: Case) -> dict[str, Any]:
     """Run `case`; its Table 6.1 figures and traffic."""
     scenario = load_scenario(ROOT / case.scenario).with_loss(case.loss)
     scenario = replace(scenario, mcm=replace(scenario.mcm, variant=case.variant))
-    if case.radio == "thesis":
-        scenario = replace(scenario, radio=replace(scenario.radio, **THESIS_RADIO))
+    if case.radio in RADIO_SETTINGS:
+        settings = RADIO_SETTINGS[case.radio]
+        scenario = replace(scenario, radio=replace(scenario.radio, **settings))
     if case.time_limit is not None:
         scenario = replace(scenario, time_limit=case.time_limit)
     summary = run_scenario(scenario, case.seed).summary
@@ -208,14 +221,14 @@ def report(
         "UUVs move 3 ft/s, crawlers 1.5 ft/s), so compare times by their ratio to loss 0. "
         "The scenario is §6.3 scenario 3: UUV3 crashes and UUV4 is released late, so at "
         "loss 1 the three UUVs that survive each cover everything and UUV3 part of it "
-        "(above 3 visits per waypoint). With no communication a crawler identifies only "
-        "what its own camera sees near where it waits.",
+        "(above 3 visits per waypoint). With no communication each crawler, hearing no "
+        "one, searches the small area of `mcm.local_search` around where it was deployed "
+        "and identifies what its own camera finds there (§6.3); what share of the objects "
+        "that is depends on how many lie there.",
         "",
     ]
     for radio, cells in table.items():
-        title = "the scenario's radio" if radio == "scenario" else "the thesis's radio"
-        detail = "" if radio == "scenario" else " (9600 baud, 1 KiB buffers)"
-        lines += [f"## With {title}{detail}", ""]
+        lines += [f"## With {RADIO_TITLES[radio]}", ""]
         header = ["loss rate"]
         for loss in losses:
             header += [f"{loss:g} ours", f"{loss:g} thesis"]
@@ -315,10 +328,10 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument(
         "--radio",
-        choices=("scenario", "thesis", "both"),
+        choices=("scenario", "thesis", "fast", "both"),
         default=None,
-        help="the scenario file's radio, the thesis's (9600 baud, 1 KiB buffers) or both "
-        "(default both)",
+        help="the scenario file's radio, the thesis's (9600 baud, 1 KiB buffers), a faster "
+        "one (38 400 baud, 8 KiB buffers) or both the thesis's and the faster (default both)",
     )
     parser.add_argument(
         "--variant",

@@ -49,3 +49,14 @@ def test_a_bad_scenario_is_a_located_error(
     bad.write_text("scenario: 1\nmission: {version: 1}\nmcm: {variant: grid}\n", encoding="utf-8")
     assert main(["--quick", "--scenario", str(bad), "--out", str(tmp_path)]) == 2
     assert f"{bad}:" in capsys.readouterr().err
+
+
+def test_the_faster_radio_runs_at_38400_baud_with_8_kib_buffers(tmp_path: Path) -> None:
+    """`--radio fast`: the naval files' radio before they took the thesis's."""
+    path = tmp_path / "runs.json"
+    argv = ["--quick", "--radio", "fast", "--losses", "1", "--no-progress", "--jobs", "1"]
+    assert main([*argv, "--out", str(tmp_path), "--json", str(path)]) == 0
+    runs = json.loads(path.read_text(encoding="utf-8"))["runs"]
+    assert [run["radio"] for run in runs] == ["fast"] and runs[0]["mi_pct"] > 0.0
+    report = (tmp_path / "mcm_loss.md").read_text(encoding="utf-8")
+    assert "## With a faster radio (38 400 baud, 8 KiB buffers;" in report
