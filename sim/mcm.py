@@ -421,7 +421,7 @@ class LocalSearch:
             me.informed_at = now
             self.log({"ev": "local_search", "robot": robot, "status": "informed"})
             return False
-        alone = agent.failed() >= agent.robots.keys()
+        alone = set(agent.robots) <= agent.failed()
         idle = alone and not busy and agent.current() is None and not me.done
         if idle and not me.started:
             me.started = True
