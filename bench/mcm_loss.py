@@ -13,7 +13,7 @@ thesis ran ALWSE-MC, whose vehicles and clock are not ours), a plot, and `--json
 
     .venv/bin/python bench/mcm_loss.py [--quick] [--seeds N] [--losses 0,0.5,1]
         [--radio scenario|thesis|fast|both] [--variant regions|waypoints] [--jobs J]
-        [--out DIR] [--json FILE] [--replay FILE] [--no-progress]
+        [--layouts N] [--out DIR] [--json FILE] [--replay FILE] [--no-progress]
 """
 
 from __future__ import annotations
@@ -21,6 +21,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import random
 import shlex
 import statistics
 import sys
@@ -33,7 +34,7 @@ from bench.options import positive_int
 from demircf.mission import MissionError
 from sim.pool import run_all
 from sim.runner import run_scenario
-from sim.scenario import load_scenario
+from sim.scenario import Scenario, Thing, load_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "docs" / "results"
@@ -93,7 +94,8 @@ ROWS = (
 @dataclass(frozen=True)
 class Case:
     """One run: scenario file (relative to the repository when inside it), radio, loss
-    rate, seed, variant and time limit (None: the scenario's)."""
+    rate, seed, variant, time limit (None: the scenario's) and object layout (0: the
+    scenario's, k > 0: `random_layout` k)."""
 
     scenario: str
     radio: str
@@ -101,6 +103,7 @@ class Case:
     seed: int
     variant: str
     time_limit: float | None = None
+    layout: int = 0
 
 
 def run_case(case: Case) -> dict[str, Any]:
@@ -112,6 +115,8 @@ def run_case(case: Case) -> dict[str, Any]:
         scenario = replace(scenario, radio=replace(scenario.radio, **settings))
     if case.time_limit is not None:
         scenario = replace(scenario, time_limit=case.time_limit)
+    if case.layout:
+        scenario = replace(scenario, mines=random_layout(scenario, case.layout))
     summary = run_scenario(scenario, case.seed).summary
     mcm = summary["mcm"]
     coverage, found = mcm["coverage"], mcm["identification"]
@@ -131,6 +136,17 @@ def run_case(case: Case) -> dict[str, Any]:
         "kib": summary["bytes_sent"] / 1024.0,
         "definitions": mcm.get("definitions"),
     }
+
+
+def random_layout(scenario: Scenario, layout: int) -> tuple[Thing, ...]:
+    """The scenario's mines and mine-like objects (ids and kinds) placed anew, uniformly
+    over the world, by seed `layout`: Table 6.1 on other layouts than the file's."""
+    rng = random.Random(f"layout:{layout}")
+    width, height = scenario.size
+    return tuple(
+        replace(thing, at=(round(rng.uniform(0.0, width), 1), round(rng.uniform(0.0, height), 1)))
+        for thing in scenario.mines
+    )
 
 
 def _stats(values: Sequence[float | None]) -> tuple[float, float] | None:
@@ -201,14 +217,22 @@ def report(
     command: str,
     scenario: str,
     variant: str,
+    layouts: int | None = None,
 ) -> str:
     """The markdown report: one table per radio, ours beside the thesis's."""
     survey = "by regions" if variant == "regions" else "one task per waypoint"
+    drawn = (
+        "its mines and mine-like objects placed anew, uniformly over the world, in each "
+        "layout (`--layouts`), "
+        if layouts
+        else ""
+    )
+    runs = f"{layouts} layout(s) x {seeds} seed(s)" if layouts else f"{seeds} seed(s)"
     lines = [
         f"# Naval MCM under message loss, {survey} (thesis §6.3, Table 6.1)",
         "",
         f"Reproduce with `{command}`. Scenario `{scenario}` with `mcm.variant: {variant}`, "
-        f"{seeds} seed(s) per loss "
+        f"{drawn}{runs} per loss "
         "rate; mean ± standard deviation over the runs (and, in its own row, of the "
         "visits of every waypoint of every run). Completion times are the simulated time "
         "of the last first visit "
@@ -353,6 +377,13 @@ def build_parser() -> argparse.ArgumentParser:
         "variant; default docs/results, "
         "out/mcm-quick with --quick)",
     )
+    parser.add_argument(
+        "--layouts",
+        type=positive_int,
+        default=None,
+        help="run on N layouts of the scenario's objects drawn anew, uniformly over the "
+        "world (seeds 1..N), instead of the file's; outputs mcm_loss_layouts.*",
+    )
     parser.add_argument("--json", type=Path, metavar="FILE", help="also write every run as JSON")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.add_argument(
@@ -385,7 +416,8 @@ def _losses(text: str) -> tuple[float, ...]:
 def _stored(path: Path, cases: Sequence[Case]) -> list[dict[str, Any]]:
     """The runs of an earlier --json for `cases`, in their order."""
     stored = json.loads(path.read_text(encoding="utf-8"))["runs"]
-    runs = {Case(**{k: r[k] for k in Case.__dataclass_fields__}): r for r in stored}
+    fields = Case.__dataclass_fields__.items()
+    runs = {Case(**{k: r.get(k, f.default) for k, f in fields}): r for r in stored}
     missing = [case for case in cases if case not in runs]
     if missing:
         raise ValueError(f"no run for {asdict(missing[0])} (and {len(missing) - 1} more)")
@@ -413,10 +445,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     radio = args.radio or ("scenario" if quick else "both")
     radios = RADIOS if radio == "both" else (radio,)
     shown = _shown(scenario)
+    layouts = range(1, args.layouts + 1) if args.layouts else (0,)
     cases = [
-        Case(shown, r, loss, seed, args.variant, 300.0 if quick else None)
+        Case(shown, r, loss, seed, args.variant, 300.0 if quick else None, layout)
         for r in radios
         for loss in losses
+        for layout in layouts
         for seed in range(1, seeds + 1)
     ]
     if args.replay:
@@ -434,10 +468,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         at = given.index("--replay")
         del given[at : at + 2]
     command = ("python bench/mcm_loss.py " + shlex.join(given)).strip()
-    text = report(table, losses, seeds, command, shown, args.variant)
+    text = report(table, losses, seeds, command, shown, args.variant, args.layouts)
     out = args.out or (Path("out/mcm-quick") if quick else RESULTS)
     out.mkdir(parents=True, exist_ok=True)
     stem = "mcm_loss" if args.variant == "regions" else f"mcm_loss_{args.variant}"
+    stem += "_layouts" if args.layouts else ""
     (out / f"{stem}.md").write_text(text, encoding="utf-8")
     plot(table, losses, out / f"{stem}.png")
     if args.json:

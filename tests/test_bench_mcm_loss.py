@@ -7,7 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from bench.mcm_loss import main
+from bench.mcm_loss import QUICK_SCENARIO, main, random_layout
+from sim.scenario import load_scenario
 
 
 def test_a_quick_run_writes_the_report_the_plot_and_the_json(tmp_path: Path) -> None:
@@ -60,3 +61,14 @@ def test_the_faster_radio_runs_at_38400_baud_with_8_kib_buffers(tmp_path: Path) 
     assert [run["radio"] for run in runs] == ["fast"] and runs[0]["mi_pct"] > 0.0
     report = (tmp_path / "mcm_loss.md").read_text(encoding="utf-8")
     assert "## With a faster radio (38 400 baud, 8 KiB buffers;" in report
+
+
+def test_random_layouts_keep_the_objects_and_move_them_within_the_world() -> None:
+    """`--layouts`: the same objects, placed anew by seed, deterministically."""
+    scenario = load_scenario(QUICK_SCENARIO)
+    first, again, other = (random_layout(scenario, k) for k in (1, 1, 2))
+    assert first == again and first != other
+    assert [(t.id, t.kind) for t in first] == [(t.id, t.kind) for t in scenario.mines]
+    width, height = scenario.size
+    assert all(0.0 <= x <= width and 0.0 <= y <= height for x, y in (t.at for t in first))
+    assert [t.at for t in first] != [t.at for t in scenario.mines]
