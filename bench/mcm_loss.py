@@ -2,8 +2,9 @@
 
 Each run is `scenarios/naval_mcm.yaml` (121 waypoints surveyed by regions, 3 UUVs, 2
 crawlers, UUV3 failing and UUV4 arriving late) in the Box2D simulator with the radio's
-base loss set to each rate, for several seeds, with the scenario's radio and with the
-thesis's (9600 baud, 1 KiB buffers). From each run's summary (`sim.mcm`, the `mcm`
+base loss set to each rate, for several seeds, with the thesis's radio (9600 baud, 1 KiB
+buffers, the scenario files' own) and with a faster one (38 400 baud, 8 KiB buffers, the
+files' radio before they took the thesis's). From each run's summary (`sim.mcm`, the `mcm`
 block): M_C (coverage) and M_I (identification) completion in %, their completion
 times, the mean first-visit time of the waypoints, visits per waypoint, and the copies,
 frames and bytes sent. The report gives mean and standard deviation per loss rate
@@ -11,8 +12,8 @@ beside the thesis's numbers, with the times also as ratios to the time at loss 0
 thesis ran ALWSE-MC, whose vehicles and clock are not ours), a plot, and `--json`.
 
     .venv/bin/python bench/mcm_loss.py [--quick] [--seeds N] [--losses 0,0.5,1]
-        [--radio scenario|thesis|both] [--variant regions|waypoints] [--jobs J]
-        [--out DIR] [--json FILE] [--replay FILE] [--no-progress]
+        [--radio scenario|thesis|fast|both] [--variant regions|waypoints] [--jobs J]
+        [--layouts N] [--out DIR] [--json FILE] [--replay FILE] [--no-progress]
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import random
 import shlex
 import statistics
 import sys
@@ -32,16 +34,27 @@ from bench.options import positive_int
 from demircf.mission import MissionError
 from sim.pool import run_all
 from sim.runner import run_scenario
-from sim.scenario import load_scenario
+from sim.scenario import Scenario, Thing, load_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "docs" / "results"
 SCENARIO = ROOT / "scenarios" / "naval_mcm.yaml"
 QUICK_SCENARIO = ROOT / "scenarios" / "naval_mcm_ci.yaml"
 LOSSES = (0.0, 0.25, 0.5, 0.75, 1.0)
-RADIOS = ("scenario", "thesis")
-THESIS_RADIO = {"baud": 9600.0, "buffer_bytes": 1024}
-"""The thesis's Khepera radio (§5.5.4): 9600 baud, 1 KiB buffers."""
+RADIOS = ("fast", "thesis")
+"""The radios `--radio both` runs."""
+RADIO_SETTINGS: dict[str, dict[str, float]] = {
+    "thesis": {"baud": 9600.0, "buffer_bytes": 1024},
+    "fast": {"baud": 38400.0, "buffer_bytes": 8192},
+}
+"""The thesis's Khepera radio (§5.5.4): 9600 baud, 1 KiB buffers; and a faster one, the
+naval scenario files' radio before they took the thesis's. ``scenario``: the file's own."""
+RADIO_TITLES = {
+    "scenario": "the scenario's radio",
+    "thesis": "the thesis's radio (9600 baud, 1 KiB buffers)",
+    "fast": "a faster radio (38 400 baud, 8 KiB buffers; the naval scenario files' radio "
+    "before they took the thesis's)",
+}
 MAX_JOBS = 2
 
 THESIS: dict[str, tuple[tuple[float, float] | None, ...]] = {
@@ -81,7 +94,8 @@ ROWS = (
 @dataclass(frozen=True)
 class Case:
     """One run: scenario file (relative to the repository when inside it), radio, loss
-    rate, seed, variant and time limit (None: the scenario's)."""
+    rate, seed, variant, time limit (None: the scenario's) and object layout (0: the
+    scenario's, k > 0: `random_layout` k)."""
 
     scenario: str
     radio: str
@@ -89,16 +103,20 @@ class Case:
     seed: int
     variant: str
     time_limit: float | None = None
+    layout: int = 0
 
 
 def run_case(case: Case) -> dict[str, Any]:
     """Run `case`; its Table 6.1 figures and traffic."""
     scenario = load_scenario(ROOT / case.scenario).with_loss(case.loss)
     scenario = replace(scenario, mcm=replace(scenario.mcm, variant=case.variant))
-    if case.radio == "thesis":
-        scenario = replace(scenario, radio=replace(scenario.radio, **THESIS_RADIO))
+    if case.radio in RADIO_SETTINGS:
+        settings = RADIO_SETTINGS[case.radio]
+        scenario = replace(scenario, radio=replace(scenario.radio, **settings))
     if case.time_limit is not None:
         scenario = replace(scenario, time_limit=case.time_limit)
+    if case.layout:
+        scenario = replace(scenario, mines=random_layout(scenario, case.layout))
     summary = run_scenario(scenario, case.seed).summary
     mcm = summary["mcm"]
     coverage, found = mcm["coverage"], mcm["identification"]
@@ -118,6 +136,17 @@ def run_case(case: Case) -> dict[str, Any]:
         "kib": summary["bytes_sent"] / 1024.0,
         "definitions": mcm.get("definitions"),
     }
+
+
+def random_layout(scenario: Scenario, layout: int) -> tuple[Thing, ...]:
+    """The scenario's mines and mine-like objects (ids and kinds) placed anew, uniformly
+    over the world, by seed `layout`: Table 6.1 on other layouts than the file's."""
+    rng = random.Random(f"layout:{layout}")
+    width, height = scenario.size
+    return tuple(
+        replace(thing, at=(round(rng.uniform(0.0, width), 1), round(rng.uniform(0.0, height), 1)))
+        for thing in scenario.mines
+    )
 
 
 def _stats(values: Sequence[float | None]) -> tuple[float, float] | None:
@@ -188,14 +217,22 @@ def report(
     command: str,
     scenario: str,
     variant: str,
+    layouts: int | None = None,
 ) -> str:
     """The markdown report: one table per radio, ours beside the thesis's."""
     survey = "by regions" if variant == "regions" else "one task per waypoint"
+    drawn = (
+        "its mines and mine-like objects placed anew, uniformly over the world, in each "
+        "layout (`--layouts`), "
+        if layouts
+        else ""
+    )
+    runs = f"{layouts} layout(s) x {seeds} seed(s)" if layouts else f"{seeds} seed(s)"
     lines = [
         f"# Naval MCM under message loss, {survey} (thesis §6.3, Table 6.1)",
         "",
         f"Reproduce with `{command}`. Scenario `{scenario}` with `mcm.variant: {variant}`, "
-        f"{seeds} seed(s) per loss "
+        f"{drawn}{runs} per loss "
         "rate; mean ± standard deviation over the runs (and, in its own row, of the "
         "visits of every waypoint of every run). Completion times are the simulated time "
         "of the last first visit "
@@ -208,14 +245,14 @@ def report(
         "UUVs move 3 ft/s, crawlers 1.5 ft/s), so compare times by their ratio to loss 0. "
         "The scenario is §6.3 scenario 3: UUV3 crashes and UUV4 is released late, so at "
         "loss 1 the three UUVs that survive each cover everything and UUV3 part of it "
-        "(above 3 visits per waypoint). With no communication a crawler identifies only "
-        "what its own camera sees near where it waits.",
+        "(above 3 visits per waypoint). With no communication each crawler, hearing no "
+        "one, searches the small area of `mcm.local_search` around where it was deployed "
+        "and identifies what its own camera finds there (§6.3); what share of the objects "
+        "that is depends on how many lie there.",
         "",
     ]
     for radio, cells in table.items():
-        title = "the scenario's radio" if radio == "scenario" else "the thesis's radio"
-        detail = "" if radio == "scenario" else " (9600 baud, 1 KiB buffers)"
-        lines += [f"## With {title}{detail}", ""]
+        lines += [f"## With {RADIO_TITLES[radio]}", ""]
         header = ["loss rate"]
         for loss in losses:
             header += [f"{loss:g} ours", f"{loss:g} thesis"]
@@ -315,10 +352,10 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument(
         "--radio",
-        choices=("scenario", "thesis", "both"),
+        choices=("scenario", "thesis", "fast", "both"),
         default=None,
-        help="the scenario file's radio, the thesis's (9600 baud, 1 KiB buffers) or both "
-        "(default both)",
+        help="the scenario file's radio, the thesis's (9600 baud, 1 KiB buffers), a faster "
+        "one (38 400 baud, 8 KiB buffers) or both the thesis's and the faster (default both)",
     )
     parser.add_argument(
         "--variant",
@@ -339,6 +376,13 @@ def build_parser() -> argparse.ArgumentParser:
         help="folder for mcm_loss.md and mcm_loss.png (mcm_loss_waypoints.* for that "
         "variant; default docs/results, "
         "out/mcm-quick with --quick)",
+    )
+    parser.add_argument(
+        "--layouts",
+        type=positive_int,
+        default=None,
+        help="run on N layouts of the scenario's objects drawn anew, uniformly over the "
+        "world (seeds 1..N), instead of the file's; outputs mcm_loss_layouts.*",
     )
     parser.add_argument("--json", type=Path, metavar="FILE", help="also write every run as JSON")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -372,7 +416,8 @@ def _losses(text: str) -> tuple[float, ...]:
 def _stored(path: Path, cases: Sequence[Case]) -> list[dict[str, Any]]:
     """The runs of an earlier --json for `cases`, in their order."""
     stored = json.loads(path.read_text(encoding="utf-8"))["runs"]
-    runs = {Case(**{k: r[k] for k in Case.__dataclass_fields__}): r for r in stored}
+    fields = Case.__dataclass_fields__.items()
+    runs = {Case(**{k: r.get(k, f.default) for k, f in fields}): r for r in stored}
     missing = [case for case in cases if case not in runs]
     if missing:
         raise ValueError(f"no run for {asdict(missing[0])} (and {len(missing) - 1} more)")
@@ -400,10 +445,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     radio = args.radio or ("scenario" if quick else "both")
     radios = RADIOS if radio == "both" else (radio,)
     shown = _shown(scenario)
+    layouts = range(1, args.layouts + 1) if args.layouts else (0,)
     cases = [
-        Case(shown, r, loss, seed, args.variant, 300.0 if quick else None)
+        Case(shown, r, loss, seed, args.variant, 300.0 if quick else None, layout)
         for r in radios
         for loss in losses
+        for layout in layouts
         for seed in range(1, seeds + 1)
     ]
     if args.replay:
@@ -421,10 +468,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         at = given.index("--replay")
         del given[at : at + 2]
     command = ("python bench/mcm_loss.py " + shlex.join(given)).strip()
-    text = report(table, losses, seeds, command, shown, args.variant)
+    text = report(table, losses, seeds, command, shown, args.variant, args.layouts)
     out = args.out or (Path("out/mcm-quick") if quick else RESULTS)
     out.mkdir(parents=True, exist_ok=True)
     stem = "mcm_loss" if args.variant == "regions" else f"mcm_loss_{args.variant}"
+    stem += "_layouts" if args.layouts else ""
     (out / f"{stem}.md").write_text(text, encoding="utf-8")
     plot(table, losses, out / f"{stem}.png")
     if args.json:
