@@ -286,7 +286,8 @@ def sany_errors(text: str, root: str) -> list[str]:
         if line.startswith("Parsing file "):
             current = Path(line.split()[2]).name
         elif line.startswith("Lexical {error") or line.startswith("***Parse Error***"):
-            msg = line if line.startswith("Lexical") else " ".join(lines[i + 1 : i + 2]) or line
+            after = [x for x in lines[i + 1 : i + 4] if x.strip()][:1]
+            msg = line if line.startswith("Lexical") else " ".join(after) or line
             where = _SANY_LINE.search(msg)
             errors.append(f"{current}:{where.group(1) if where else '?'}: {msg.strip()}")
     if not errors and re.search(r"\*\*\* Errors: [1-9]|Fatal errors", text):

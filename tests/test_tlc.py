@@ -109,12 +109,14 @@ def test_sany_parses_every_module_of_the_spec(tlc: Path, module: str, tmp_path: 
         ("BrokenRole == UndefinedOperator(1)", 1, "Unknown operator"),
         ("(* a comment that never closes", 1, "open comment"),
         ("BrokenRole == (1 +", 2, "Encountered"),
+        # a bullet one column left of its list's: SANY reads it as an infix /\\
+        ("BrokenRole == /\\ TRUE\n             /\\ FALSE \\/ TRUE", 2, "Precedence conflict"),
     ],
 )
 def test_sany_errors_name_the_file_and_line(
     tlc: Path, tmp_path: Path, broken: str, shift: int, says: str
 ) -> None:
-    """A semantic, a lexical and a parse error in a module Demircf.tla extends."""
+    """A semantic, a lexical and two parse errors in a module Demircf.tla extends."""
     for f in (ROOT / "spec").glob("*.tla"):
         shutil.copy(f, tmp_path / f.name)
     roles = tmp_path / "DemircfRoles.tla"
