@@ -79,6 +79,11 @@ ASSUME TaskTableAssumption ==
             \E G \in TaskGuardGroups : {x.guard, y.guard} \subseteq G /\ x.guard # y.guard /\ G # {"Always"}
 \* RobotTimeoutTask and RobotCloseAuction fire exactly in the states whose timers say so.
 TimerStates(tm) == {x.state : x \in {y \in TaskTimers : y.timer = tm}}
+\* The states of each timer, named once: TLC evaluates a constant definition without
+\* arguments once, but an operator with arguments at every use.
+HolderTimerStates == TimerStates("HolderTimeout")
+SyncTimerStates == TimerStates("SyncTimeout")
+CoalitionTimerStates == TimerStates("CoalitionTimeout")
 ASSUME TimerAssumption ==
     /\ TimerStates("HolderTimeout") = {"others_auctioned", "others_inexec"}
     /\ TimerStates("SyncTimeout") = {"self_inexec_wait_sync"}
@@ -448,18 +453,18 @@ CoalitionBroken(r, t) ==
 
 \* The timer of r's state of t has nothing left to wait for (Table 4.5, §4.7).
 TimerStale(r, t) ==
-    CASE tstate[r][t] \in TimerStates("HolderTimeout") -> HolderGone(r, t)
-      [] tstate[r][t] \in TimerStates("SyncTimeout") ->
+    CASE tstate[r][t] \in HolderTimerStates -> HolderGone(r, t)
+      [] tstate[r][t] \in SyncTimerStates ->
             IF owner[r][t] = r THEN \E q \in Partners(r) \ synced[r] : MemberStuck(r, q, t)
             ELSE LeaderGone(r, t)
-      [] tstate[r][t] \in TimerStates("CoalitionTimeout") -> CoalitionBroken(r, t)
+      [] tstate[r][t] \in CoalitionTimerStates -> CoalitionBroken(r, t)
       [] OTHER -> FALSE
 
 \* r's state of t arms a timer that raises Timeout (a CoalitionTimeout for multi-robot
 \* tasks only).
 TimerArmed(r, t) ==
-    \/ tstate[r][t] \in TimerStates("HolderTimeout") \cup TimerStates("SyncTimeout")
-    \/ tstate[r][t] \in TimerStates("CoalitionTimeout") /\ ReqNo[t] > 1
+    \/ tstate[r][t] \in HolderTimerStates \cup SyncTimerStates
+    \/ tstate[r][t] \in CoalitionTimerStates /\ ReqNo[t] > 1
 
 \* ACTION: a task timer of Table 4.5 rows 2-3 or §4.7 fires; early (on a belief that is
 \* still true) only while the budget of early timeouts lasts.
@@ -612,6 +617,31 @@ Next ==
 \* a fair run could deliver r a stream of AUCTIONs while an AWARD to r starved.
 RobotReceiveCopy(r, s, t, ty) ==
     \E m \in msgs : m.src = s /\ m.task = t /\ m.type = ty /\ RobotReceive(r, m)
+
+\* WF_vars(RobotReceiveCopy(r, s, t, ty)), written out with a state predicate for its
+\* ENABLED and a cheaper action for its steps; TLC evaluates both for every state and
+\* step of every branch of a liveness check, and ENABLED of an \E over msgs made
+\* delivery fairness most of the cost.  The two are equivalent:
+\*  - CopyWaiting is ENABLED <<RobotReceiveCopy(r, s, t, ty)>>_vars: RobotReceive is
+\*    enabled for every copy to a live robot, and a delivery that does not keep its copy
+\*    removes it (DeliveryEnabledExact checks this in every reachable state);
+\*  - every delivery step is a CopyLeaves step (DeliveryStepsLeave), and a CopyLeaves step
+\*    that is not a delivery of such a copy spends a loss or a duplicate, so it happens
+\*    finitely often and []<> sees only deliveries.
+CopyWaiting(r, s, t, ty) ==
+    alive[r] /\ \E m \in msgs : m.dst = r /\ m.src = s /\ m.task = t /\ m.type = ty
+CopyLeaves(r, s, t, ty) ==
+    \E m \in msgs : /\ m.dst = r /\ m.src = s /\ m.task = t /\ m.type = ty
+                    /\ (m \notin msgs' \/ faults'.dups > faults.dups)
+FairDelivery(r, s, t, ty) == []<>~CopyWaiting(r, s, t, ty) \/ []<><<CopyLeaves(r, s, t, ty)>>_vars
+
+\* The types of the copies that can be in flight about t: a single-robot task forms no
+\* coalition (CopiesOfTheirTaskTypes checks it in every model), so delivery fairness for
+\* the coalition types of such a task would only ever be satisfied trivially.
+CoalitionMsgTypes ==
+    {"AWARD_COAL_MEMBER", "SYNCHRONIZATION", "QUERY_LEADER", "LEADER_INFO",
+     "JOIN_REQUEST", "JOIN_ACCEPT", "TERMINATE_COAL", "RELEASE"}
+TypesAbout(t) == IF ReqNo[t] = 1 THEN ModelledMsgTypes \ CoalitionMsgTypes ELSE ModelledMsgTypes
 RobotTimeoutStaleTask(r, t) == TimerStale(r, t) /\ RobotTimeoutTask(r, t)
 RobotSuspectCrashed(r, q) == ~alive[q] /\ RobotSuspectRobot(r, q)
 
@@ -623,8 +653,8 @@ Fairness ==
          /\ WF_vars(RobotFindUnachievable(r, t)) /\ WF_vars(RobotTimeoutStaleTask(r, t))
          /\ WF_vars(RobotRebroadcastAchieved(r, t)) /\ WF_vars(RobotBroadcastExecuting(r, t))
          /\ WF_vars(RobotQueryLeader(r, t))
-    /\ \A r \in Robots : \A s \in Others(r), t \in Tasks, ty \in ModelledMsgTypes :
-         WF_vars(RobotReceiveCopy(r, s, t, ty))
+    /\ \A r \in Robots : \A s \in Others(r), t \in Tasks : \A ty \in TypesAbout(t) :
+         FairDelivery(r, s, t, ty)
     /\ \A r, q \in Robots : WF_vars(RobotSuspectCrashed(r, q))
 
 -----------------------------------------------------------------------------
@@ -653,6 +683,19 @@ SyncBeforeJointExecution ==
     \A r \in Robots, t \in Tasks :
         (tstate[r][t] = "self_inexec" /\ ReqNo[t] > 1) =>
             IF owner[r][t] = r THEN Partners(r) \subseteq synced[r] ELSE owner[r][t] \in coal[r]
+
+\* INV: copies about a single-robot task are of no coalition type (TypesAbout).
+CopiesOfTheirTaskTypes == \A m \in msgs : m.type \in TypesAbout(m.task)
+
+\* INV: CopyWaiting is exactly the enabledness of a delivery (FairDelivery).
+DeliveryEnabledExact ==
+    \A r \in Robots : \A s \in Others(r), t \in Tasks, ty \in ModelledMsgTypes :
+        (ENABLED <<RobotReceiveCopy(r, s, t, ty)>>_vars) <=> CopyWaiting(r, s, t, ty)
+
+\* PROPERTY: every delivery step is a CopyLeaves step (FairDelivery).
+DeliveryStepsLeave ==
+    [][\A r \in Robots : \A s \in Others(r), t \in Tasks, ty \in ModelledMsgTypes :
+          RobotReceiveCopy(r, s, t, ty) => CopyLeaves(r, s, t, ty)]_vars
 
 Safety ==
     /\ TypeOK /\ BelievedAchievedIsDone /\ OneExclusiveRole /\ HardDepsBeforeExecution
@@ -697,6 +740,21 @@ ParallelExecutionTransient == \A t \in Tasks : ParallelExecution(t) ~> ~Parallel
 
 \* LIVENESS: all live robots eventually agree, for good, on the achieved tasks.
 LiveRobotsAgree == <>[]AgreeOnAchieved
+
+\* The team has settled: the live robots agree on the achieved tasks, every task that
+\* can still be achieved is, no live robot holds a role in one that can (auctioneer,
+\* awarded, leader, member), and none is committed to one that can no longer be achieved.
+Settled ==
+    /\ AgreeOnAchieved
+    /\ \A t \in Tasks : done[t] \/ ~Achievable(t)
+    /\ \A r \in Robots, t \in Tasks :
+         alive[r] => tstate[r][t] \notin IF Achievable(t) THEN ExclusiveTaskStates ELSE ExecutionTaskStates
+
+\* LIVENESS: the team settles for good.  Settles implies AchievableTasksAchieved,
+\* LiveRobotsAgree, ParallelExecutionTransient and CommitmentsEnd, and AuctionsClose
+\* for every task that stays achievable (spec/README.md, "Liveness"); TLC checks it as
+\* one branch, where those five take one branch per robot and task each.
+Settles == <>[]Settled
 
 \* LIVENESS: every auction of a live auctioneer closes (§4.6.1).
 AuctionsClose ==
