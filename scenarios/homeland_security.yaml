@@ -22,9 +22,8 @@ mission:
     - {id: R1, capabilities: [SIDE_SCAN_SONAR, CAMERA], speed: 3.0, start: [40, 5]}
     - {id: R2, capabilities: [SIDE_SCAN_SONAR, CAMERA], speed: 3.0, start: [47, 5]}
     - {id: R3, capabilities: [SIDE_SCAN_SONAR, CAMERA], speed: 3.0, start: [54, 5]}
-    - {id: R4, capabilities: [SIDE_SCAN_SONAR, CAMERA], speed: 3.0, start: [61, 5]}
   tasks:
-    - {id: 0, type: SEARCH, reqcap: [SIDE_SCAN_SONAR], reqno: 3,
+    - {id: 0, type: SEARCH, reqcap: [SIDE_SCAN_SONAR], reqno: 1,
        relinfo: {area: [[0, 10], [100, 10], [100, 90], [0, 90]]}}
 world:
   divers:

@@ -29,7 +29,7 @@ import statistics
 from collections import Counter
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from demircf.agent import RobotAgent
 from demircf.mission import Task
@@ -47,6 +47,9 @@ from sim.controllers import DONE, RUNNING, GoTo, Outcome, Status
 from sim.perception import DEFAULT_SENSORS
 from sim.scenario import Scenario
 from sim.world import World, distance
+
+if TYPE_CHECKING:
+    from sim.search import SearchArea
 
 Point = tuple[float, float]
 
@@ -70,6 +73,14 @@ NEWS = 0.1
 """A report naming at least this share of the waypoints as visited news to a UUV makes it
 cut its regions anew (§6.3 scenario 3)."""
 
+_WORKING = frozenset(
+    {
+        TaskState.AWARDED,
+        TaskState.SELF_INEXEC_WAIT_SYNC,
+        TaskState.SELF_INEXEC,
+        TaskState.OTHERS_INEXEC,
+    }
+)
 _OPEN = frozenset({TaskState.AVAILABLE, TaskState.UNCERTAIN})
 _HELD = frozenset({TaskState.AWARDED, TaskState.SELF_INEXEC_WAIT_SYNC, TaskState.SELF_INEXEC})
 
@@ -135,18 +146,32 @@ class _Knowledge:
 class Survey:
     """The region variant of one run: every UUV's knowledge, regions and controllers."""
 
-    def __init__(self, scenario: Scenario, world: World, coverage: Coverage) -> None:
+    def __init__(
+        self,
+        scenario: Scenario,
+        world: World,
+        coverage: Coverage,
+        search: SearchArea | None = None,
+    ) -> None:
         mission = scenario.mission
-        tasks = [t for t in mission.tasks if t.type == WAYPOINT_TYPE]
-        self.points: dict[int, Point] = {
-            t.id: t.relinfo.location for t in tasks if t.relinfo.location is not None
-        }
-        self.reqcap = frozenset().union(*(t.reqcap for t in tasks))
+        if search is None:
+            tasks = [t for t in mission.tasks if t.type == WAYPOINT_TYPE]
+            self.points: dict[int, Point] = {
+                t.id: t.relinfo.location for t in tasks if t.relinfo.location is not None
+            }
+            self.reqcap = frozenset().union(*(t.reqcap for t in tasks))
+            self.reach = scenario.reach.get(WAYPOINT_TYPE, scenario.body("").radius)
+        else:
+            self.points = dict(enumerate(search.points))
+            self.reqcap = search.task.reqcap
+            self.reach = search.reach
+        self.search = search
         self.uuvs = tuple(r.id for r in mission.robots if self.reqcap <= r.capabilities)
         self.names = RegionNames(len(self.points), max(1, len(self.uuvs)))
-        self.reach = scenario.reach.get(WAYPOINT_TYPE, scenario.body("").radius)
         self.settle = scenario.timing.beacon or scenario.timing.heartbeat
-        self.steady = STEADY * scenario.timing.silence
+        # Over a split search a robot acts on another leaving or coming back to the
+        # search at once: failures are the silence timeout's already (Table 4.5).
+        self.steady = STEADY * scenario.timing.silence if search is None else 0.0
         self.world = world
         self.coverage = coverage
         self.known: dict[str, _Knowledge] = {}
@@ -156,7 +181,10 @@ class Survey:
         self._costs: dict[tuple[str, int], tuple[float, float]] = {}
 
     def waypoint_ids(self) -> frozenset[int]:
-        """The mission tasks that are waypoints, not tasks, in this variant."""
+        """The mission tasks that are waypoints, not tasks, in this variant (over a split
+        search: the Search task itself, which its instance tasks stand for)."""
+        if self.search is not None:
+            return frozenset({self.search.task.id})
         return frozenset(self.points)
 
     def join(self, robot: str, now: float) -> None:
@@ -182,6 +210,8 @@ class Survey:
         second = math.floor(now)
         if not me.due or now < me.joined + self.settle or second <= me.second:
             return []
+        if robot not in team:
+            return []  # busy with another task: it leaves the cutting to the searchers
         if me.due == "team" and team == me.team:
             me.due = ""  # the team changed and changed back: nothing to cut anew
             return []
@@ -203,12 +233,37 @@ class Survey:
         ]
 
     def _team(self, robot: str, agent: RobotAgent) -> tuple[str, ...]:
-        """The UUVs `robot` believes active: itself and those heard and not believed failed."""
-        failed = agent.failed()
+        """The UUVs `robot` believes active: itself and those heard and not believed failed;
+        over a split search, less those it believes busy with another task (§6.4)."""
+        failed, busy = agent.failed(), self._busy(agent)
+        # A split search has no task on the air before its first cut: its robots, all
+        # deployed at once, count on each other until the silence timeout says otherwise.
+        deployed = self.search is not None
         return tuple(
             r
             for r in self.uuvs
-            if r == robot or (r in agent.robots and agent.robots[r].heard > 0 and r not in failed)
+            if r not in busy
+            and (
+                r == robot
+                or (
+                    r in agent.robots
+                    and (deployed or agent.robots[r].heard > 0)
+                    and r not in failed
+                )
+            )
+        )
+
+    def _busy(self, agent: RobotAgent) -> frozenset[str]:
+        """Over a split search, the robots `agent` believes work on a task that is no
+        search instance (an intercept, a repair): they search no instance (§6.4)."""
+        if self.search is None:
+            return frozenset()
+        return frozenset(
+            belief.owner
+            for task, belief in agent.tasks.items()
+            if not self.names.is_region(task)
+            and belief.owner is not None
+            and belief.state in _WORKING
         )
 
     def outdated(self, robot: str, agent: RobotAgent) -> list[int]:

@@ -120,10 +120,18 @@ class Run:
         self.on_air: Counter[str] = Counter()
         self.marks: list[dict[str, Any]] = []
         self.frames: list[dict[str, tuple[float, float]]] = []
+        self.search = SearchTeam(scenario, self.world)
+        area = self.search.by_instances()
         self.coverage = Coverage(
-            frozenset(t.id for t in scenario.mission.tasks if t.type == WAYPOINT_TYPE)
+            frozenset(range(len(area.points)))
+            if area is not None
+            else frozenset(t.id for t in scenario.mission.tasks if t.type == WAYPOINT_TYPE)
         )
-        self.survey = Survey(scenario, self.world, self.coverage) if scenario.mcm.regions else None
+        self.survey = (
+            Survey(scenario, self.world, self.coverage, area)
+            if scenario.mcm.regions or area is not None
+            else None
+        )
         waypoints = self.survey.waypoint_ids() if self.survey else frozenset()
         self.released = {t.id for t in scenario.mission.tasks} - scenario.withheld() - waypoints
         self.specs: dict[int, Task] = {t.id: t for t in scenario.mission.tasks}
@@ -134,7 +142,6 @@ class Run:
         self.damaged: set[str] = set()
         self.repairing: set[str] = set()
         self.shots: Counter[str] = Counter()
-        self.search = SearchTeam(scenario, self.world)
         self.sensing = Sensing(scenario, self.world, self._new_id) if scenario.discover else None
         self.local = (
             LocalSearch(scenario, self.world, self._log)
@@ -232,7 +239,8 @@ class Run:
 
         def cost(task: Task) -> float:
             if task.type == REGION_TYPE and self.survey is not None:
-                return self.survey.cost(robot, task, self.now)
+                penalty = _REPAIR_PENALTY if robot in self.repairing else 0.0
+                return self.survey.cost(robot, task, self.now) + penalty
             if task.type == "REPAIR":
                 return plain(task) if task.relinfo.object == robot else _REPAIR_PENALTY
             return plain(task) + (_REPAIR_PENALTY if robot in self.repairing else 0.0)
@@ -378,7 +386,8 @@ class Run:
         agent = self.agents[robot]
         task = agent.current()
         working = task is not None and agent.state(task) in EXECUTION_TASK_STATES
-        if task is None or not working or agent.reqno(task) == 1:
+        instance = agent.specs[task].type == REGION_TYPE if task is not None else False
+        if task is None or not working or (agent.reqno(task) == 1 and not instance):
             return
         self.jobs.pop(robot, None)
         self._log({"ev": "abandon", "robot": robot, "task": task, "reason": "damaged"})
@@ -724,6 +733,8 @@ class Run:
         (identification of the world's mine-like objects, by the discovered tasks)."""
         if not self.coverage.waypoints:
             return {}
+        if self.survey is not None and self.survey.search is not None:
+            return {"search": self._search_summary(self.survey.search.task.id)}
         made = {rule.type for rule in self.scenario.discover}
         identified = [
             t
@@ -746,6 +757,12 @@ class Run:
         if self.local is not None:
             mcm["local_search"] = self.local.summary()
         return {"mcm": mcm}
+
+    def _search_summary(self, task: int) -> dict[str, Any]:
+        """A split search's figures (§6.4): when each interest point was first searched,
+        by whom, and how many times the instances were cut."""
+        assert self.survey is not None
+        return {"task": task, "coverage": self.coverage.summary(), **self.survey.summary()}
 
 
 def _at(fault: object) -> float | None:

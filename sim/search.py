@@ -42,6 +42,16 @@ _SETTLED = frozenset({TaskState.ACHIEVED, TaskState.UNACHIEVABLE})
 
 
 @dataclass(frozen=True)
+class SearchArea:
+    """A Search task executed as instance tasks (§6.4, Fig. 6.6): the interest points of
+    its area are the survey's waypoints, each searched on coming within `reach`."""
+
+    task: Task
+    points: tuple[Point, ...]
+    reach: float
+
+
+@dataclass(frozen=True)
 class Searched:
     """A radio frame: the interest points of `task` the sender knows searched."""
 
@@ -174,6 +184,16 @@ class SearchTeam:
     def active(self) -> bool:
         """Whether the mission has a task executed as a split search."""
         return any(self.handles(task) for task in self.scenario.mission.tasks)
+
+    def by_instances(self) -> SearchArea | None:
+        """The Search task of reqno 1 whose instances are auctioned as tasks of their own,
+        one per robot able to search (§6.4, Fig. 6.6), with its interest points; None
+        when the mission has none (a coalition's leader splits any other)."""
+        tasks = [t for t in self.scenario.mission.tasks if self.handles(t) and t.reqno == 1]
+        if not tasks:
+            return None
+        reach = 0.5 * self.scenario.body("").sensor_range
+        return SearchArea(tasks[0], self.points(tasks[0]), reach)
 
     def handles(self, task: Task) -> bool:
         """Whether `task` is executed as a split search."""
