@@ -605,6 +605,7 @@ def _controller_problems(scenario: Scenario) -> list[Problem]:
             problems.append(Problem((*path, "area"), message))
         elif kind == "spiral" and info.location is None:
             problems.append(Problem(path, f"task {task.id} ({task.type}) needs a location"))
+    problems += _instance_search_problems(scenario)
     for index, rule in enumerate(scenario.discover):
         if not any(rule.reqcap <= robot.capabilities for robot in scenario.mission.robots):
             caps = ", ".join(sorted(rule.reqcap))
@@ -621,6 +622,33 @@ def _controller_problems(scenario: Scenario) -> list[Problem]:
         if scenario.controller(fault.type) not in ("goto", "spiral"):
             message = f"an online {fault.type} task needs more than a location"
             problems.append(Problem(path, message))
+    return problems
+
+
+def _instance_search_problems(scenario: Scenario) -> list[Problem]:
+    """A search task of reqno 1 is auctioned as instance tasks cut like the survey's
+    regions (§6.4, `sim.search.SearchTeam.by_instances`): one such task per mission, and
+    none beside ``mcm: {variant: regions}``, whose regions the same machinery cuts."""
+    problems: list[Problem] = []
+    tasks = [
+        (index, task)
+        for index, task in enumerate(scenario.mission.tasks)
+        if scenario.controller(task.type) == "search" and task.reqno == 1
+    ]
+    for index, task in tasks[1:]:
+        first = tasks[0][1].id
+        message = (
+            f"task {task.id} ({task.type}): a mission splits one search task of reqno 1 "
+            f"into instances, and task {first} is already one"
+        )
+        problems.append(Problem(("mission", "tasks", index, "reqno"), message))
+    if tasks and scenario.mcm.regions:
+        index, task = tasks[0]
+        message = (
+            f"task {task.id} ({task.type}): a search task of reqno 1 is split into "
+            "instances like the survey's regions, which mcm: {variant: regions} cuts already"
+        )
+        problems.append(Problem(("mission", "tasks", index, "reqno"), message))
     return problems
 
 
