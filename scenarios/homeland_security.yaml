@@ -1,16 +1,16 @@
-# A Navy homeland security mission (§6.4, Figures 6.5-6.8). The mission starts as one
-# Search task over the harbour in front of the deployment ship at (50, 5) (Fig. 6.5).
-# Three AUVs execute it as a coalition (reqno 3): the leader splits the area's interest
-# points into one instance per member (Search 1-3 of Fig. 6.6; Eq. 6.1, 6.2) and each
-# member patrols its own. A fourth AUV stands by at the ship: the spec's reqno is a
-# constant, so a coalition that loses a member can form anew only with a spare. A
-# hostile diver loops through the harbour; the first AUV whose camera sees it creates
-# an online INTERCEPT task (the `discover` rule), auctioned on the expected time to
-# intercept (Table 6.2) and achieved when an AUV catches the diver. The diver's weapon
-# has one shot, at the first AUV within 8 ft (Fig. 6.7: R2 is shot): the damaged AUV
-# leaves the search coalition and returns to the ship for a REPAIR task, and the others
-# form the coalition anew and split what is left unsearched. The radio is the thesis's
-# (9600 baud, 1 KiB buffers). World units are feet; positions are ours.
+# A Navy homeland security mission (§6.4, Figures 6.5-6.8), with the thesis's three AUVs.
+# The mission starts as one Search task (reqno 1) over the harbour in front of the
+# deployment ship at (50, 5) (Fig. 6.5). No robot takes it alone: its interest points are
+# cut into one instance task per AUV able to search (Search 1-3 of Fig. 6.6; Eq. 6.1,
+# 6.2), auctioned like the MCM survey's regions, and each AUV searches its own. A hostile
+# diver loops through the harbour; the first AUV whose camera sees it creates an online
+# INTERCEPT task (the `discover` rule), auctioned on the expected time to intercept
+# (Table 6.2) and achieved when an AUV catches the diver. The diver's weapon has one
+# shot, at the first AUV within 8 ft (Fig. 6.7: R2 is shot): the damaged AUV gives its
+# instance up and returns to the ship for a REPAIR task. Whenever an AUV leaves the
+# search (damaged, intercepting) or comes back to it, the instances are cut anew over
+# what is still unsearched among the AUVs searching. The radio is the thesis's (9600
+# baud, 1 KiB buffers). World units are feet; positions are ours.
 scenario: 1
 name: homeland-security
 mission:
