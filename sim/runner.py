@@ -466,10 +466,10 @@ class Run:
             self._tell(name, task)
             self._log({"ev": "region", "robot": name, "task": task.id, "why": self.survey.why})
         out: list[Message] = []
-        for task in self.survey.outdated(name, agent):
-            self._log({"ev": "abandon", "robot": name, "task": task, "reason": "redefined"})
+        for region in self.survey.outdated(name, agent):
+            self._log({"ev": "abandon", "robot": name, "task": region, "reason": "redefined"})
             self.jobs.pop(name, None)
-            out += agent.abandon_task(self.now, task, back_off=0.0)
+            out += agent.abandon_task(self.now, region, back_off=0.0)
         return out
 
     def _report(self, name: str) -> None:

@@ -153,6 +153,39 @@ def test_a_split_search_without_a_searchable_area_is_refused(
     assert problem in message and "bad.yaml:" in message
 
 
+HOMELAND_SEARCH = "    - {id: 0, type: SEARCH, reqcap: [SIDE_SCAN_SONAR], reqno: 1,"
+
+
+@pytest.mark.parametrize(
+    ("extra", "field", "problem"),
+    [
+        (
+            HOMELAND_SEARCH.replace("id: 0", "id: 7") + " relinfo: {area: [[0, 10], [50, 10], "
+            "[50, 50], [0, 50]]}}\n",
+            "mission.tasks[1].reqno",
+            "task 7 (SEARCH): a mission splits one search task of reqno 1 into instances, "
+            "and task 0 is already one",
+        ),
+        (
+            "",
+            "mission.tasks[0].reqno",
+            "task 0 (SEARCH): a search task of reqno 1 is split into instances like the "
+            "survey's regions",
+        ),
+    ],
+)
+def test_instance_searches_one_per_mission_and_not_beside_regions(
+    tmp_path: Path, extra: str, field: str, problem: str
+) -> None:
+    """§6.4: a Search task of reqno 1 is cut into instance tasks by the survey's
+    machinery, so a mission has one, and none beside the MCM regions variant."""
+    text = _edit(HOMELAND, HOMELAND_AREA + "}\n", HOMELAND_AREA + "}\n" + extra)
+    if not extra:
+        text += "mcm: {variant: regions}\n"
+    message = _error(tmp_path, text)
+    assert f"{field}: {problem}" in message and "bad.yaml:" in message
+
+
 def test_a_bad_homeland_scenario_exits_2_without_a_traceback(tmp_path: Path) -> None:
     text = _edit(HOMELAND, HOMELAND_AREA, "relinfo: {location: [50, 50]}")
     line = next(k for k, row in enumerate(text.splitlines(), 1) if "location: [50, 50]" in row)

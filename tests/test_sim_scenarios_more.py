@@ -8,13 +8,14 @@ import math
 from collections import Counter
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import Any
 
 from demircf.regions import REGION_BASE, members
 from sim.bodies import Point
 from sim.faults import Blackout, FaultSchedule
 from sim.runner import Result, Run, run_scenario
 from sim.scenario import load_scenario
-from sim.search import Instances, interest_points, search_spacing
+from sim.search import interest_points, search_spacing
 
 SCENARIOS = Path(__file__).parent.parent / "scenarios"
 
@@ -166,12 +167,10 @@ def test_pickup_delivery_brings_every_parcel_to_its_destination() -> None:
 
 @dataclass
 class _Watched:
-    """A run of homeland_security.yaml (seed 1), with what the test watched tick by tick:
-    every split of the search as it appeared, and the robots' positions."""
+    """A run of homeland_security.yaml (seed 1), with the robots' positions tick by tick."""
 
     run: Run
     result: Result
-    splits: list[tuple[float, Instances]]
     track: dict[str, list[tuple[float, Point]]]
 
     def reached(self, robot: str, point: Point, until: float = math.inf) -> bool:
@@ -179,22 +178,29 @@ class _Watched:
         reach = 0.5 * self.result.scenario.body(robot).sensor_range
         return any(t < until and math.dist(p, point) <= reach for t, p in self.track[robot])
 
+    def cuts(self) -> list[tuple[float, str, list[set[Point]]]]:
+        """Every cut of the search's instances: when, by whom, each instance's points."""
+        found: dict[tuple[float, str], list[set[Point]]] = {}
+        assert self.run.survey is not None
+        points = self.run.survey.points
+        for record in self.result.trace:
+            if record["ev"] == "region":
+                part = {points[w] for w in members(self.run.specs[record["task"]])}
+                found.setdefault((record["t"], record["robot"]), []).append(part)
+        return [(t, robot, parts) for (t, robot), parts in sorted(found.items())]
+
 
 @functools.cache
 def _homeland() -> _Watched:
     run = Run(load_scenario(SCENARIOS / "homeland_security.yaml"), seed=1)
-    splits: list[tuple[float, Instances]] = []
     track: dict[str, list[tuple[float, Point]]] = {}
 
     def watch(run: Run) -> None:
-        for robot, agent in sorted(run.agents.items()):
-            instances = agent.specs[0].relinfo.instances
-            if instances and all(instances != seen for _, seen in splits):
-                splits.append((run.now, instances))
+        for robot in sorted(run.agents):
             track.setdefault(robot, []).append((run.now, run.world.position(robot)))
 
     run.observer = watch
-    return _Watched(run, run.run(), splits, track)
+    return _Watched(run, run.run(), track)
 
 
 def _controller(result: Result, robot: str, status: str) -> list[tuple[float, int]]:
@@ -205,37 +211,56 @@ def _controller(result: Result, robot: str, status: str) -> list[tuple[float, in
     ]
 
 
-def test_homeland_security_search_is_split_among_its_coalition_and_split_again() -> None:
-    """§6.4, Fig. 6.5-6.6: one SEARCH task, executed by a coalition of three whose
-    leader splits the area into one instance per member; when a member leaves, the
-    coalition formed anew splits what is left."""
+def _damage(result: Result) -> dict[str, Any]:
+    (damage,) = [m for m in result.summary["faults"]["applied"] if m["kind"] == "damage"]
+    return damage
+
+
+def test_homeland_security_search_is_cut_into_one_instance_task_per_auv() -> None:
+    """§6.4, Fig. 6.5-6.6: three AUVs, one SEARCH task of reqno 1, which no robot takes
+    alone: its interest points are cut into three instance tasks, one per AUV, which
+    the auctions hand out one to each AUV."""
     watched = _homeland()
     result, scenario = watched.result, watched.result.scenario
+    assert [robot.id for robot in scenario.mission.robots] == ["R1", "R2", "R3"]
     (search,) = scenario.mission.tasks
-    assert search.type == "SEARCH" and search.reqno == 3
+    assert search.type == "SEARCH" and search.reqno == 1
     assert (scenario.radio.baud, scenario.radio.buffer_bytes) == (9600, 1024)  # the thesis's
     points = set(interest_points(search.relinfo.area, search_spacing(scenario)))
-    assert result.summary["completed"] and str(search.id) in result.summary["achievers"]
-    (first_at, first), (again_at, again) = watched.splits
-    parts = {robot: set(part) for robot, part in first}
-    assert len(parts) == 3 and all(parts.values())
-    assert sum(map(len, parts.values())) == len(points) and set().union(*parts.values()) == points
-    for robot, part in parts.items():
-        assert first_at <= min(t for t, _ in _controller(result, robot, "start"))
-        mine = [p for p in part if watched.reached(robot, p, until=again_at)]
-        assert len(mine) >= len(part) // 2, (robot, len(mine), len(part))
-    (damage,) = [m for m in result.summary["faults"]["applied"] if m["kind"] == "damage"]
-    assert damage["robot"] in parts and damage["t"] < again_at
-    members = {robot for robot, _ in again}
-    assert len(members) == 3 and damage["robot"] not in members and members - set(parts)
-    searched = {p for p in points if any(watched.reached(r, p, until=again_at) for r in parts)}
-    left = set().union(*(set(part) for _, part in again))
-    assert left and left | searched == points and len(left) < len(points)
+    started = [task for r in ("R1", "R2", "R3") for _, task in _controller(result, r, "start")]
+    assert search.id not in started and search.id not in result.summary["achievers"]
+    first_at, _, parts = watched.cuts()[0]
+    assert len(parts) == 3 and all(parts)
+    assert sum(map(len, parts)) == len(points) and set().union(*parts) == points
+    firsts = {r: _controller(result, r, "start")[0] for r in ("R1", "R2", "R3")}
+    assert all(t > first_at and task >= REGION_BASE for t, task in firsts.values())
+    assert len({task for _, task in firsts.values()}) == 3  # one instance each
 
 
-def test_homeland_security_intercept_is_created_online_when_the_diver_is_seen() -> None:
+def test_homeland_security_instances_are_cut_anew_when_r2_leaves_the_search() -> None:
+    """§6.4, Fig. 6.7: once R2 is shot, what is still unsearched is cut anew into
+    instances among the robots still searching, none of them R2's."""
+    watched = _homeland()
+    result = watched.result
+    damage = _damage(result)
+    assert damage["robot"] == "R2"
+    hit = float(damage["t"])
+    assert watched.run.survey is not None
+    points = set(watched.run.survey.points.values())
+    at, cutter, parts = next(cut for cut in watched.cuts() if cut[0] > hit)
+    assert cutter != "R2" and len(parts) == 2 and all(parts)
+    left = set().union(*parts)
+    assert left < points
+    searched = {p for p in points if any(watched.reached(r, p, at) for r in watched.track)}
+    assert left | searched == points
+    later = [task for t, task in _controller(result, "R2", "start") if hit < t]
+    repair = next(t for t, task in watched.run.specs.items() if task.type == "REPAIR")
+    assert later and later[0] == repair  # R2 goes home first
+
+
+def test_homeland_security_r1_intercepts_the_diver_seen_online() -> None:
     """§6.4, Table 6.2: the first robot whose camera sees the diver creates the INTERCEPT
-    task; another robot executes it and catches the diver."""
+    task; R1 executes it and catches the diver, and leaves the search meanwhile."""
     watched = _homeland()
     result = watched.result
     seen = [r for r in result.trace if r["ev"] == "discover"]
@@ -243,30 +268,44 @@ def test_homeland_security_intercept_is_created_online_when_the_diver_is_seen() 
     assert seen[0]["object"] == "diver1" and seen[0]["t"] > 0
     assert watched.run.specs[intercept].type == "INTERCEPT"
     assert intercept not in {task.id for task in result.scenario.mission.tasks}
-    (chaser,) = result.summary["achievers"][str(intercept)]
-    started = [t for t, task in _controller(result, chaser, "start") if task == intercept]
-    assert started and started[0] > seen[0]["t"]
+    assert result.summary["achievers"][str(intercept)] == ["R1"]
+    (started,) = [t for t, task in _controller(result, "R1", "start") if task == intercept]
+    assert started > seen[0]["t"]
     assert result.world.divers["diver1"].speed == 0.0  # caught
+    alone = [parts for t, robot, parts in watched.cuts() if t > started and robot == "R3"]
+    assert alone and len(alone[0]) == 1  # R3 searches on while R1 chases
 
 
 def test_homeland_security_damaged_robot_leaves_the_search_and_returns_to_the_ship() -> None:
     """§6.4, Fig. 6.7-6.8: the diver's shot damages a searcher, which gives its search
-    instance up, takes no coalition role until repaired, and goes back to the ship."""
+    instance up at once and goes back to the ship to be repaired."""
     watched = _homeland()
     result = watched.result
-    (damage,) = [m for m in result.summary["faults"]["applied"] if m["kind"] == "damage"]
-    robot, hit = damage["robot"], damage["t"]
+    damage = _damage(result)
+    robot, hit = str(damage["robot"]), float(damage["t"])
     (left,) = [r for r in result.trace if r["ev"] == "abandon" and r["robot"] == robot]
-    assert (left["t"], left["task"], left["reason"]) == (hit, 0, "damaged")
-    repairs = [t for t, task in watched.run.specs.items() if task.type == "REPAIR"]
-    (repair,) = repairs
+    assert (left["t"], left["reason"]) == (hit, "damaged") and left["task"] >= REGION_BASE
+    (repair,) = [t for t, task in watched.run.specs.items() if task.type == "REPAIR"]
     assert result.summary["achievers"][str(repair)] == [robot]
     (home_at,) = [t for t, task in _controller(result, robot, "done") if task == repair]
     ship = result.scenario.mission.robot(robot).start
     there = [p for t, p in watched.track[robot] if home_at <= t <= home_at + 1.0]
     assert there and min(math.dist(p, ship) for p in there) <= result.scenario.reach["REPAIR"]
-    between = [t for t, task in _controller(result, robot, "start") if task == 0]
-    assert not [t for t in between if hit < t < home_at]
+    between = [t for t, task in _controller(result, robot, "start") if hit < t < home_at]
+    assert between == [t for t, task in _controller(result, robot, "start") if task == repair]
+
+
+def test_homeland_security_searches_the_whole_area_and_completes_alike_per_seed() -> None:
+    """§6.4, Fig. 6.8: every interest point is searched, by the three AUVs, and the
+    mission completes; a second run of the same seed is the same run."""
+    result = _homeland().result
+    summary = result.summary
+    assert summary["completed"] and not summary["tasks_unachievable"]
+    coverage = summary["search"]["coverage"]
+    assert coverage["visited"] == coverage["waypoints"] == 20 and coverage["done_at"]
+    assert set(coverage["visits_by_robot"]) == {"R1", "R2", "R3"}
+    again = run_scenario(load_scenario(SCENARIOS / "homeland_security.yaml"), seed=1).summary
+    assert {**again, "wall_time_s": 0} == {**summary, "wall_time_s": 0}
 
 
 def test_box_mailing_completes() -> None:
