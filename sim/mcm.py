@@ -17,7 +17,11 @@ knows visited, and tells the other UUVs what it knows visited in a `VisitReport`
 after each visit (on `REPEAT` ticks running) and every `rebroadcast` period
 (bucket-brigade style, §6.2.2). With a `dwell`, a robot identifying a contact surveys
 its location for that long (§6.2.3).
-`Coverage` measures both variants alike for Table 6.1. With a `local_search` radius, a
+`Coverage` measures both variants alike for Table 6.1.
+The same machinery executes a split Search task of reqno 1 (§6.4, `SearchArea`): its
+interest points are the waypoints, its instances the regions, cut among the robots able
+to search less those believed busy with another task (an intercept, a repair), and cut
+anew as soon as that set changes. With a `local_search` radius, a
 crawler no robot has told of a contact searches a small area by itself (`LocalSearch`,
 §6.3 at loss rate 1), in either variant.
 """

@@ -8,9 +8,11 @@ goes on the air as frames: copies that differ only by addressee are one broadcas
 frame. With `discover` rules, what a robot senses becomes online tasks, which it spreads
 as `Discovery` frames (`sim.sensing`); a hostile diver with a weapon range damages the
 robots that come within it, each of which then needs a REPAIR task and leaves the
-coalition it works in (§6.4). A `search` task is split by its coalition's leader into
-instances, and the robots spread what they searched as `Searched` frames
-(`sim.search`). With ``mcm: {variant: regions}`` the mission's VISIT tasks are
+coalition it works in, or the search instance it executes (§6.4). A `search` task of
+reqno > 1 is split by its coalition's leader into instances, and the robots spread what
+they searched as `Searched` frames (`sim.search`); one of reqno 1 is never auctioned
+itself: `sim.mcm.Survey` cuts its interest points into instance tasks as it cuts an MCM
+survey's regions. With ``mcm: {variant: regions}`` the mission's VISIT tasks are
 waypoints, which `sim.mcm` has each UUV cut into REGION tasks handed to its agent as
 online tasks (§6.2), and the UUVs tell each other the waypoints they know visited as
 `VisitReport` frames; with an ``mcm.local_search`` radius, crawlers no robot has told of

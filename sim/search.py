@@ -12,6 +12,10 @@ first; it marks a point searched on coming within half a sensor range of it and
 spreads what it knows as `Searched` frames (at once, and every `timing.rebroadcast`
 seconds), so that the leader perceives the task achieved once it knows every point
 searched. A member that does not know its instance yet holds its place.
+
+A Search task of reqno 1 is executed otherwise (`SearchTeam.by_instances`): its interest
+points become the waypoints of `sim.mcm.Survey`, which cuts them into instance tasks,
+one per robot searching, auctioned like the survey's regions (§6.4, Fig. 6.6-6.7).
 """
 
 from __future__ import annotations
