@@ -312,3 +312,18 @@ def test_box_mailing_completes() -> None:
     summary = _run("box_mailing").summary
     assert summary["completed"]
     assert summary["tasks_achieved"] == summary["tasks_total"] == 5
+
+
+def test_a_search_of_reqno_3_is_still_split_by_its_coalition(tmp_path: Path) -> None:
+    """§6.4 with a coalition: the Search task of reqno 3 (and a spare AUV) is still split
+    by its leader into instances (`relinfo.instances`), not cut into instance tasks."""
+    text = (SCENARIOS / "homeland_security.yaml").read_text()
+    spare = "    - {id: R4, capabilities: [SIDE_SCAN_SONAR, CAMERA], speed: 3.0, start: [61, 5]}\n"
+    text = text.replace("  tasks:\n", spare + "  tasks:\n", 1).replace("reqno: 1,", "reqno: 3,")
+    path = tmp_path / "coalition.yaml"
+    path.write_text(text, encoding="utf-8")
+    run = Run(load_scenario(path), seed=1)
+    summary = run.run().summary
+    assert summary["completed"] and len(summary["achievers"]["0"]) == 3
+    assert run.survey is None and "search" not in summary
+    assert any(agent.specs[0].relinfo.instances for agent in run.agents.values())
