@@ -12,6 +12,10 @@ first; it marks a point searched on coming within half a sensor range of it and
 spreads what it knows as `Searched` frames (at once, and every `timing.rebroadcast`
 seconds), so that the leader perceives the task achieved once it knows every point
 searched. A member that does not know its instance yet holds its place.
+
+A Search task of reqno 1 is executed otherwise (`SearchTeam.by_instances`): its interest
+points become the waypoints of `sim.mcm.Survey`, which cuts them into instance tasks,
+one per robot searching, auctioned like the survey's regions (§6.4, Fig. 6.6-6.7).
 """
 
 from __future__ import annotations
@@ -39,6 +43,16 @@ if TYPE_CHECKING:
 Instances = tuple[tuple[str, tuple[Point, ...]], ...]
 
 _SETTLED = frozenset({TaskState.ACHIEVED, TaskState.UNACHIEVABLE})
+
+
+@dataclass(frozen=True)
+class SearchArea:
+    """A Search task executed as instance tasks (§6.4, Fig. 6.6): the interest points of
+    its area are the survey's waypoints, each searched on coming within `reach`."""
+
+    task: Task
+    points: tuple[Point, ...]
+    reach: float
 
 
 @dataclass(frozen=True)
@@ -174,6 +188,16 @@ class SearchTeam:
     def active(self) -> bool:
         """Whether the mission has a task executed as a split search."""
         return any(self.handles(task) for task in self.scenario.mission.tasks)
+
+    def by_instances(self) -> SearchArea | None:
+        """The Search task of reqno 1 whose instances are auctioned as tasks of their own,
+        one per robot able to search (§6.4, Fig. 6.6), with its interest points; None
+        when the mission has none (a coalition's leader splits any other)."""
+        tasks = [t for t in self.scenario.mission.tasks if self.handles(t) and t.reqno == 1]
+        if not tasks:
+            return None
+        reach = 0.5 * self.scenario.body("").sensor_range
+        return SearchArea(tasks[0], self.points(tasks[0]), reach)
 
     def handles(self, task: Task) -> bool:
         """Whether `task` is executed as a split search."""
