@@ -613,13 +613,14 @@ def main(argv: list[str] | None = None) -> int:
 
 def expected_cost(job: Job, manifest: dict) -> float:
     """A rough size of a job, to start the longest first and end the pool together: a
-    model's pin (else its time limit), ~30 times that for liveness (TLC's liveness
-    checking is that much slower); reachability and mutant jobs usually stop early."""
-    if job.kind in ("reach", "mutant"):
+    model's pin (else its time limit), ~4 times that for liveness (a liveness state costs
+    TLC about that much more with Fairness as written, spec/README.md "Properties");
+    jobs that must find a violation (reachability, mutants) usually stop early."""
+    if job.expect is not None:
         return 1.0
     pins = {m["name"]: m.get("distinct_states") for m in manifest["models"]}
     size = job.pin_states or pins.get(job.model) or job.timeout * 1000
-    return size * (30 if job.kind == "live" else 1)
+    return size * (4 if job.kind == "live" else 1)
 
 
 HEARTBEAT_S = 60.0

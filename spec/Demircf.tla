@@ -687,15 +687,19 @@ SyncBeforeJointExecution ==
 \* INV: copies about a single-robot task are of no coalition type (TypesAbout).
 CopiesOfTheirTaskTypes == \A m \in msgs : m.type \in TypesAbout(m.task)
 
-\* INV: CopyWaiting is exactly the enabledness of a delivery (FairDelivery).
+\* INV: CopyWaiting is exactly the enabledness of a delivery (FairDelivery): ENABLED
+\* <<RobotReceiveCopy(r, s, t, ty)>>_vars <=> CopyWaiting(r, s, t, ty) for every slot, put
+\* copy by copy (ENABLED of an \E over msgs is the \E of the ENABLEDs), which TLC
+\* evaluates once per copy in flight rather than once per slot.
 DeliveryEnabledExact ==
-    \A r \in Robots : \A s \in Others(r), t \in Tasks, ty \in ModelledMsgTypes :
-        (ENABLED <<RobotReceiveCopy(r, s, t, ty)>>_vars) <=> CopyWaiting(r, s, t, ty)
+    /\ \A m \in msgs :
+         (ENABLED <<RobotReceive(m.dst, m)>>_vars) <=> CopyWaiting(m.dst, m.src, m.task, m.type)
+    /\ \A r \in Robots : \A s \in Others(r), t \in Tasks, ty \in ModelledMsgTypes :
+         CopyWaiting(r, s, t, ty) => \E m \in msgs : m.dst = r /\ m.src = s /\ m.task = t /\ m.type = ty
 
-\* PROPERTY: every delivery step is a CopyLeaves step (FairDelivery).
+\* PROPERTY: every delivery step is a CopyLeaves step (FairDelivery), copy by copy.
 DeliveryStepsLeave ==
-    [][\A r \in Robots : \A s \in Others(r), t \in Tasks, ty \in ModelledMsgTypes :
-          RobotReceiveCopy(r, s, t, ty) => CopyLeaves(r, s, t, ty)]_vars
+    [][\A m \in msgs : RobotReceive(m.dst, m) => CopyLeaves(m.dst, m.src, m.task, m.type)]_vars
 
 Safety ==
     /\ TypeOK /\ BelievedAchievedIsDone /\ OneExclusiveRole /\ HardDepsBeforeExecution
@@ -752,7 +756,7 @@ Settled ==
 
 \* LIVENESS: the team settles for good.  Settles implies AchievableTasksAchieved,
 \* LiveRobotsAgree, ParallelExecutionTransient and CommitmentsEnd, and AuctionsClose
-\* for every task that stays achievable (spec/README.md, "Liveness"); TLC checks it as
+\* for every task that stays achievable (spec/README.md, "Properties"); TLC checks it as
 \* one branch, where those five take one branch per robot and task each.
 Settles == <>[]Settled
 
