@@ -46,7 +46,7 @@ from demircf.regions import (
     region_cost,
     region_task,
 )
-from generated.task_fsm import TaskState
+from generated.task_fsm import EXECUTION_TASK_STATES, TaskState
 from sim.controllers import DONE, RUNNING, GoTo, Outcome, Status
 from sim.perception import DEFAULT_SENSORS
 from sim.scenario import Scenario
@@ -77,16 +77,9 @@ NEWS = 0.1
 """A report naming at least this share of the waypoints as visited news to a UUV makes it
 cut its regions anew (§6.3 scenario 3)."""
 
-_WORKING = frozenset(
-    {
-        TaskState.AWARDED,
-        TaskState.SELF_INEXEC_WAIT_SYNC,
-        TaskState.SELF_INEXEC,
-        TaskState.OTHERS_INEXEC,
-    }
-)
+_WORKING = EXECUTION_TASK_STATES | {TaskState.OTHERS_INEXEC}
 _OPEN = frozenset({TaskState.AVAILABLE, TaskState.UNCERTAIN})
-_HELD = frozenset({TaskState.AWARDED, TaskState.SELF_INEXEC_WAIT_SYNC, TaskState.SELF_INEXEC})
+_HELD = EXECUTION_TASK_STATES
 
 
 @dataclass(frozen=True)
