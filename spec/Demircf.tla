@@ -51,7 +51,8 @@ CONSTANTS
     Untraversable,      \* tasks that are in truth not achievable (§5.5.3)
     NoRobot,            \* a value that is not a robot
     MaxCrashes, MaxLosses, MaxDuplicates, MaxFalseSuspicions, MaxEarlyTimeouts,
-    MaxAbandons         \* how often robots may give a task up in a run (RobotAbandonTask)
+    MaxAbandons,        \* how often robots may give a task up in a run (RobotAbandonTask)
+    MaxTakeovers        \* how often robots may take a task over in a run (RobotTakeOverTask)
 
 ASSUME RobotsAssumption == Robots # {} /\ NoRobot \notin Robots
 ASSUME CapsAssumption ==
@@ -66,7 +67,8 @@ ASSUME CostAssumption ==
     /\ \A t \in Tasks : \A r, q \in Robots : r # q => Cost[r][t] # Cost[q][t]
 ASSUME UntraversableAssumption == Untraversable \subseteq Tasks
 ASSUME BudgetAssumption ==
-    {MaxCrashes, MaxLosses, MaxDuplicates, MaxFalseSuspicions, MaxEarlyTimeouts, MaxAbandons} \subseteq Nat
+    {MaxCrashes, MaxLosses, MaxDuplicates, MaxFalseSuspicions, MaxEarlyTimeouts, MaxAbandons,
+     MaxTakeovers} \subseteq Nat
 
 \* The task table is well formed: rows sharing (from, on) use exclusive guards of one group.
 ASSUME TaskTableAssumption ==
@@ -133,7 +135,7 @@ TypeOK ==
     /\ msgs \subseteq Messages
     /\ faults \in [crashes : 0..MaxCrashes, losses : 0..MaxLosses, dups : 0..MaxDuplicates,
                    suspicions : 0..MaxFalseSuspicions, early : 0..MaxEarlyTimeouts,
-                   abandons : 0..MaxAbandons]
+                   abandons : 0..MaxAbandons, takeovers : 0..MaxTakeovers]
 
 -----------------------------------------------------------------------------
 (* Derived notions *)
@@ -223,13 +225,15 @@ RecipientsOf(to, e, r, t, s) ==
                              ELSE IF owner[r][t] = r THEN Partners(r) ELSE {}
       [] to = "costliest" -> IF Partners(r) = {} THEN {} ELSE {Costliest(Partners(r), t)}
 
-\* The `arg` of an emitted message (MsgArgMeaning).
-ArgOf(ty, r, t) ==
+\* The `arg` of a copy of type ty that r emits about t (MsgArgMeaning), in a step that
+\* leaves o the holder of t: an EXECUTING names the holder r executes for from then on
+\* (a robot that takes a task over names itself, not the holder it takes it from).
+ArgOf(ty, r, t, o) ==
     CASE ty = "AWARD_COAL_LEADER" -> Team(r, t)
       [] ty = "AWARD_COAL_MEMBER" -> {AuctionLeader(r, t)}
       [] ty = "WARNING"           -> IF tstate[r][t] = "achieved" THEN {} ELSE {owner[r][t]} \ {NoRobot}
       [] ty = "LEADER_INFO"       -> IF Partners(r) = {} THEN {} ELSE {Costliest(Partners(r), t)}
-      [] ty = "EXECUTING"         -> IF owner[r][t] = NoRobot THEN {r} ELSE {owner[r][t]}
+      [] ty = "EXECUTING"         -> IF o = NoRobot THEN {r} ELSE {o}
       [] ty = "ACHIEVED"          -> {r}
       [] OTHER                    -> {}
 
@@ -271,8 +275,8 @@ MatchingRows(r, t, e, s, m) ==
 SendTo(ty, r, t, ds, a) == {Msg(ty, r, d, t, a) : d \in ds}
 
 \* Every copy a row's emit set sends.
-Emitted(em, e, r, t, s) ==
-    UNION {SendTo(p[1], r, t, RecipientsOf(p[2], e, r, t, s), ArgOf(p[1], r, t)) : p \in em}
+Emitted(em, e, r, t, s, o) ==
+    UNION {SendTo(p[1], r, t, RecipientsOf(p[2], e, r, t, s), ArgOf(p[1], r, t, o)) : p \in em}
 
 \* One step of r's task-model FSM for t on event e (from sender s, message m): the new
 \* state, owner and bookkeeping, the copies sent, and whether a row was taken at all.
@@ -282,9 +286,10 @@ TaskStep(r, t, e, s, m) ==
     THEN [changed |-> FALSE, to |-> tstate[r][t], owner |-> owner[r][t], bids |-> bids[r],
           coal |-> coal[r], synced |-> synced[r], out |-> {}]
     ELSE LET x == CHOOSE y \in rows : TRUE IN
-         [changed |-> TRUE, to |-> x.to, owner |-> NewOwner(x.owner, r, t, s, m),
+         LET o == NewOwner(x.owner, r, t, s, m) IN
+         [changed |-> TRUE, to |-> x.to, owner |-> o,
           bids |-> NewBids(x.do, r, s), coal |-> NewCoal(x.do, r, t, s, m),
-          synced |-> NewSynced(x.do, r, t, s), out |-> Emitted(x.emit, e, r, t, s)]
+          synced |-> NewSynced(x.do, r, t, s), out |-> Emitted(x.emit, e, r, t, s, o)]
 
 \* One step of r's robot-model FSM for q.
 RobotStep(st, e) == RobotIndex[<<st, e>>]
@@ -425,6 +430,20 @@ RobotAbandonTask(r, t) ==
     /\ alive[r] /\ tstate[r][t] \in ExecutionTaskStates /\ faults.abandons < MaxAbandons
     /\ faults' = [faults EXCEPT !.abandons = @ + 1]
     /\ RobotLocalStep(r, t, "Abandon")
+    /\ UNCHANGED <<worldVars, rstate>>
+
+\* ACTION: task switching (§4.4): a free robot that believes a costlier robot executes a
+\* single-robot task it can do takes the task over: it executes it and tells everyone
+\* (EXECUTING), and the holder yields to that copy (RivalCheaper).  A decision, not a
+\* fault, bounded by MaxTakeovers like RobotAbandonTask, so that the models that allow it
+\* stay small; the models that do not keep their state spaces.
+RobotTakeOverTask(r, t) ==
+    /\ tstate[r][t] = "others_inexec"
+    /\ alive[r] /\ Free(r) /\ Capable(r, t) /\ DepsBelievedAchieved(r, t) /\ ReqNo[t] = 1
+    /\ owner[r][t] \in Others(r) /\ Cost[r][t] < Cost[owner[r][t]][t]
+    /\ faults.takeovers < MaxTakeovers
+    /\ faults' = [faults EXCEPT !.takeovers = @ + 1]
+    /\ RobotLocalStep(r, t, "TakeOver")
     /\ UNCHANGED <<worldVars, rstate>>
 
 \* The belief "o holds t" is stale: o crashed or no longer holds t.
@@ -581,7 +600,8 @@ Init ==
     /\ coal = [r \in Robots |-> {}]
     /\ synced = [r \in Robots |-> {}]
     /\ msgs = {}
-    /\ faults = [crashes |-> 0, losses |-> 0, dups |-> 0, suspicions |-> 0, early |-> 0, abandons |-> 0]
+    /\ faults = [crashes |-> 0, losses |-> 0, dups |-> 0, suspicions |-> 0, early |-> 0, abandons |-> 0,
+                takeovers |-> 0]
 
 \* Every action is its own disjunct, so that TLC names (and covers) each on its own.
 \* Each action tests its task state first, which keeps the disabled ones cheap.
@@ -596,6 +616,7 @@ RobotTaskAction(r, t) ==
     \/ RobotAchieveTask(r, t)
     \/ RobotFindUnachievable(r, t)
     \/ RobotAbandonTask(r, t)
+    \/ RobotTakeOverTask(r, t)
     \/ RobotTimeoutTask(r, t)
     \/ RobotBroadcastExecuting(r, t)
     \/ RobotBroadcastLeaderInfo(r, t)
@@ -611,8 +632,9 @@ Next ==
 \* Fair-lossy, bounded-fault environment: every robot action that stays enabled is
 \* eventually taken, every copy of type ty from s to r about t is eventually delivered
 \* (drops are bounded), and a crash is eventually suspected.  Faults are never forced.
-\* RobotYieldAuction (GRR) and RobotBroadcastLeaderInfo (joins) only improve a schedule;
-\* progress does not rest on them, so they get no fairness: liveness holds without it.
+\* RobotYieldAuction (GRR), RobotTakeOverTask (task switching) and RobotBroadcastLeaderInfo
+\* (joins) only improve a schedule; progress does not rest on them, so they get no
+\* fairness: liveness holds without it.
 \* Fairness per (receiver, sender, task, type): with one condition per (r, s, t) only,
 \* a fair run could deliver r a stream of AUCTIONs while an AWARD to r starved.
 RobotReceiveCopy(r, s, t, ty) ==
@@ -720,6 +742,13 @@ CostlierExecutorYields ==
           /\ alive[m.dst] /\ ReqNo[m.task] = 1 /\ tstate[m.dst][m.task] = "self_inexec"
           /\ Cost[m.src][m.task] < Cost[m.dst][m.task] /\ m.src \notin coal[m.dst])
          => tstate'[m.dst][m.task] # "self_inexec"]_vars
+
+\* PROPERTY: task switching goes to a cheaper robot (§4.4): a robot that believed another
+\* robot executes a task starts executing it itself only when it is cheaper than that one.
+TakeoversGoCheaper ==
+    [][\A r \in Robots, t \in Tasks :
+         (tstate[r][t] = "others_inexec" /\ tstate'[r][t] = "self_inexec")
+            => owner[r][t] \in Robots /\ Cost[r][t] < Cost[owner[r][t]][t]]_vars
 
 \* A task can still be achieved: it is traversable, enough live robots can do it,
 \* and so can all its hard predecessors.

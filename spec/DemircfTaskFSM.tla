@@ -41,7 +41,7 @@ ExecutionTaskStates == {"awarded", "self_inexec_wait_sync", "self_inexec"}
 LocalTaskEvents == {
     "Select", "DirectExecute", "AuctionWon", "AuctionJoined", "AuctionDelegated",
     "AuctionFailed", "Preempted", "StartExec", "Synced", "Achieve", "FindUnachievable",
-    "Timeout", "OwnerFailed", "MemberFailed", "Abandon"}
+    "Timeout", "OwnerFailed", "MemberFailed", "Abandon", "TakeOver"}
 
 \* Message events: one per modelled message type; WARNING splits in two.
 MessageTaskEvents == {
@@ -155,6 +155,9 @@ TaskTransitions == {
       {<<"CANCEL_EXEC", "all">>, <<"TERMINATE_COAL", "members">>}, {"ClearCoalition"}),
     R("self_inexec", "Abandon", "Always", "available", "none",
       {<<"CANCEL_EXEC", "all">>, <<"TERMINATE_COAL", "members">>}, {"ClearCoalition"}),
+    \* ---- task switching (§4.4): a cheaper robot takes over a task another executes; ----
+    \* ---- the holder yields to its EXECUTING (RivalCheaper)                         ----
+    R("others_inexec", "TakeOver", "Always", "self_inexec", "self", {<<"EXECUTING", "all">>}, {}),
     \* ---- timers (Table 4.5) ----
     R("others_auctioned", "Timeout", "Always", "uncertain", "none", {}, {}),
     R("others_inexec", "Timeout", "Always", "uncertain", "none", {}, {}),

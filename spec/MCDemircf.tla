@@ -21,6 +21,8 @@ NeverDirectExecution ==
     ~\E r \in Robots, t \in Tasks : tstate[r][t] = "self_inexec" /\ ReqNo[t] = 1 /\ bids[r] = {}
                                      /\ \A q \in Others(r) : tstate[q][t] # "others_auctioned"
 NeverAbandonRecovered == ~(faults.abandons > 0 /\ \E t \in Tasks : done[t])
+NeverTakenOverAchieved ==
+    ~(faults.takeovers > 0 /\ \E t \in Tasks : done[t] /\ achievers[t] = {Cheapest(Robots, t)})
 NeverMissionComplete == ~\A t \in Tasks : done[t] \/ ~Achievable(t)
 
 NeverLeaderStartsAlone ==

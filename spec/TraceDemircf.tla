@@ -209,6 +209,7 @@ LineAction(e) ==
     \/ e.action = "RobotAchieveTask" /\ RobotAchieveTask(r, e.task)
     \/ e.action = "RobotFindUnachievable" /\ RobotFindUnachievable(r, e.task)
     \/ e.action = "RobotAbandonTask" /\ RobotAbandonTask(r, e.task)
+    \/ e.action = "RobotTakeOverTask" /\ RobotTakeOverTask(r, e.task)
     \/ e.action = "RobotTimeoutTask" /\ RobotTimeoutTask(r, e.task)
     \/ e.action = "RobotSuspectRobot" /\ RobotSuspectRobot(r, e.other)
     \/ e.action = "RobotCrash" /\ RobotCrash(r)
@@ -253,7 +254,7 @@ TraceNext == MatchLine \/ DropLost
 TaskActionNames ==
     {"RobotSelectTask", "RobotDirectExecute", "RobotCloseAuction", "RobotYieldAuction",
      "RobotStartTask", "RobotSynchronizeCoalition", "RobotQueryLeader", "RobotAchieveTask",
-     "RobotFindUnachievable", "RobotAbandonTask", "RobotTimeoutTask",
+     "RobotFindUnachievable", "RobotAbandonTask", "RobotTakeOverTask", "RobotTimeoutTask",
      "RobotBroadcastExecuting", "RobotBroadcastLeaderInfo", "RobotRebroadcastAchieved"}
 
 TaskActionEnabled(n, r, t) ==
@@ -267,6 +268,7 @@ TaskActionEnabled(n, r, t) ==
       [] n = "RobotAchieveTask" -> ENABLED RobotAchieveTask(r, t)
       [] n = "RobotFindUnachievable" -> ENABLED RobotFindUnachievable(r, t)
       [] n = "RobotAbandonTask" -> ENABLED RobotAbandonTask(r, t)
+      [] n = "RobotTakeOverTask" -> ENABLED RobotTakeOverTask(r, t)
       [] n = "RobotTimeoutTask" -> ENABLED RobotTimeoutTask(r, t)
       [] n = "RobotBroadcastExecuting" -> ENABLED RobotBroadcastExecuting(r, t)
       [] n = "RobotBroadcastLeaderInfo" -> ENABLED RobotBroadcastLeaderInfo(r, t)
