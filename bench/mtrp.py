@@ -73,6 +73,8 @@ NO_PREC = Timing(
 )
 """Table 4.5's timers and §4.8.2's periodic messages off (the FSM rows stay: spec)."""
 USE_PREC = Timing(beacon=5.0)
+SWITCH_MARGIN = 0.2
+"""Task-switching margin of the ", switching" methods (§4.4, `--task-switching`)."""
 
 RESULTS = Path(__file__).resolve().parents[1] / "docs" / "results"
 
@@ -120,13 +122,18 @@ def headless(
     timing: Timing = USE_PREC,
     link: LinkModel | None = None,
     until_agreed: bool = True,
+    switching: float | None = None,
 ) -> Solver:
     """DEMiR-CF over the in-memory network with the kinematic stand-in; the run ends when
-    every target is visited and, with `until_agreed`, every robot knows it."""
+    every target is visited and, with `until_agreed`, every robot knows it. `switching`:
+    the task-switching margin (§4.4), None for none."""
 
     def run(instance: Instance, seed: int) -> tuple[list[list[int]], float, bool, int]:
+        mission = instance.mission(SPEED)
+        if switching is not None:
+            mission = mission.with_strategy(task_switching=switching)
         summary = run_team(
-            instance.mission(SPEED),
+            mission,
             seed=seed,
             link=link,
             timing=timing,
@@ -162,8 +169,9 @@ SIM_METHODS = {
 }
 
 
-def methods(ortools_seconds: float) -> dict[str, Solver]:
-    """Every method by name, in table order."""
+def methods(ortools_seconds: float, switching: float = SWITCH_MARGIN) -> dict[str, Solver]:
+    """Every method by name, in table order; `switching` is the margin of the
+    ", switching" methods."""
     return {
         "PRIM-ORG": _centralized(lambda i: prim(i, smallest_first=False)),
         "PRIM-SD": _centralized(lambda i: prim(i, smallest_first=True)),
@@ -172,6 +180,10 @@ def methods(ortools_seconds: float) -> dict[str, Solver]:
         "DEMiR-CF CC": headless(BidRule.CC, Objective.PATH),
         "DEMiR-CF FAC": headless(BidRule.FAC, Objective.PATH),
         "DEMiR-CF insertion": headless(BidRule.INSERTION, Objective.PATH),
+        "DEMiR-CF CC, switching": headless(BidRule.CC, Objective.PATH, switching=switching),
+        "DEMiR-CF insertion, switching": headless(
+            BidRule.INSERTION, Objective.PATH, switching=switching
+        ),
         "SSI MiniMax": _centralized(lambda i: ssi(i, Objective.TIME)),
         "OR-Tools min-makespan": _centralized(
             lambda i: ortools(i, Objective.TIME, ortools_seconds)
@@ -915,6 +927,14 @@ def build_parser() -> argparse.ArgumentParser:
         help="methods to run (default all): " + ", ".join(methods(1.0)),
     )
     parser.add_argument(
+        "--task-switching",
+        type=float,
+        default=SWITCH_MARGIN,
+        metavar="M",
+        help="task-switching margin of the ', switching' methods, in [0, 1) "
+        f"(default {SWITCH_MARGIN}; §4.4)",
+    )
+    parser.add_argument(
         "--ortools-seconds",
         type=float,
         default=2.0,
@@ -969,7 +989,10 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the experiments, print the markdown, write the files."""
     args = build_parser().parse_args(argv)
-    known = methods(args.ortools_seconds)
+    if not 0.0 <= args.task_switching < 1.0:
+        print("bench/mtrp.py: --task-switching must be in [0, 1)", file=sys.stderr)
+        return 2
+    known = methods(args.ortools_seconds, args.task_switching)
     names = list(args.methods or known)
     unknown = [n for n in names if n not in known]
     if unknown:

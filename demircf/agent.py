@@ -13,7 +13,8 @@ defines it: the guards (`demircf.guards`), the recipients (`RecipientsOf`), the 
 the timers of Table 4.5 and the periodic messages of §4.8.2 and §4.7
 (`RobotBroadcastExecuting`, `RobotRebroadcastAchieved`, `RobotQueryLeader`,
 `RobotBroadcastLeaderInfo`). Emitted copies are computed from the beliefs before the
-step, as the spec's `Emitted` reads unprimed variables.
+step, as the spec's `Emitted` reads unprimed variables, but for the holder an EXECUTING
+names: the one the step leaves (`ArgOf`).
 """
 
 from __future__ import annotations
@@ -253,6 +254,7 @@ class RobotAgent:
         self.now = 0.0
         self.quiet_until = -math.inf
         self.shunned: dict[int, float] = {}
+        self._taken_over: set[int] = set()
         self._due = _Periodic()
         self.counters = Counters()
         self._out: list[Message] = []
@@ -479,6 +481,7 @@ class RobotAgent:
         self._fire_timers()
         self._advance_tasks()
         self._select()
+        self._take_over()
         self._periodic()
         return self._flush()
 
@@ -704,6 +707,40 @@ class RobotAgent:
             with self._action("RobotSelectTask", choice):
                 self._local(choice, LocalTaskEvent.SELECT)
 
+    def _take_over(self) -> None:
+        """Spec `RobotTakeOverTask` (task switching, §4.4): a free robot takes over the
+        single-robot task whose believed holder it undercuts most, when its own cost is
+        below the holder's last heard cost by the mission's `task_switching` margin.
+
+        The holder's cost is the one its last copy carried; it shrinks as the holder
+        drives on, and the margin keeps a stale cost from causing a switch the holder
+        then refuses (RivalCostlier: a WARNING that hands the task back). A robot takes
+        each task over at most once, as the spec bounds switches by `MaxTakeovers`.
+        """
+        margin = self.mission.task_switching
+        if margin is None or not self.free() or self.now < self.quiet_until:
+            return
+        best, saving = None, 0.0
+        for task, belief in self.tasks.items():
+            holder = belief.owner
+            if (
+                belief.state is not TaskState.OTHERS_INEXEC
+                or holder is None
+                or holder == self.me
+                or task in self._taken_over
+                or self.reqno(task) != 1
+                or not self.capable(task)
+                or not self.deps_believed_achieved(task)
+            ):
+                continue
+            theirs, mine = self.cost(holder, task), self.cost(self.me, task)
+            if math.isfinite(theirs) and mine < (1.0 - margin) * theirs and theirs - mine > saving:
+                best, saving = task, theirs - mine
+        if best is not None:
+            self._taken_over.add(best)
+            with self._action("RobotTakeOverTask", best):
+                self._local(best, LocalTaskEvent.TAKE_OVER)
+
     def _periodic(self) -> None:
         """§4.8.2 periodic messages: EXECUTING, ACHIEVED, QUERY_LEADER and beacons, and
         §4.7's LEADER_INFO of a coalition leader, sent with the EXECUTING heartbeat."""
@@ -784,7 +821,7 @@ class RobotAgent:
         if self._hooks:
             costs = {robot: self.cost(robot, task) for robot in (self.me, *self.robots)}
             self._notify(CostsRead(task, costs))
-        arg = self._arg(MsgType.LEADER_INFO, task)
+        arg = self._arg(MsgType.LEADER_INFO, task, self.me)
         for dst in sorted(set(self.robots) - self.book.coal):
             self._emit(self._copy(MsgType.LEADER_INFO, dst, task, arg))
 
@@ -851,10 +888,11 @@ class RobotAgent:
         if result.ignored:
             self._notify_step(task, event, belief, result, belief.owner)
             return result
-        for emit in result.emit:
-            for dst in self._recipients(emit.to, event, task, sender):
-                self._emit(self._copy(emit.msg_type, dst, task, self._arg(emit.msg_type, task)))
         new_owner = self._new_owner(result.owner, task, sender, msg)
+        for emit in result.emit:
+            arg = self._arg(emit.msg_type, task, new_owner)
+            for dst in self._recipients(emit.to, event, task, sender):
+                self._emit(self._copy(emit.msg_type, dst, task, arg))
         if TaskEffect.OPEN_AUCTION in result.do:
             self._auction_opened[task] = self.now
             self.announced[task] = self.cost(self.me, task)
@@ -967,8 +1005,8 @@ class RobotAgent:
                 found = {self.costliest(partners, task)} if partners else set()
         return sorted(set(found) - {me})
 
-    def _arg(self, msg_type: MsgType, task: int) -> frozenset[str]:
-        """Spec `ArgOf`."""
+    def _arg(self, msg_type: MsgType, task: int, holder: str | None) -> frozenset[str]:
+        """Spec `ArgOf`, in a step that leaves `holder` the task's holder."""
         belief = self.tasks[task]
         match msg_type:
             case MsgType.AWARD_COAL_LEADER:
@@ -984,7 +1022,7 @@ class RobotAgent:
                 partners = self.partners()
                 return frozenset({self.costliest(partners, task)}) if partners else frozenset()
             case MsgType.EXECUTING:
-                return frozenset({belief.owner or self.me})
+                return frozenset({holder or self.me})
             case MsgType.ACHIEVED:
                 return belief.agreed | {self.me}
             case _:
@@ -1036,7 +1074,7 @@ class RobotAgent:
 
     def _broadcast(self, msg_type: MsgType, task: int, skip: Set[str] = frozenset()) -> None:
         """One copy to every robot known but those in `skip`."""
-        arg = self._arg(msg_type, task)
+        arg = self._arg(msg_type, task, self.tasks[task].owner)
         for dst in sorted(set(self.robots) - set(skip)):
             self._emit(self._copy(msg_type, dst, task, arg))
 

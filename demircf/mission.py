@@ -315,6 +315,9 @@ class Mission:
         objective: what the team optimizes (§5.2.1.3): total path or time.
         bid: the bid rule of target-visiting missions (`demircf.rough`), or None for the
             runner's own costs.
+        task_switching: task switching (§4.4, spec `RobotTakeOverTask`): a free robot
+            takes over a single-robot task another robot executes when its own cost is
+            below the holder's by this fraction; None (the default) for no switching.
     """
 
     def __init__(
@@ -328,6 +331,7 @@ class Mission:
         world: World | None = None,
         objective: Objective = Objective.PATH,
         bid: BidRule | None = None,
+        task_switching: float | None = None,
     ) -> None:
         task_list = tuple(tasks)
         robot_list = tuple(robots)
@@ -341,6 +345,10 @@ class Mission:
         self._world = world
         self._objective = Objective(objective)
         self._bid = None if bid is None else BidRule(bid)
+        if task_switching is not None and not 0.0 <= task_switching < 1.0:
+            message = f"the margin must be in [0, 1), got {task_switching}"
+            raise MissionError([Problem(("task_switching",), message)])
+        self._task_switching = task_switching
         _raise_problems(self._capabilities, robot_list, task_list, world)
         self._robots = {robot.id: robot for robot in robot_list}
         self._tasks = {task.id: task for task in task_list}
@@ -375,26 +383,38 @@ class Mission:
         """The bid rule of a target-visiting mission, None for the runner's own costs."""
         return self._bid
 
+    @property
+    def task_switching(self) -> float | None:
+        """The margin of task switching (§4.4), None when robots do not switch."""
+        return self._task_switching
+
     def options(self) -> dict[str, Any]:
         """The keyword arguments that rebuild this mission's name, description, world,
-        objective and bid rule, for a copy with other tasks or robots."""
+        objective, bid rule and task switching, for a copy with other tasks or robots."""
         return {
             "name": self._name,
             "description": self._description,
             "world": self._world,
             "objective": self._objective,
             "bid": self._bid,
+            "task_switching": self._task_switching,
         }
 
     def with_strategy(
-        self, objective: Objective | None = None, bid: BidRule | None = None
+        self,
+        objective: Objective | None = None,
+        bid: BidRule | None = None,
+        task_switching: float | None = None,
     ) -> Mission:
-        """The same mission with another objective and/or bid rule (None keeps them)."""
+        """The same mission with another objective, bid rule and/or task-switching
+        margin (None keeps them)."""
         options = self.options()
         if objective is not None:
             options["objective"] = objective
         if bid is not None:
             options["bid"] = bid
+        if task_switching is not None:
+            options["task_switching"] = task_switching
         return Mission(self.tasks, self.robots, self.capabilities, **options)
 
     @property

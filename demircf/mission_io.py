@@ -181,6 +181,7 @@ def mission_from_data(data: Any) -> Mission:
         world=_world(data["world"]) if "world" in data else None,
         objective=Objective(data.get("objective", Objective.PATH)),
         bid=BidRule(data["bid"]) if "bid" in data else None,
+        task_switching=data.get("task_switching"),
     )
 
 
@@ -202,6 +203,8 @@ def mission_to_data(mission: Mission) -> dict[str, Any]:
         data["objective"] = mission.objective.value
     if mission.bid is not None:
         data["bid"] = mission.bid.value
+    if mission.task_switching is not None:
+        data["task_switching"] = mission.task_switching
     data["capabilities"] = list(mission.capabilities)
     data["robots"] = [_robot_data(robot, caps(robot.capabilities)) for robot in mission.robots]
     data["tasks"] = [_task_data(task, caps(task.reqcap)) for task in mission.tasks]

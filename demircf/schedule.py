@@ -71,13 +71,15 @@ class TaskDef:
 
 @dataclass(frozen=True)
 class Scenario:
-    """Robots (id → capabilities), tasks, costs[robot][task], untraversable tasks, work."""
+    """Robots (id → capabilities), tasks, costs[robot][task], untraversable tasks, work,
+    and the mission's task-switching margin (None: no switching)."""
 
     robots: Mapping[str, tuple[str, ...]]
     tasks: tuple[TaskDef, ...]
     costs: Mapping[str, Mapping[int, int]]
     untraversable: frozenset[int] = frozenset()
     work: int = 3
+    task_switching: float | None = None
 
     def mission(self) -> Mission:
         """The scenario as a mission."""
@@ -92,7 +94,7 @@ class Scenario:
             )
             for t in self.tasks
         ]
-        return Mission(tasks, robots)
+        return Mission(tasks, robots, task_switching=self.task_switching)
 
 
 @dataclass
@@ -117,6 +119,7 @@ class Schedule:
             "costs": {r: {str(t): c for t, c in row.items()} for r, row in sc.costs.items()},
             "untraversable": sorted(sc.untraversable),
             "work": sc.work,
+            **({} if sc.task_switching is None else {"task_switching": sc.task_switching}),
             "steps": [list(s) for s in self.steps],
         }
 
@@ -132,6 +135,7 @@ class Schedule:
             costs={r: {int(t): c for t, c in row.items()} for r, row in doc["costs"].items()},
             untraversable=frozenset(doc.get("untraversable", ())),
             work=doc.get("work", 3),
+            task_switching=doc.get("task_switching"),
         )
         steps = [list(s) for s in doc["steps"]]
         for each in steps:

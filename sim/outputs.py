@@ -26,6 +26,7 @@ class Overrides:
     time_limit: float | None = None
     objective: str | None = None
     bid: str | None = None
+    task_switching: float | None = None
 
 
 def prepare(path: str | Path, overrides: Overrides) -> Scenario:
@@ -38,10 +39,11 @@ def prepare(path: str | Path, overrides: Overrides) -> Scenario:
         scenario = scenario.with_loss(overrides.loss)
     if overrides.time_limit is not None:
         scenario = replace(scenario, time_limit=overrides.time_limit).validate()
-    if overrides.objective is not None or overrides.bid is not None:
+    if (overrides.objective, overrides.bid, overrides.task_switching) != (None, None, None):
         mission = scenario.mission.with_strategy(
             None if overrides.objective is None else Objective(overrides.objective),
             None if overrides.bid is None else BidRule(overrides.bid),
+            overrides.task_switching,
         )
         scenario = replace(scenario, mission=mission)
     if overrides.faults:

@@ -32,7 +32,8 @@ CAPS = ("A", "B")
 
 @st.composite
 def scenarios(draw: st.DrawFn) -> Scenario:
-    """2-3 robots with capabilities, 1-3 tasks (hard deps on earlier ones), a cost table."""
+    """2-3 robots with capabilities, 1-3 tasks (hard deps on earlier ones), a cost table,
+    task switching on or off."""
     n_robots = draw(st.integers(2, 3))
     robots = {
         f"R{i + 1}": tuple(sorted(draw(st.sets(st.sampled_from(CAPS), min_size=1))))
@@ -52,7 +53,8 @@ def scenarios(draw: st.DrawFn) -> Scenario:
     costs = {robot: {t.id: draw(st.integers(1, 20)) for t in tasks} for robot in robots}
     untraversable = draw(st.sets(st.sampled_from([t.id for t in tasks]), max_size=1))
     work = draw(st.integers(1, 12))
-    return Scenario(robots, tuple(tasks), costs, frozenset(untraversable), work)
+    switching = draw(st.sampled_from([None, 0.0]))  # task switching (RobotTakeOverTask)
+    return Scenario(robots, tuple(tasks), costs, frozenset(untraversable), work, switching)
 
 
 INDEX = st.integers(0, 50)

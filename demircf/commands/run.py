@@ -40,6 +40,15 @@ def add_scenario_options(parser: argparse.ArgumentParser, optional: bool = False
             "schedules, Algorithms 3-4) or insertion (SSI team plan); the mission's by default"
         ),
     )
+    parser.add_argument(
+        "--task-switching",
+        type=float,
+        metavar="M",
+        help=(
+            "task switching (§4.4): a free robot takes over a task another executes when "
+            "its cost is below the holder's by the fraction M in [0, 1); the mission's by default"
+        ),
+    )
 
 
 MAX_TIME_LIMIT = 86_400.0
@@ -88,7 +97,13 @@ def overrides(args: argparse.Namespace) -> Any:
     from sim.outputs import Overrides
 
     return Overrides(
-        args.robots, args.loss, tuple(args.fault), args.time_limit, args.objective, args.bid
+        args.robots,
+        args.loss,
+        tuple(args.fault),
+        args.time_limit,
+        args.objective,
+        args.bid,
+        args.task_switching,
     )
 
 
@@ -115,6 +130,9 @@ def option_problem(args: argparse.Namespace) -> str | None:
         return f"--robots must be in 1..{MAX_ROBOTS} (the simulator's bound on the team)"
     if args.loss is not None and not 0.0 <= args.loss <= 1.0:
         return "--loss must be in [0, 1]"
+    switching = args.task_switching
+    if switching is not None and not (math.isfinite(switching) and 0.0 <= switching < 1.0):
+        return "--task-switching must be in [0, 1)"
     limit = args.time_limit
     if limit is not None and not (math.isfinite(limit) and 0 < limit <= MAX_TIME_LIMIT):
         return f"--time-limit must be a number of seconds in (0, {MAX_TIME_LIMIT:g}]"
