@@ -588,6 +588,8 @@ class Plan:
     seed: int
     decision_size: tuple[int, int] = (10, 100)
     """Robots and targets of the run whose decisions are timed."""
+    switching: float = SWITCH_MARGIN
+    """Task-switching margin of the ", switching" methods."""
 
 
 def sweep_instance(robots: int, index: int, seed: int) -> Instance:
@@ -607,7 +609,7 @@ def run_all(
     """Run every experiment of `plan`, or take the outcomes of `replay` (an earlier
     run's --json) instead of running the methods; optima come from `cache`. `save` is
     called with the outcomes so far after each run."""
-    solvers = methods(plan.ortools_seconds)
+    solvers = methods(plan.ortools_seconds, plan.switching)
     grid = [
         generate(r, t, i, plan.seed)
         for r in plan.robots
@@ -719,7 +721,10 @@ def report(result: dict[str, Any], plan: Plan, out: Path, command: str) -> str:
         "auctions by Algorithm 5 (path) or 6 (time): it cancels its own auction or "
         "execution for a cheaper announced target. For the time objective a route counts "
         "from the length its robot has driven (the stand-in's odometry), so that the plan "
-        "evens out whole routes, which is what the longest route measures.",
+        "evens out whole routes, which is what the longest route measures. The "
+        '", switching" methods add task switching (§4.4): a free robot takes over a target '
+        "another robot drives to when its cost is below the holder's by "
+        f"{plan.switching:g} of the holder's.",
         "",
         "## Summary",
         "",
@@ -1020,6 +1025,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         names=names,
         seed=args.seed,
         decision_size=(3, 20) if quick else (10, 100),
+        switching=args.task_switching,
     )
     out = args.out or (Path("out/mtrp-quick") if quick else RESULTS)
     try:
