@@ -54,3 +54,16 @@ def test_fault_injected_trace_is_a_behaviour_of_the_spec(
     result = check_trace(tmp_path / "trace.jsonl")
     assert result.ok, result.describe()
     assert_one_behaviour(result)
+
+
+@pytest.mark.parametrize("name", ["reference", "pickup_delivery"])
+def test_a_run_with_task_switching_is_a_behaviour_of_the_spec(name: str, tmp_path: Path) -> None:
+    """Task switching (§4.4) in the simulator: at seed 1 a robot takes a task over on
+    each of these, and the holder yields to it, as `RobotTakeOverTask` says."""
+    scenario = prepare(SCENARIOS / f"{name}.yaml", Overrides(task_switching=0.2))
+    result = run_to(scenario, 1, tmp_path, render=False)
+    assert result.summary["completed"]
+    assert any(line["action"] == "RobotTakeOverTask" for line in result.lines)
+    checked = check_trace(tmp_path / "trace.jsonl")
+    assert checked.ok, checked.describe()
+    assert_one_behaviour(checked)
