@@ -5,7 +5,8 @@ one region per UUV it believes active and offers the regions for auction like an
 This module holds the pure part: how regions are cut (`define`), named (`RegionNames`),
 described (`region_task`, `members`) and priced and walked (`region_cost`,
 `next_waypoint`), and the small area a crawler told of no contact searches by itself
-(`local_cells`, §6.3). Deciding when to cut, and what is known visited, is the caller's.
+and the rings around it (`local_cells`, `local_rings`, §6.3). Deciding when to cut, and
+what is known visited, is the caller's.
 
 A region's task id says when it was defined and how many visited waypoints its definer
 knew of, so that robots that cut at the same second with the same knowledge name the
@@ -142,6 +143,29 @@ def local_cells(anchor: Point, radius: float, spacing: float, size: Point) -> tu
         for x in cols
         if math.dist((x, y), anchor) <= radius
     )
+
+
+def local_rings(
+    anchor: Point, radius: float, spacing: float, size: Point
+) -> tuple[tuple[Point, ...], ...]:
+    """A crawler's small area, then the rings around it, outward (§6.3, loss rate 1).
+
+    Ring 0 is `local_cells` within `radius` of `anchor`; ring k the cells whose centres
+    lie within `radius + k * spacing` and not within the ring before, each in
+    `local_cells` order. Empty rings are left out, and the last ring reaches the cell
+    farthest from `anchor`: the rings partition the world's cells."""
+    if radius <= 0.0 or spacing <= 0.0:
+        return ()
+    cells = local_cells(anchor, math.inf, spacing, size)
+    farthest = max(math.dist(c, anchor) for c in cells)
+    rings: list[tuple[Point, ...]] = []
+    inner, outer = -1.0, radius
+    while inner < farthest:
+        ring = tuple(c for c in cells if inner < math.dist(c, anchor) <= outer)
+        if ring:
+            rings.append(ring)
+        inner, outer = outer, outer + spacing
+    return tuple(rings)
 
 
 def _centres(extent: float, spacing: float) -> list[float]:

@@ -22,8 +22,9 @@ The same machinery executes a split Search task of reqno 1 (§6.4, `SearchArea`)
 interest points are the waypoints, its instances the regions, cut among the robots able
 to search less those believed busy with another task (an intercept, a repair), and cut
 anew as soon as that set changes. With a `local_search` radius, a
-crawler no robot has told of a contact searches a small area by itself (`LocalSearch`,
-§6.3 at loss rate 1), in either variant.
+crawler no robot has told of a contact searches a small area by itself, then the rings
+around it while it still hears no one (`LocalSearch`, §6.3 at loss rate 1), in either
+variant.
 """
 
 from __future__ import annotations
@@ -40,7 +41,7 @@ from demircf.mission import Task
 from demircf.regions import (
     RegionNames,
     define,
-    local_cells,
+    local_rings,
     members,
     next_waypoint,
     region_cost,
@@ -400,9 +401,12 @@ class SurveyRegion:
 
 @dataclass
 class _Crawler:
-    """One crawler's small area and how far it got (`LocalSearch`)."""
+    """One crawler's small area and the rings around it, and how far it got
+    (`LocalSearch`)."""
 
-    cells: tuple[Point, ...]
+    rings: tuple[tuple[Point, ...], ...]
+    ring: int = 0
+    """The outermost ring it has opened (0: its small area)."""
     searched: set[Point] = field(default_factory=set)
     skipped: set[Point] = field(default_factory=set)
     sensed: set[int] = field(default_factory=set)
@@ -411,20 +415,28 @@ class _Crawler:
     done: bool = False
     leg: GoTo | None = None
 
+    @property
+    def cells(self) -> tuple[Point, ...]:
+        """The cells of its small area and of the rings it has opened, inside out."""
+        return tuple(c for ring in self.rings[: self.ring + 1] for c in ring)
+
 
 class LocalSearch:
     """Crawlers cut off from the team search a small area by themselves (§6.3, loss 1).
 
     A crawler is a robot that can execute the tasks of the `discover` rules and surveys
     no waypoint. Its small area is the cells two camera ranges wide whose centres lie
-    within `mcm.local_search` of where it was deployed (`demircf.regions.local_cells`).
-    While it believes every other robot failed (none heard for a silence timeout, Table
-    4.5) and none has told it of a contact (a discovered task it did not sense itself),
-    and it executes, auctions or is awarded nothing, it drives through the centres of the
-    cells it has not searched, in Eq. 6.2 order, then holds its place. What its camera
+    within `mcm.local_search` of where it was deployed; around it lie rings one cell
+    wide, outward to the world's farthest cell (`demircf.regions.local_rings`). While it
+    believes every other robot failed (none heard for a silence timeout, Table 4.5) and
+    none has told it of a contact (a discovered task it did not sense itself), and it
+    executes, auctions or is awarded nothing, it drives through the centres of the cells
+    it has not searched, in Eq. 6.2 order; its small area searched, it opens the next
+    ring, and so on until the world is searched, when it holds its place. What its camera
     finds becomes its own task, identified and announced like any other (§6.2.3). A
-    crawler that hears the team waits for the contacts the UUVs detect, as before, and
-    once told of one it follows the contacts for good.
+    crawler that hears the team waits for the contacts the UUVs detect, as before (it
+    opens no ring while it hears anyone), and once told of one it follows the contacts
+    for good.
     """
 
     def __init__(
@@ -454,7 +466,7 @@ class LocalSearch:
         """`robot` is deployed (or arrives) where it is now: its small area lies around."""
         if robot in self.crawlers:
             here = self.world.position(robot)
-            self.known[robot] = _Crawler(local_cells(here, self.radius, self.spacing, self.size))
+            self.known[robot] = _Crawler(local_rings(here, self.radius, self.spacing, self.size))
 
     def sensed(self, robot: str, tasks: list[Task]) -> None:
         """`robot`'s own sensors found `tasks`: they tell it of nothing."""
@@ -487,14 +499,19 @@ class LocalSearch:
         return any(t not in me.sensed for t, spec in agent.specs.items() if spec.type in self.types)
 
     def step(self, robot: str) -> None:
-        """One physics step of `robot`'s search: on to the next cell centre, or done."""
+        """One physics step of `robot`'s search: on to the next cell centre, the next
+        ring once its cells are searched, or done after the last."""
         me = self.known[robot]
         if me.done:
             return
         here = self.world.position(robot)
         me.searched.update(c for c in me.cells if distance(here, c) <= self.reach)
         if me.leg is None:
-            left = [c for c in me.cells if c not in me.searched and c not in me.skipped]
+            left = self._left(me)
+            while not left and me.ring + 1 < len(me.rings):
+                me.ring += 1
+                self.log({"ev": "local_search", "robot": robot, "status": "ring", "ring": me.ring})
+                left = self._left(me)
             if not left:
                 me.done = True
                 self.log({"ev": "local_search", "robot": robot, "status": "done"})
@@ -509,12 +526,19 @@ class LocalSearch:
             me.skipped.add(me.leg.point)
             me.leg = None
 
+    @staticmethod
+    def _left(me: _Crawler) -> list[Point]:
+        """The cells opened to `me` that it has neither searched nor skipped."""
+        return [c for c in me.cells if c not in me.searched and c not in me.skipped]
+
     def summary(self) -> dict[str, Any]:
-        """Per crawler: the cells of its small area, how many it searched, and when it
-        was first told of a contact (None: never)."""
+        """Per crawler: the cells of its small area and the rings it opened, the last
+        ring it opened (0: none beyond its small area), how many cells it searched, and
+        when it was first told of a contact (None: never)."""
         return {
             robot: {
                 "cells": len(me.cells),
+                "ring": me.ring,
                 "searched": len(me.searched),
                 "informed_at": me.informed_at,
             }
