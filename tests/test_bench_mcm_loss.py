@@ -24,7 +24,8 @@ def test_a_quick_run_writes_the_report_the_plot_and_the_json(tmp_path: Path) -> 
     assert set(runs) == {0.0, 1.0} and all(run["variant"] == "regions" for run in runs.values())
     assert runs[0.0]["mc_pct"] == runs[0.0]["mi_pct"] == 100.0 and runs[0.0]["visits"] <= 1.1
     assert runs[1.0]["mc_pct"] == 100.0 and runs[1.0]["visits"] >= 3.0  # each UUV alone
-    assert 0.0 < runs[1.0]["mi_pct"] < 100.0 and runs[1.0]["mi_time"] is None
+    # No radio: the crawlers search their small areas, then ring by ring the world.
+    assert runs[1.0]["mi_pct"] == 100.0 and runs[1.0]["mi_time"] > runs[0.0]["mi_time"]
     assert runs[0.0]["kib"] == runs[0.0]["frames"] * 32 / 1024
     assert stored["table"]["scenario"]["mc_ratio"][0] == [1.0, 0.0]
     report = (tmp_path / "mcm_loss.md").read_text(encoding="utf-8")

@@ -1,13 +1,17 @@
 """MCM regions (§6.2.1-6.2.2, Eq. 6.1/6.2): how they are cut, named, described, walked;
-and the small area a crawler cut off from the team searches (§6.3)."""
+and the small area a crawler cut off from the team searches, then the rings around it
+(§6.3)."""
 
 from __future__ import annotations
+
+import math
 
 from demircf.regions import (
     REGION_TYPE,
     RegionNames,
     define,
     local_cells,
+    local_rings,
     members,
     next_waypoint,
     region_cost,
@@ -77,3 +81,20 @@ def test_a_crawlers_small_area_is_the_cells_whose_centres_lie_within_its_radius(
     assert local_cells((95.0, 95.0), 10.0, 40.0, (100.0, 100.0)) == ((90.0, 90.0),)
     middle = local_cells((100.0, 100.0), 50.0, 40.0, (200.0, 200.0))
     assert (100.0, 100.0) in middle and len(middle) == 5  # the centre cell and its four sides
+
+
+def test_the_rings_around_a_small_area_partition_the_world_outward() -> None:
+    """§6.3 at loss 1: ring 0 is the small area; ring k adds the cells within one more
+    cell spacing, so a cut-off crawler searches outward until the world is searched."""
+    anchor, spacing, size = (4.0, 4.0), 40.0, (200.0, 200.0)
+    rings = local_rings(anchor, 80.0, spacing, size)
+    assert rings[0] == local_cells(anchor, 80.0, spacing, size)
+    assert [len(ring) for ring in rings] == [4, 4, 5, 7, 4, 1]
+    every = [c for ring in rings for c in ring]
+    assert sorted(every) == sorted(local_cells(anchor, 1e9, spacing, size))  # each once
+    for k, ring in enumerate(rings[1:], start=1):
+        far = [math.dist(c, anchor) for c in ring]
+        assert 80.0 + (k - 1) * spacing < min(far) and max(far) <= 80.0 + k * spacing
+    assert local_rings(anchor, 0.0, spacing, size) == ()
+    # An empty ring is left out: from the centre of a lone cell the world is one ring.
+    assert local_rings((20.0, 20.0), 10.0, spacing, (40.0, 40.0)) == (((20.0, 20.0),),)
