@@ -246,9 +246,12 @@ def report(
         "The scenario is §6.3 scenario 3: UUV3 crashes and UUV4 is released late, so at "
         "loss 1 the three UUVs that survive each cover everything and UUV3 part of it "
         "(above 3 visits per waypoint). With no communication each crawler, hearing no "
-        "one, searches the small area of `mcm.local_search` around where it was deployed "
-        "and identifies what its own camera finds there (§6.3); what share of the objects "
-        "that is depends on how many lie there.",
+        "one, searches the small area of `mcm.local_search` around where it was deployed, "
+        "then the rings of cells around it, outward, until it has searched the world, and "
+        "identifies what its own camera finds (§6.3); the two crawlers, deployed together, "
+        "search the same rings side by side. The thesis's crawlers identified only what "
+        "they detected locally (12.8 % of the objects at loss 1); ours search on for as "
+        "long as the run lasts, and the time limit lets them search the whole world.",
         "",
     ]
     for radio, cells in table.items():

@@ -13,8 +13,9 @@
 # With --loss 1 nothing is communicated: every UUV visits every waypoint, and each
 # crawler, hearing no one and told of no contact, searches its small area by itself
 # (`local_search`: the 40 x 40 ft cells, two camera ranges wide, within 80 ft of where it
-# was deployed; four cells, 16 % of the area, from this corner) and identifies what its
-# own camera finds there; the mission cannot complete (§6.3).
+# was deployed; four cells, 16 % of the area, from this corner), then, still hearing no
+# one, the rings of cells around it, one cell spacing wider each, and identifies what its
+# own camera finds; the mission cannot complete (§6.3).
 scenario: 1
 name: naval-mcm
 mission:

@@ -15,8 +15,9 @@
 # With --loss 1 nothing is communicated: every UUV visits every waypoint, and each
 # crawler, hearing no one and told of no contact, searches its small area by itself
 # (`local_search`: the 40 x 40 ft cells within 40 ft of where it was deployed; one cell,
-# 16 % of the area as in naval_mcm.yaml) and identifies what its own camera finds there;
-# the mission cannot complete (§6.3).
+# 16 % of the area as in naval_mcm.yaml), then, still hearing no one, the rings of cells
+# around it, one cell spacing wider each, and identifies what its own camera finds; the
+# mission cannot complete (§6.3).
 scenario: 1
 name: naval-mcm-ci
 mission:
