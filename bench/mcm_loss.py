@@ -251,7 +251,9 @@ def report(
         "identifies what its own camera finds (§6.3); the two crawlers, deployed together, "
         "search the same rings side by side. The thesis's crawlers identified only what "
         "they detected locally (12.8 % of the objects at loss 1); ours search on for as "
-        "long as the run lasts, and the time limit lets them search the whole world.",
+        "long as the run lasts, and the time limit lets them search the whole world. A "
+        "cell counts as searched once a crawler reaches its centre, so an object in a "
+        "cell's corner, beyond camera range of the crawler's path, can go unseen.",
         "",
     ]
     for radio, cells in table.items():
