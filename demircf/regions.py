@@ -157,7 +157,7 @@ def local_rings(
     if radius <= 0.0 or spacing <= 0.0:
         return ()
     cells = local_cells(anchor, math.inf, spacing, size)
-    farthest = max(math.dist(c, anchor) for c in cells)
+    farthest = max((math.dist(c, anchor) for c in cells), default=-1.0)
     rings: list[tuple[Point, ...]] = []
     inner, outer = -1.0, radius
     while inner < farthest:

@@ -475,9 +475,9 @@ class LocalSearch:
             me.sensed.update(task.id for task in tasks)
 
     def searching(self, robot: str, agent: RobotAgent, busy: bool, now: float) -> bool:
-        """Whether `robot` searches its small area this tick: a crawler cut off from the
-        team and told of no contact, with no task to execute (`busy`) and no auction or
-        award of its own."""
+        """Whether `robot` searches its small area or the rings around it this tick: a
+        crawler cut off from the team and told of no contact, with no task to execute
+        (`busy`) and no auction or award of its own."""
         me = self.known.get(robot)
         if me is None or me.informed_at is not None:
             return False

@@ -96,5 +96,6 @@ def test_the_rings_around_a_small_area_partition_the_world_outward() -> None:
         far = [math.dist(c, anchor) for c in ring]
         assert 80.0 + (k - 1) * spacing < min(far) and max(far) <= 80.0 + k * spacing
     assert local_rings(anchor, 0.0, spacing, size) == ()
+    assert local_rings(anchor, 80.0, spacing, (0.0, 0.0)) == ()  # a world with no cells
     # An empty ring is left out: from the centre of a lone cell the world is one ring.
     assert local_rings((20.0, 20.0), 10.0, spacing, (40.0, 40.0)) == (((20.0, 20.0),),)
