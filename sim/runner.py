@@ -16,7 +16,8 @@ survey's regions. With ``mcm: {variant: regions}`` the mission's VISIT tasks are
 waypoints, which `sim.mcm` has each UUV cut into REGION tasks handed to its agent as
 online tasks (§6.2), and the UUVs tell each other the waypoints they know visited as
 `VisitReport` frames; with an ``mcm.local_search`` radius, crawlers no robot has told of
-a contact search a small area by themselves (`sim.mcm.LocalSearch`). Then each
+a contact search a small area by themselves, then the rings around it
+(`sim.mcm.LocalSearch`). Then each
 robot executing a task (task state self_inexec) runs the controller of that task for
 the tick's physics steps; a controller that fails for another reason than an
 unreachable goal (stalled, trapped, its item carried off) makes its robot abandon the
@@ -584,7 +585,8 @@ class Run:
             self.world.step()
 
     def _searching(self) -> list[str]:
-        """The crawlers that search their small area this tick (`sim.mcm.LocalSearch`)."""
+        """The crawlers that search their small area or its rings this tick
+        (`sim.mcm.LocalSearch`)."""
         if self.local is None:
             return []
         return [

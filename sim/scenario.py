@@ -112,8 +112,9 @@ class McmConfig:
             into REGION tasks (Eq. 6.1, 6.2); ``waypoints``: each VISIT task is a task.
         dwell: seconds a robot surveys a contact's location to identify it (§6.2.3).
         local_search: radius of the small area around where it was deployed that a
-            crawler told of no contact searches by itself (§6.3, `sim.mcm.LocalSearch`);
-            0 for none: such a crawler waits where it is.
+            crawler told of no contact searches by itself, and then the rings of cells
+            around it, outward (§6.3, `sim.mcm.LocalSearch`); 0 for none: such a crawler
+            waits where it is.
     """
 
     variant: str = "waypoints"
