@@ -734,7 +734,7 @@ def report(result: dict[str, Any], plan: Plan, out: Path, command: str) -> str:
         "min-makespan solution (positive: longer).",
         "",
     ]
-    if "DEMiR-CF insertion" in plan.names:
+    if {"DEMiR-CF insertion", "SSI", "PRIM-SD"} <= set(plan.names):
         lost = cell_wins(on_grid, optima, "DEMiR-CF insertion", ("SSI", "PRIM-SD"))
         lines += [
             "Cells where DEMiR-CF insertion is not below both SSI and PRIM-SD: "
