@@ -19,8 +19,11 @@
 (*    fixed table of distinct constants (Cost), so every cost comparison   *)
 (*    the protocol makes is decided, as it is at any instant of a run.     *)
 (*  - an auction deadline shorter than a message round trip: a robot       *)
-(*    closes its auction only once no copy of its AUCTION to a live robot, *)
-(*    and no BID to it, is still in flight (lost copies are gone).         *)
+(*    closes its auction only once no copy of its AUCTION, and no BID to   *)
+(*    it, is still in flight (lost copies are gone).                       *)
+(*  - copies to a crashed robot.  A crashed robot receives nothing, so the *)
+(*    network drops a copy to it when it is sent (Carried) and those in    *)
+(*    flight to it when it crashes (RobotCrash).                           *)
 (*  - periodic messages that change nobody's belief: re-broadcasts of      *)
 (*    ACHIEVED and EXECUTING heartbeats are sent to robots whose belief    *)
 (*    they would change.  The others are stutter steps for task beliefs.   *)
@@ -271,6 +274,10 @@ MatchingRows(r, t, e, s, m) ==
     IF e \notin TaskEvents THEN {}
     ELSE {x \in TaskIndex[<<tstate[r][t], e>>] : TaskGuardHolds(x.guard, r, t, s, m)}
 
+\* The copies of out that the network carries: none to a crashed robot, which would
+\* never receive it (spec/README.md, "Modelling abstractions").
+Carried(out) == {m \in out : alive[m.dst]}
+
 \* The copies of type ty that r sends about t to the robots ds.
 SendTo(ty, r, t, ds, a) == {Msg(ty, r, d, t, a) : d \in ds}
 
@@ -320,7 +327,7 @@ RobotReceive(r, m) ==
        /\ ApplyTaskStep(r, m.task, res)
        /\ rstate' = [rstate EXCEPT ![r][m.src] = RobotStep(@, MsgRobotEvent[m.type])]
        /\ \E keep \in IF faults.dups < MaxDuplicates THEN BOOLEAN ELSE {FALSE} :
-             /\ msgs' = (IF keep THEN msgs ELSE msgs \ {m}) \cup res.out
+             /\ msgs' = (IF keep THEN msgs ELSE msgs \ {m}) \cup Carried(res.out)
              /\ faults' = IF keep THEN [faults EXCEPT !.dups = @ + 1] ELSE faults
     /\ UNCHANGED worldVars
 
@@ -332,7 +339,7 @@ RobotLocalStep(r, t, e) ==
     LET res == TaskStep(r, t, e, r, NoMsg(r, t)) IN
     /\ res.changed
     /\ ApplyTaskStep(r, t, res)
-    /\ msgs' = msgs \cup res.out
+    /\ msgs' = msgs \cup Carried(res.out)
 
 \* ACTION: DPTSS decision "auction" (Alg. 2): a free, capable robot announces a task
 \* whose hard predecessors it believes achieved.
@@ -353,7 +360,7 @@ RobotDirectExecute(r, t) ==
 
 \* The auction deadline has passed: no announcement or bid of this auction in flight.
 AuctionDeadlinePassed(r, t) ==
-    ~\E m \in msgs : m.task = t /\ \/ m.type = "AUCTION" /\ m.src = r /\ alive[m.dst]
+    ~\E m \in msgs : m.task = t /\ \/ m.type = "AUCTION" /\ m.src = r
                                    \/ m.type = "BID" /\ m.dst = r
 
 AuctionOutcome(r, t) ==
@@ -520,7 +527,7 @@ RobotSuspectRobot(r, q) ==
                   /\ coal' = [coal EXCEPT ![r] = res[t].coal]
                   /\ synced' = [synced EXCEPT ![r] = res[t].synced]
              ELSE UNCHANGED ownVars
-          /\ msgs' = msgs \cup UNION {res[t].out : t \in Tasks}
+          /\ msgs' = msgs \cup Carried(UNION {res[t].out : t \in Tasks})
     /\ rstate' = [rstate EXCEPT ![r][q] = RobotStep(@, "Silence")]
     /\ UNCHANGED worldVars
 
@@ -567,7 +574,7 @@ RobotQueryLeader(r, t) ==
     /\ alive[r] /\ tstate[r][t] = "self_inexec_wait_sync" /\ owner[r][t] \notin {r, NoRobot}
     /\ Msg("QUERY_LEADER", r, owner[r][t], t, {}) \notin msgs
     /\ Msg("SYNCHRONIZATION", owner[r][t], r, t, {}) \notin msgs
-    /\ msgs' = msgs \cup {Msg("QUERY_LEADER", r, owner[r][t], t, {})}
+    /\ msgs' = msgs \cup Carried({Msg("QUERY_LEADER", r, owner[r][t], t, {})})
     /\ UNCHANGED <<worldVars, beliefVars, ownVars, faults>>
 
 -----------------------------------------------------------------------------
@@ -580,12 +587,14 @@ NetworkDropMessage(m) ==
     /\ faults' = [faults EXCEPT !.losses = @ + 1]
     /\ UNCHANGED <<worldVars, beliefVars, ownVars>>
 
-\* ACTION: a robot crashes (fail-stop); its beliefs freeze.
+\* ACTION: a robot crashes (fail-stop); its beliefs freeze, and the copies in flight
+\* to it are gone (Carried).
 RobotCrash(r) ==
     /\ alive[r] /\ faults.crashes < MaxCrashes
     /\ alive' = [alive EXCEPT ![r] = FALSE]
     /\ faults' = [faults EXCEPT !.crashes = @ + 1]
-    /\ UNCHANGED <<done, achievers, beliefVars, ownVars, msgs>>
+    /\ msgs' = {m \in msgs : m.dst # r}
+    /\ UNCHANGED <<done, achievers, beliefVars, ownVars>>
 
 -----------------------------------------------------------------------------
 
@@ -644,14 +653,15 @@ RobotReceiveCopy(r, s, t, ty) ==
 \* ENABLED and a cheaper action for its steps; TLC evaluates both for every state and
 \* step of every branch of a liveness check, and ENABLED of an \E over msgs made
 \* delivery fairness most of the cost.  The two are equivalent:
-\*  - CopyWaiting is ENABLED <<RobotReceiveCopy(r, s, t, ty)>>_vars: RobotReceive is
-\*    enabled for every copy to a live robot, and a delivery that does not keep its copy
-\*    removes it (DeliveryEnabledExact checks this in every reachable state);
+\*  - CopyWaiting is ENABLED <<RobotReceiveCopy(r, s, t, ty)>>_vars: every copy in flight
+\*    is to a live robot (CopiesToLiveRobots), RobotReceive is enabled for each, and a
+\*    delivery that does not keep its copy removes it (DeliveryEnabledExact checks this
+\*    in every reachable state);
 \*  - every delivery step is a CopyLeaves step (DeliveryStepsLeave), and a CopyLeaves step
-\*    that is not a delivery of such a copy spends a loss or a duplicate, so it happens
-\*    finitely often and []<> sees only deliveries.
+\*    that is not a delivery of such a copy spends a loss, a duplicate or a crash, so it
+\*    happens finitely often and []<> sees only deliveries.
 CopyWaiting(r, s, t, ty) ==
-    alive[r] /\ \E m \in msgs : m.dst = r /\ m.src = s /\ m.task = t /\ m.type = ty
+    \E m \in msgs : m.dst = r /\ m.src = s /\ m.task = t /\ m.type = ty
 CopyLeaves(r, s, t, ty) ==
     \E m \in msgs : /\ m.dst = r /\ m.src = s /\ m.task = t /\ m.type = ty
                     /\ (m \notin msgs' \/ faults'.dups > faults.dups)
@@ -709,6 +719,9 @@ SyncBeforeJointExecution ==
 \* INV: copies about a single-robot task are of no coalition type (TypesAbout).
 CopiesOfTheirTaskTypes == \A m \in msgs : m.type \in TypesAbout(m.task)
 
+\* INV: no copy in flight is to a crashed robot (Carried, RobotCrash).
+CopiesToLiveRobots == \A m \in msgs : alive[m.dst]
+
 \* INV: CopyWaiting is exactly the enabledness of a delivery (FairDelivery): ENABLED
 \* <<RobotReceiveCopy(r, s, t, ty)>>_vars <=> CopyWaiting(r, s, t, ty) for every slot, put
 \* copy by copy (ENABLED of an \E over msgs is the \E of the ENABLEDs), which TLC
@@ -734,12 +747,13 @@ AchievedIsAbsorbing ==
 
 \* PROPERTY: Table 4.4 row 4 at the step it applies: a robot executing a single-robot
 \* task that is delivered an EXECUTING from a cheaper robot outside its coalition stops
-\* executing it in that step.  (A copy leaves msgs by delivery or by a loss, and a loss
-\* spends the budget; a duplicated delivery keeps the copy and is not judged here.)
+\* executing it in that step.  (A copy leaves msgs by delivery, by a loss, which spends
+\* the budget, or by its receiver's crash; a duplicated delivery keeps the copy and is
+\* not judged here.)
 CostlierExecutorYields ==
     [][\A m \in msgs :
          (/\ m.type = "EXECUTING" /\ m \notin msgs' /\ faults'.losses = faults.losses
-          /\ alive[m.dst] /\ ReqNo[m.task] = 1 /\ tstate[m.dst][m.task] = "self_inexec"
+          /\ alive'[m.dst] /\ ReqNo[m.task] = 1 /\ tstate[m.dst][m.task] = "self_inexec"
           /\ Cost[m.src][m.task] < Cost[m.dst][m.task] /\ m.src \notin coal[m.dst])
          => tstate'[m.dst][m.task] # "self_inexec"]_vars
 

@@ -60,9 +60,10 @@ Msg(ty, s, d, t, a) == [type |-> ty, src |-> s, dst |-> d, task |-> t, arg |-> a
 
 \* The network holds one copy per (type, sender, receiver, task): a newer copy supersedes
 \* the older one still in flight (spec/README.md, "The bucket brigade", argues why
-\* this hides no behaviour: a newer copy tells all an older one tells).
+\* this hides no behaviour: a newer copy tells all an older one tells).  As in
+\* Demircf.tla (Carried), a copy to a crashed robot is dropped: it would never arrive.
 Slot(m) == <<m.type, m.src, m.dst, m.task>>
-Post(M, C) == {m \in M : \A c \in C : Slot(m) # Slot(c)} \cup C
+Post(M, C) == LET D == {c \in C : alive[c.dst]} IN {m \in M : \A c \in D : Slot(m) # Slot(c)} \cup D
 
 Init ==
     /\ alive = [r \in Robots |-> TRUE]
@@ -150,12 +151,13 @@ Drop(m) ==
     /\ faults' = [faults EXCEPT !.losses = @ + 1]
     /\ UNCHANGED <<alive, known, agreed, failed>>
 
-\* ACTION: a robot crashes (fail-stop).
+\* ACTION: a robot crashes (fail-stop); the copies in flight to it are gone.
 Crash(r) ==
     /\ alive[r] /\ faults.crashes < MaxCrashes
     /\ alive' = [alive EXCEPT ![r] = FALSE]
     /\ faults' = [faults EXCEPT !.crashes = @ + 1]
-    /\ UNCHANGED <<known, agreed, failed, msgs>>
+    /\ msgs' = {m \in msgs : m.dst # r}
+    /\ UNCHANGED <<known, agreed, failed>>
 
 Next ==
     \/ \E r \in Robots, t \in Tasks : Achieve(r, t) \/ Rebroadcast(r, t)
@@ -205,7 +207,7 @@ LiveRobotsAgree == <>[]AgreeOnAchieved
 \* every live robot knows, of each task it believes achieved, that every robot it does
 \* not believe failed agrees.
 Quiet ==
-    /\ ~\E m \in msgs : m.type = "ACHIEVED" /\ alive[m.dst]
+    /\ ~\E m \in msgs : m.type = "ACHIEVED"
     /\ \A r \in Robots : alive[r] => \A t \in known[r] : Others(r) \ agreed[r][t] \subseteq failed[r]
 
 \* LIVENESS: the brigade goes quiet for good: the radio is not spent on ACHIEVED for ever.

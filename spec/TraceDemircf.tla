@@ -110,11 +110,12 @@ OwnMatch(e) ==
     /\ synced'[e.robot] = ToSet(e.own.synced)
 
 \* The copies logged are in flight after the step (but for a periodic copy the spec
-\* does not send), and every new copy is one of them (or to a late robot, which the
-\* runtime does not know of before it hears it).
+\* does not send, and a copy to a crashed robot, which the network drops: Carried), and
+\* every new copy is one of them (or to a late robot, which the runtime does not know of
+\* before it hears it).
 SentMatch(e) ==
     LET S == Copies(e.sent) IN
-    /\ e.action \notin PeriodicNames => S \subseteq msgs'
+    /\ e.action \notin PeriodicNames => {c \in S : alive'[c.dst]} \subseteq msgs'
     /\ \A c \in msgs' \ msgs : c \in S \/ c.dst \in Late
 
 Matches(e) ==
@@ -190,7 +191,7 @@ CONSTANT StrictPeriodic
 PeriodicLine(e) ==
     LET C == Copies(e.sent) IN
     /\ \A c \in C : Sends(e, c)
-    /\ msgs' = msgs \cup IF StrictPeriodic THEN {c \in C : SpecSends(e, c)} ELSE C
+    /\ msgs' = msgs \cup IF StrictPeriodic THEN {c \in C : SpecSends(e, c)} ELSE Carried(C)
     /\ UNCHANGED <<worldVars, beliefVars, ownVars, faults>>
 
 -----------------------------------------------------------------------------
