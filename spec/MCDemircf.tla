@@ -37,6 +37,34 @@ ModelView ==
       [r \in Robots |-> [q \in Robots |-> rstate[r][q] = "failed"]],
       bids, coal, synced, msgs, faults>>
 
+\* ModelView with robots and tasks renamed by P (a permutation of the robot and task ids,
+\* NoRobot fixed): the view of the state in which robot P[r] plays r and task P[t] plays t.
+Renamed(P) ==
+    <<[r \in Robots |-> alive[P[r]]], [t \in Tasks |-> done[P[t]]],
+      [t \in Tasks |-> {P[x] : x \in achievers[P[t]]}],
+      [r \in Robots |-> [t \in Tasks |-> tstate[P[r]][P[t]]]],
+      [r \in Robots |-> [t \in Tasks |-> P[owner[P[r]][P[t]]]]],
+      [r \in Robots |-> [q \in Robots |-> rstate[P[r]][P[q]] = "failed"]],
+      [r \in Robots |-> {P[x] : x \in bids[P[r]]}],
+      [r \in Robots |-> {P[x] : x \in coal[P[r]]}],
+      [r \in Robots |-> {P[x] : x \in synced[P[r]]}],
+      {[type |-> m.type, src |-> P[m.src], dst |-> P[m.dst], task |-> P[m.task],
+        arg |-> {P[x] : x \in m.arg}] : m \in msgs},
+      faults>>
+
+\* VIEW of model a2 (spec/README.md, "Symmetry of model a2"): swapping r1 with r2 and t1
+\* with t2 at once maps the model onto itself (each task's cheaper robot is the other
+\* task's costlier one, and soft dependencies gate nothing), so a state and its swap are
+\* explored once: the view is the pair of their views.
+A2Ids == {"r1", "r2", "t1", "t2", NoRobot}
+A2Same == [x \in A2Ids |-> x]
+A2Swap == [x \in A2Ids |-> CASE x = "r1" -> "r2" [] x = "r2" -> "r1"
+                              [] x = "t1" -> "t2" [] x = "t2" -> "t1" [] OTHER -> x]
+A2View == {Renamed(A2Same), Renamed(A2Swap)}
+
+\* INV of model a2: Renamed is a faithful renaming (with the identity it is ModelView).
+RenamedIsModelView == Renamed(A2Same) = ModelView
+
 \* Bounds on the copies in flight, for the models too large to explore without one (see
 \* spec/README.md, "Bounded models"): a state with more copies in flight is not explored.
 InFlight3 == Cardinality(msgs) <= 3
