@@ -57,13 +57,12 @@ Renamed(P) ==
 \* task's costlier one, and soft dependencies gate nothing), so a state and its swap are
 \* explored once: the view is the pair of their views.
 A2Ids == {"r1", "r2", "t1", "t2", NoRobot}
-A2Same == [x \in A2Ids |-> x]
 A2Swap == [x \in A2Ids |-> CASE x = "r1" -> "r2" [] x = "r2" -> "r1"
                               [] x = "t1" -> "t2" [] x = "t2" -> "t1" [] OTHER -> x]
-A2View == {Renamed(A2Same), Renamed(A2Swap)}
+A2View == {ModelView, Renamed(A2Swap)}
 
 \* INV of model a2: Renamed is a faithful renaming (with the identity it is ModelView).
-RenamedIsModelView == Renamed(A2Same) = ModelView
+RenamedIsModelView == Renamed([x \in A2Ids |-> x]) = ModelView
 
 \* Bounds on the copies in flight, for the models too large to explore without one (see
 \* spec/README.md, "Bounded models"): a state with more copies in flight is not explored.
