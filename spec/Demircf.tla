@@ -99,11 +99,14 @@ ASSUME RobotTableAssumption ==
         /\ {x.from, x.to} \subseteq RobotStates /\ x.on \in RobotEvents
         /\ (x.from = y.from /\ x.on = y.on) => x = y
 
-\* The tables indexed by (state, event): constant-level, so TLC evaluates them once.
-TaskIndex == [k \in TaskStates \X TaskEvents |-> {x \in TaskTransitions : x.from = k[1] /\ x.on = k[2]}]
-RobotIndex == [k \in RobotStates \X RobotEvents |->
-                 LET rows == {x \in RobotTransitions : x.from = k[1] /\ x.on = k[2]}
-                 IN IF rows = {} THEN k[1] ELSE (CHOOSE x \in rows : TRUE).to]
+\* The tables indexed by state, then event: constant-level, so TLC evaluates them once.
+\* Nested rather than keyed by <<state, event>>: TLC looked the tuple-keyed tables up so
+\* slowly that they took half of every model's time (model a1: 28 s, nested 14 s).
+TaskIndex == [s \in TaskStates |-> [e \in TaskEvents |->
+                {x \in TaskTransitions : x.from = s /\ x.on = e}]]
+RobotIndex == [s \in RobotStates |-> [e \in RobotEvents |->
+                 LET rows == {x \in RobotTransitions : x.from = s /\ x.on = e}
+                 IN IF rows = {} THEN s ELSE (CHOOSE x \in rows : TRUE).to]]
 
 Messages == [type : ModelledMsgTypes, src : Robots, dst : Robots, task : Tasks, arg : SUBSET Robots]
 
@@ -272,7 +275,7 @@ NewSynced(d, r, t, s) ==
 \* Guards of one (state, event) key are exclusive (TaskTableAssumption): at most one.
 MatchingRows(r, t, e, s, m) ==
     IF e \notin TaskEvents THEN {}
-    ELSE {x \in TaskIndex[<<tstate[r][t], e>>] : TaskGuardHolds(x.guard, r, t, s, m)}
+    ELSE {x \in TaskIndex[tstate[r][t]][e] : TaskGuardHolds(x.guard, r, t, s, m)}
 
 \* The copies of out that the network carries: none to a crashed robot, which would
 \* never receive it (spec/README.md, "Modelling abstractions").
@@ -299,7 +302,7 @@ TaskStep(r, t, e, s, m) ==
           synced |-> NewSynced(x.do, r, t, s), out |-> Emitted(x.emit, e, r, t, s, o)]
 
 \* One step of r's robot-model FSM for q.
-RobotStep(st, e) == RobotIndex[<<st, e>>]
+RobotStep(st, e) == RobotIndex[st][e]
 
 \* Apply a task step result of robot r for task t.
 ApplyTaskStep(r, t, res) ==
