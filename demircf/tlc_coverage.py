@@ -4,7 +4,8 @@ TLC's ``-coverage`` names every action of ``Next`` and counts the states each on
 generated, but it profiles every expression and makes a run 2-3 times slower, too
 slow for every model in CI.  So the runner asks ``-coverage`` once, on a run that
 explores no state, for the list of actions, and records what the models reach in an
-instrumented copy of the spec instead, which costs next to nothing:
+instrumented copy of the spec instead, which costs about a tenth of a run (model c:
+57 s without the marks, 64 s with them):
 
 * each action's definition becomes ``(body) /\\ CoverAction("Name")``: TLC evaluates
   a conjunction left to right, so the marker is reached exactly when the action
@@ -18,7 +19,8 @@ instrumented copy of the spec instead, which costs next to nothing:
 Each marker prints its name the first time a TLC worker passes it, remembering what
 it printed in a per-worker TLC register (``TLCGetOrDefault``/``TLCSet``), and equals
 TRUE (``CoverRow(x)`` equals ``x``): the state space, and the pinned counts, do not
-change.
+change.  A row is remembered as the row itself and named only when printed: building
+its name at every step made model c take 74 s.
 """
 
 from __future__ import annotations
@@ -40,12 +42,12 @@ LOCAL CoverTLC == INSTANCE TLC
 LOCAL CoverTLCExt == INSTANCE TLCExt
 CoverKey(x) == x.from \\o "/" \\o x.on \\o "/" \\o x.guard
 ASSUME \\A x \\in TaskTransitions : CoverTLC!PrintT("{TABLE_TAG} " \\o CoverKey(x))
-CoverOnce(reg, key, tag) ==
+CoverOnce(reg, key, label, tag) ==
     \\/ key \\in CoverTLCExt!TLCGetOrDefault(reg, {{}})
-    \\/ /\\ CoverTLC!PrintT(tag \\o " " \\o key)
+    \\/ /\\ CoverTLC!PrintT(tag \\o " " \\o label)
        /\\ CoverTLC!TLCSet(reg, CoverTLCExt!TLCGetOrDefault(reg, {{}}) \\cup {{key}})
-CoverRow(x) == IF CoverOnce({_ROW_REGISTER}, CoverKey(x), "{ROW_TAG}") THEN x ELSE x
-CoverAction(name) == CoverOnce({_ACTION_REGISTER}, name, "{ACTION_TAG}")
+CoverRow(x) == IF CoverOnce({_ROW_REGISTER}, x, CoverKey(x), "{ROW_TAG}") THEN x ELSE x
+CoverAction(name) == CoverOnce({_ACTION_REGISTER}, name, name, "{ACTION_TAG}")
 
 """
 
