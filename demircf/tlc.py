@@ -225,6 +225,35 @@ def parse_output(
     return res
 
 
+# The collector TLC asks for (it warns without it).
+JVM_OPTIONS = ("-XX:+UseParallelGC",)
+
+
+def tlc_command(
+    java: str,
+    jar: Path,
+    module: Path,
+    cfg: Path,
+    states: str,
+    *,
+    workers: str = "auto",
+    timeout: float | None = None,
+    coverage: bool = False,
+    extra: tuple[str, ...] = (),
+    properties: dict[str, str] | None = None,
+) -> list[str]:
+    """The command line of one TLC run (`run_tlc`): ``properties`` become Java system
+    properties, after the time limit's ``tlc2.TLC.stopAfter``."""
+    system = {"tlc2.TLC.stopAfter": str(max(1, int(timeout)))} if timeout else {}
+    system |= properties or {}
+    # Coverage is printed every N minutes and at the end: only the end counts.
+    cover = ["-coverage", "100000"] if coverage else []
+    cmd = [java, *JVM_OPTIONS, *(f"-D{key}={value}" for key, value in system.items())]
+    cmd += ["-cp", class_path(jar), "tlc2.TLC"]
+    cmd += ["-workers", workers, "-metadir", states, "-noGenerateSpecTE", *cover]
+    return [*cmd, "-config", str(cfg), *extra, module.name]
+
+
 def run_tlc(
     module: Path,
     cfg: Path,
@@ -233,23 +262,31 @@ def run_tlc(
     timeout: float | None = None,
     coverage: bool = False,
     extra: tuple[str, ...] = (),
+    properties: dict[str, str] | None = None,
     env: dict[str, str] | None = None,
 ) -> TlcResult:
     """Model-check ``module`` under ``cfg`` with TLC, stopping after ``timeout`` seconds
     (the run then has states left on its queue); with ``coverage``, TLC reports how
-    often each action was enabled.  TLC's state files go to a temporary folder; TLC
-    runs beside the module, which should be a scratch copy of the spec."""
+    often each action was enabled; ``properties`` are Java system properties of TLC's
+    (``tlc2.TLC.progressInterval``, ...).  TLC's state files go to a temporary folder;
+    TLC runs beside the module, which should be a scratch copy of the spec."""
     jar = find_jar()
     java = check_java()
     work = module.parent
-    stop = [f"-Dtlc2.TLC.stopAfter={max(1, int(timeout))}"] if timeout else []
-    # Coverage is printed every N minutes and at the end: only the end counts.
-    cover = ["-coverage", "100000"] if coverage else []
     start = time.monotonic()
     with tempfile.TemporaryDirectory(prefix="demircf-states-") as states:
-        cmd = [java, "-XX:+UseParallelGC", *stop, "-cp", class_path(jar), "tlc2.TLC"]
-        cmd += ["-workers", workers, "-metadir", states, "-noGenerateSpecTE", *cover]
-        cmd += ["-config", str(cfg), *extra, module.name]
+        cmd = tlc_command(
+            java,
+            jar,
+            module,
+            cfg,
+            states,
+            workers=workers,
+            timeout=timeout,
+            coverage=coverage,
+            extra=extra,
+            properties=properties,
+        )
         try:
             proc = subprocess.run(
                 cmd,

@@ -70,6 +70,7 @@ class Job:
     pin_states: int | None = None
     pin_depth: int | None = None
     deep: bool = False  # run only with --deep (too slow for make check)
+    unreduced: bool = False  # live: explore without the model's VIEW
 
 
 @dataclass
@@ -199,6 +200,7 @@ def load_jobs(manifest: dict, spec_dir: Path = SPEC_DIR) -> list[Job]:
                 expect=lv.get("violates"),
                 pin_states=lv.get("distinct_states"),
                 deep=lv.get("deep", False),
+                unreduced=lv.get("unreduced", False),
             )
         )
     names = [(j.kind, j.name) for j in jobs]
@@ -273,12 +275,24 @@ def render_cfg(sections: list[tuple[str, list[str]]]) -> str:
     return "\n".join(out) + "\n"
 
 
+# The views a liveness job explores under: ModelView is a bisimulation that keeps every
+# predicate of Fairness and of the properties (spec/README.md, "Liveness on the
+# quotient").  A symmetry does not (a2's A2View: each fairness condition names one robot
+# and one task, tlaplus/tlaplus#59), so such a view is dropped.
+LIVENESS_VIEWS = {"ModelView"}
+
+
 def job_cfg(job: Job, cfg_text: str) -> str:
     """The cfg of a job: its model's cfg with the job's checks in place of the model's."""
     sections = parse_cfg(cfg_text)
     if job.kind == "live":
-        drop = {"INIT", "NEXT", "SPECIFICATION", "VIEW", "INVARIANTS", "PROPERTIES"}
-        sections = [s for s in sections if s[0] not in drop]
+        drop = {"INIT", "NEXT", "SPECIFICATION", "INVARIANTS", "PROPERTIES"}
+        sections = [
+            s
+            for s in sections
+            if s[0] not in drop
+            and not (s[0] == "VIEW" and (job.unreduced or set(s[1]) - LIVENESS_VIEWS))
+        ]
         sections.append(("SPECIFICATION", ["LivenessSpec"]))
         sections.append(("PROPERTIES", list(job.properties)))
     elif job.invariants is not None:
@@ -373,6 +387,23 @@ def failure_details(res: TlcResult) -> list[str]:
 
 _STATS_LINE = "distinct states found"
 
+# A liveness proof checks once, on the whole graph: TLC's periodic checks on the growing
+# graph cost more than the final one.
+LIVENESS_PROOF = ("-lncheck", "final")
+# A liveness mutant keeps the periodic checks, so that its violation is found before the
+# whole graph is built, and has them every 2 s instead of TLC's 60 (progressInterval:
+# the period of TLC's progress reports and checks; TLC spends at most a fifth of its time
+# on them): no_sync_timeout took 66 s, and is found in 6.
+LIVENESS_HUNT = {"tlc2.TLC.progressInterval": "2"}
+
+
+def tlc_options(job: Job) -> tuple[tuple[str, ...], dict[str, str] | None]:
+    """TLC's options and Java system properties for a job: a liveness proof checks once,
+    at the end; a liveness mutant checks every 2 s."""
+    if job.kind != "live":
+        return (), None
+    return ((), LIVENESS_HUNT) if job.expect else (LIVENESS_PROOF, None)
+
 
 def run_job(job: Job, workers: str, actions: set[str] | None) -> tuple[Outcome, TlcResult | None]:
     """Prepare and run one job in a scratch folder (model jobs record the coverage of
@@ -382,11 +413,15 @@ def run_job(job: Job, workers: str, actions: set[str] | None) -> tuple[Outcome, 
             work = Path(tmp)
             covered = job.kind == "model" and job.root == ROOT_COVERED
             cfg = prepare(job, work, actions=actions if covered else None)
-            # A liveness proof checks once, on the whole graph: TLC's periodic checks on
-            # the growing graph cost more than the final one.  A liveness mutant keeps
-            # them, so that its violation is found before the whole graph is built.
-            extra = ("-lncheck", "final") if job.kind == "live" and not job.expect else ()
-            res = run_tlc(work / job.root, cfg, workers=workers, timeout=job.timeout, extra=extra)
+            extra, properties = tlc_options(job)
+            res = run_tlc(
+                work / job.root,
+                cfg,
+                workers=workers,
+                timeout=job.timeout,
+                extra=extra,
+                properties=properties,
+            )
     except (ManifestError, CoverageSetupError, TlcSetupError) as exc:
         return Outcome(job.kind, job.name, False, str(exc), "error", None, 0, 0, -1, 0.0), None
     ok, verdict = judge(job, res)

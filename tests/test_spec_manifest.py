@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 
 from demircf.mission import TASK_STATES
-from demircf.tlc import parse_output
+from demircf.tlc import parse_output, tlc_command
 from demircf.tlc_coverage import Coverage, CoverageSetupError, instrument
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -159,18 +159,53 @@ def test_a_reachability_job_checks_its_witness_alone_under_its_guide() -> None:
     assert "PROPERTIES" not in dict(sections)
 
 
-def test_a_liveness_job_checks_the_liveness_spec_without_the_view() -> None:
+def test_a_liveness_job_checks_the_liveness_spec_on_the_model_view() -> None:
     job = next(j for j in jobs("live") if j.expect is None)
     sections = dict(check_models.parse_cfg(check_models.job_cfg(job, (SPEC / job.cfg).read_text())))
     assert sections["SPECIFICATION"] == ["LivenessSpec"]
     assert sections["PROPERTIES"] == list(job.properties) and len(job.properties) > 1
-    assert not {"INIT", "NEXT", "VIEW", "INVARIANTS"} & sections.keys()
+    assert sections["VIEW"] == ["ModelView"]
+    assert not {"INIT", "NEXT", "INVARIANTS"} & sections.keys()
+
+
+def test_an_unreduced_liveness_job_and_a_symmetric_view_drop_the_view() -> None:
+    job = next(j for j in jobs("live") if j.unreduced)
+    assert "VIEW" not in dict(
+        check_models.parse_cfg(check_models.job_cfg(job, (SPEC / job.cfg).read_text()))
+    )
+    a2 = replace(job, cfg="models/a2_loss.cfg", unreduced=False)
+    cfg = check_models.job_cfg(a2, (SPEC / a2.cfg).read_text())
+    assert "VIEW" not in dict(check_models.parse_cfg(cfg))
 
 
 def test_a_liveness_mutant_checks_only_the_property_it_must_violate() -> None:
     for job in jobs("live"):
         if job.expect is not None:
             assert job.properties == (job.expect,) and job.edits
+
+
+def test_a_liveness_proof_checks_at_the_end_and_a_liveness_mutant_every_two_seconds() -> None:
+    proof = next(j for j in jobs("live") if j.expect is None)
+    mutant = next(j for j in jobs("live") if j.expect is not None)
+    assert check_models.tlc_options(proof) == (("-lncheck", "final"), None)
+    assert check_models.tlc_options(mutant) == ((), {"tlc2.TLC.progressInterval": "2"})
+    assert check_models.tlc_options(jobs("model")[0]) == ((), None)
+    command = tlc_command(
+        "java",
+        Path("tla2tools.jar"),
+        Path("MC.tla"),
+        Path("job.cfg"),
+        "states",
+        timeout=60,
+        properties={"tlc2.TLC.progressInterval": "2"},
+    )
+    jvm = command[: command.index("tlc2.TLC")]
+    assert {
+        "-Dtlc2.TLC.stopAfter=60",
+        "-Dtlc2.TLC.progressInterval=2",
+        "-XX:+UseParallelGC",
+    } <= set(jvm)
+    assert command[-1] == "MC.tla"
 
 
 def test_a_constraint_joins_the_cfgs_own() -> None:
