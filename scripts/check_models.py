@@ -9,8 +9,9 @@ properties applied to the copy, and is judged:
            and distinct states and depth equal to the manifest's pins (if pinned);
   reach    its Never* invariant is violated (the goal state is reachable);
   mutant   the mutated spec violates exactly the property the manifest names;
-  live     SPECIFICATION LivenessSpec with the job's PROPERTIES and no VIEW is
-           exhaustive and holds (a liveness mutant: violates its one property).
+  live     SPECIFICATION LivenessSpec with the job's PROPERTIES, on the quotient VIEW
+           ModelView unless the job is `unreduced` (no other VIEW), is exhaustive and
+           holds (a liveness mutant: violates its one property).
 
 Model jobs also collect TLC's action coverage and the rows of TaskTransitions they
 take (demircf/tlc_coverage.py); a full run fails when an action or a row is never

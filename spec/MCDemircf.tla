@@ -31,7 +31,9 @@ NeverLeaderStartsAlone ==
 \* VIEW of every model: a robot's model of another robot matters to the protocol only
 \* as "failed or not" (SoleCandidate, RobotSuspectRobot, RobotBroadcastExecuting), and
 \* RobotStep preserves that quotient, so states that differ only in idle / executing /
-\* auctioneer beliefs are bisimilar and explored once.
+\* auctioneer beliefs are bisimilar and explored once.  Every predicate of Fairness and
+\* of the properties reads the view only, so the liveness jobs run on it too
+\* (spec/README.md, "Liveness on the quotient"; tests/test_spec_view.py).
 ModelView ==
     <<alive, done, achievers, tstate, owner,
       [r \in Robots |-> [q \in Robots |-> rstate[r][q] = "failed"]],
