@@ -9,6 +9,7 @@ EXTENDS Demircf
 \* The "sometimes" checks: each is an invariant that must be VIOLATED (the goal is reachable).
 NeverAchieved == ~\E t \in Tasks : done[t]
 NeverCoalitionAchieves == ~\E t \in Tasks : ReqNo[t] > 1 /\ done[t]
+NeverCoalitionAchievesAfterLoss == ~(faults.losses > 0 /\ \E t \in Tasks : ReqNo[t] > 1 /\ done[t])
 NeverAchievedAfterCrash ==
     ~\E r \in Robots, t \in Tasks :
         ~alive[r] /\ tstate[r][t] \in ExecutionTaskStates /\ done[t] /\ r \notin achievers[t]
