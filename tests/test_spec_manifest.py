@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import importlib.util
 import json
+import re
 import shutil
 import sys
 from dataclasses import replace
@@ -113,6 +114,90 @@ def test_a_manifest_that_is_not_json_names_the_line(tmp_path: Path, capsys) -> N
     path.write_text('{\n  "checker": {\n  oops\n}')
     assert check_models.main(["--manifest", str(path)]) == 1
     assert f"{path}:3: not JSON" in capsys.readouterr().err
+
+
+def model_entry(m: dict, name: str) -> dict:
+    return next(e for e in m["models"] if e["name"] == name)
+
+
+def test_a_subsumed_model_is_deep_and_its_larger_model_runs_in_make_check() -> None:
+    """Each subsumed model's behaviours lie within its larger model's, which make check
+    runs (check_subsumed holds, or load_jobs would raise)."""
+    subsumed = {j.name: j for j in jobs("model") if j.name in SUBSUMED}
+    assert set(subsumed) == set(SUBSUMED) and all(j.deep for j in subsumed.values())
+    shallow = {j.name for j in jobs("model") if not j.deep}
+    assert set(SUBSUMED.values()) <= shallow
+    for small, big in SUBSUMED.items():
+        assert model_entry(manifest(), small)["subsumed_by"] == big
+
+
+SUBSUMED = {
+    "d_one_task_exhaustive": "d_takeover",
+    "d_loss": "d_takeover",
+    "e_pair": "e_pair_crash",
+    "f_three_reqno2": "f_loss",
+}
+
+
+@pytest.mark.parametrize(
+    ("small", "big", "says"),
+    [
+        ("e_pair", "nope", "unknown model 'nope'"),
+        ("e_pair", "c_heterogeneous", "Capabilities is '<- MC_a_Caps' here"),
+        ("e_pair", "e_pair_loss", "another constraint or module"),
+        ("d_takeover", "d_loss", "leaves out an invariant or property"),
+        ("e_pair_crash", "d_crash", "ReqNo is"),
+        ("d_crash", "d_suspicion", "MaxCrashes is '= 1' here and '= 0'"),
+    ],
+)
+def test_a_subsumption_that_does_not_hold_is_a_clear_error(small: str, big: str, says: str) -> None:
+    bad = manifest()
+    entry = model_entry(bad, small)
+    entry.update(subsumed_by=big, deep=True)
+    for e in bad["models"]:
+        if e["name"] == big:
+            e.pop("subsumed_by", None)
+            e.pop("deep", None)
+        if e.get("subsumed_by") == small:
+            e.pop("subsumed_by")
+    with pytest.raises(check_models.ManifestError, match=re.escape(says)):
+        check_models.load_jobs(bad)
+
+
+def test_a_subsumed_model_must_be_deep() -> None:
+    bad = manifest()
+    model_entry(bad, "e_pair").pop("deep")
+    with pytest.raises(check_models.ManifestError, match="must be deep"):
+        check_models.load_jobs(bad)
+
+
+def test_the_fault_budgets_are_read_only_as_budgets() -> None:
+    """Every Max* constant of the spec is read as `faults.k < Max` or `0..Max` only, so a
+    larger budget only adds behaviours (spec/README.md, "Models within a larger budget")."""
+    text = "".join(p.read_text() for p in SPEC.glob("*.tla"))
+    budgets = set(re.findall(r"\bMax[A-Z]\w*", text))
+    assert {"MaxLosses", "MaxCrashes", "MaxTakeovers"} <= budgets
+    assert {b: check_models.budget_misreads(b) for b in budgets} == {b: [] for b in budgets}
+
+
+@pytest.mark.parametrize(
+    "read",
+    [
+        "IF MaxLosses > 0 THEN {m} ELSE {}",
+        "faults.losses >= MaxLosses",
+        "MaxLosses - faults.losses",
+    ],
+)
+def test_a_budget_read_otherwise_is_seen_with_its_line(tmp_path: Path, read: str) -> None:
+    for f in SPEC.glob("*.tla"):
+        shutil.copy(f, tmp_path / f.name)
+    spec_text = (tmp_path / "Demircf.tla").read_text()
+    find = "    /\\ msgs' = msgs \\ {m}\n"
+    assert spec_text.count(find) == 1
+    (tmp_path / "Demircf.tla").write_text(spec_text.replace(find, f"    /\\ msgs' = {read}\n"))
+    found = check_models.budget_misreads("MaxLosses", tmp_path)
+    assert len(found) == 1 and found[0].startswith("spec/Demircf.tla:") and read in found[0]
+    assert check_models.budget_misreads("MaxCrashes", tmp_path) == []
 
 
 # ---------------------------------------------------------------- preparing a run
