@@ -326,7 +326,7 @@ MsgEvent(m) ==
 \* kept in flight to be delivered again (duplication) while the budget lasts.
 RobotReceive(r, m) ==
     /\ m \in msgs /\ m.dst = r /\ alive[r]
-    /\ LET res == TaskStep(r, m.task, MsgEvent(m), m.src, m) IN
+    /\ \E res \in {TaskStep(r, m.task, MsgEvent(m), m.src, m)} :
        /\ ApplyTaskStep(r, m.task, res)
        /\ rstate' = [rstate EXCEPT ![r][m.src] = RobotStep(@, MsgRobotEvent[m.type])]
        /\ \E keep \in IF faults.dups < MaxDuplicates THEN BOOLEAN ELSE {FALSE} :
@@ -338,8 +338,11 @@ RobotReceive(r, m) ==
 (* Robot actions: local decisions and timers *)
 
 \* A local event e of r's task-model FSM for t, sending what the row emits.
+\* An action binds a step's result with \E over the one-element set, not LET: TLC
+\* re-checks a LET value against the partly built next state at each use, and with LET
+\* model f_loss took 49 s instead of 37 (the same states).
 RobotLocalStep(r, t, e) ==
-    LET res == TaskStep(r, t, e, r, NoMsg(r, t)) IN
+    \E res \in {TaskStep(r, t, e, r, NoMsg(r, t))} :
     /\ res.changed
     /\ ApplyTaskStep(r, t, res)
     /\ msgs' = msgs \cup Carried(res.out)
@@ -518,10 +521,10 @@ RobotSuspectRobot(r, q) ==
     /\ \/ ~alive[q] /\ UNCHANGED faults
        \/ alive[q] /\ faults.suspicions < MaxFalseSuspicions
           /\ faults' = [faults EXCEPT !.suspicions = @ + 1]
-    /\ LET res == [t \in Tasks |-> TaskStep(r, t, FailureEvent(r, q, t), q, NoMsg(r, t))]
-           \* At most one of r's tasks is exclusive; it alone touches r's own
-           \* auction and coalition bookkeeping.
-           held == {t \in Tasks : res[t].changed /\ tstate[r][t] \in ExecutionTaskStates}
+    /\ \E res \in {[t \in Tasks |-> TaskStep(r, t, FailureEvent(r, q, t), q, NoMsg(r, t))]} :
+       \* At most one of r's tasks is exclusive; it alone touches r's own auction and
+       \* coalition bookkeeping.
+       LET held == {t \in Tasks : res[t].changed /\ tstate[r][t] \in ExecutionTaskStates}
        IN /\ tstate' = [tstate EXCEPT ![r] = [t \in Tasks |-> res[t].to]]
           /\ owner' = [owner EXCEPT ![r] = [t \in Tasks |-> res[t].owner]]
           /\ IF held # {}
