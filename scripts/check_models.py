@@ -223,9 +223,14 @@ def load_jobs(manifest: dict, spec_dir: Path = SPEC_DIR) -> list[Job]:
 
 # ---------------------------------------------------------------- subsumed models
 
-# A fault budget read as `faults.k < Max` (a guard, or the choice of keeping a copy) or
-# as the range `0..Max` of the type invariant.
-_BUDGET_READ = r"(?:faults\.\w+ < |\.\.){name}\b"
+# A fault budget read as a conjunct `/\ faults.k < Max` (a guard), as the choice of
+# keeping a delivered copy (`IF faults.k < Max THEN BOOLEAN ELSE {FALSE}`), or as the
+# range `0..Max` of the type invariant: a larger budget only allows more.
+_BUDGET_READ = (
+    r"/\\ faults\.\w+ < {name}\b"
+    r"|IF faults\.\w+ < {name} THEN BOOLEAN ELSE \{{FALSE\}}"
+    r"|\.\.{name}\b"
+)
 
 
 def tla_code(text: str) -> str:
@@ -236,9 +241,9 @@ def tla_code(text: str) -> str:
 
 def budget_misreads(name: str, spec_dir: Path = SPEC_DIR) -> list[str]:
     """Where a module of spec/ reads the constant `name` other than as a fault budget
-    (`faults.k < name`, `0..name`), outside its declaration and an ASSUME that it is a
-    natural number; each as file:line: code.  A unit is a line at column 0 and the
-    indented lines under it."""
+    (_BUDGET_READ), outside its declaration and an ASSUME that it is a natural number;
+    each as file:line: code.  A unit is a line at column 0 and the indented lines under
+    it.  The check is textual: a negation around a whole guard would pass it."""
     found = []
     budget_read = re.compile(_BUDGET_READ.format(name=name))
     for module in sorted(spec_dir.glob("*.tla")):

@@ -116,6 +116,14 @@ def test_a_manifest_that_is_not_json_names_the_line(tmp_path: Path, capsys) -> N
     assert f"{path}:3: not JSON" in capsys.readouterr().err
 
 
+SUBSUMED = {
+    "d_one_task_exhaustive": "d_takeover",
+    "d_loss": "d_takeover",
+    "e_pair": "e_pair_crash",
+    "f_three_reqno2": "f_loss",
+}
+
+
 def model_entry(m: dict, name: str) -> dict:
     return next(e for e in m["models"] if e["name"] == name)
 
@@ -129,14 +137,6 @@ def test_a_subsumed_model_is_deep_and_its_larger_model_runs_in_make_check() -> N
     assert set(SUBSUMED.values()) <= shallow
     for small, big in SUBSUMED.items():
         assert model_entry(manifest(), small)["subsumed_by"] == big
-
-
-SUBSUMED = {
-    "d_one_task_exhaustive": "d_takeover",
-    "d_loss": "d_takeover",
-    "e_pair": "e_pair_crash",
-    "f_three_reqno2": "f_loss",
-}
 
 
 @pytest.mark.parametrize(
@@ -186,6 +186,7 @@ def test_the_fault_budgets_are_read_only_as_budgets() -> None:
         "IF MaxLosses > 0 THEN {m} ELSE {}",
         "faults.losses >= MaxLosses",
         "MaxLosses - faults.losses",
+        "IF faults.losses < MaxLosses THEN {} ELSE {m}",
     ],
 )
 def test_a_budget_read_otherwise_is_seen_with_its_line(tmp_path: Path, read: str) -> None:
