@@ -40,6 +40,26 @@ ModelView ==
       [r \in Robots |-> [q \in Robots |-> rstate[r][q] = "failed"]],
       bids, coal, synced, msgs, faults>>
 
+\* VIEW of the models with a crash among three robots: ModelView with the own variables
+\* of a crashed robot erased.  A crashed robot takes no step and its variables freeze
+\* (CrashedRobotsFrozen), and no step reads them but behind ~alive (tests/test_spec_view.py),
+\* so states that differ only there are bisimilar; each invariant of those models reads
+\* a robot's variables only in a way a freeze keeps true (spec/README.md, "Crashed
+\* robots in the view").  For safety only: liveness jobs keep ModelView.
+CrashView ==
+    LET Live(f) == [r \in Robots |-> IF alive[r] THEN f[r] ELSE "crashed"]
+    IN <<alive, done, achievers, Live(tstate), Live(owner),
+         Live([r \in Robots |-> [q \in Robots |-> rstate[r][q] = "failed"]]),
+         Live(bids), Live(coal), Live(synced), msgs, faults>>
+
+\* PROPERTY of the models under CrashView: a crashed robot's own variables never change
+\* (its models of the others as failed-or-not, all the views keep of them).
+CrashedRobotsFrozen ==
+    [][\A r \in Robots :
+         ~alive[r] => /\ tstate'[r] = tstate[r] /\ owner'[r] = owner[r]
+                      /\ bids'[r] = bids[r] /\ coal'[r] = coal[r] /\ synced'[r] = synced[r]
+                      /\ \A q \in Robots : (rstate'[r][q] = "failed") = (rstate[r][q] = "failed")]_vars
+
 \* ModelView with robots and tasks renamed by P (a permutation of the robot and task ids,
 \* NoRobot fixed): the view of the state in which robot P[r] plays r and task P[t] plays t.
 Renamed(P) ==
