@@ -5,14 +5,24 @@ between those two classes the same way from every state of a class."""
 
 from __future__ import annotations
 
+import importlib.util
 import re
+import sys
 from pathlib import Path
 
 import pytest
 
 from generated import robot_fsm
 
-SPEC = Path(__file__).resolve().parents[1] / "spec"
+ROOT = Path(__file__).resolve().parents[1]
+SPEC = ROOT / "spec"
+_loader = importlib.util.spec_from_file_location(
+    "check_models", ROOT / "scripts" / "check_models.py"
+)
+assert _loader and _loader.loader
+check_models = importlib.util.module_from_spec(_loader)
+sys.modules["check_models"] = check_models  # the dataclasses of the script need it
+_loader.loader.exec_module(check_models)
 FAILED = robot_fsm.RobotState("failed")
 
 # A read of rstate that sees only failed-or-not, or an update through RobotStep.
@@ -24,8 +34,7 @@ UPDATE = re.compile(rf"rstate' = \[rstate EXCEPT !{INDEX}{INDEX} = RobotStep\(@,
 def uses_of_rstate(text: str) -> list[tuple[int, str]]:
     """Each line that mentions rstate outside a comment, with its number."""
     found = []
-    for number, line in enumerate(text.splitlines(), 1):
-        code = line.split("\\*", 1)[0]
+    for number, code in enumerate(check_models.tla_code(text).splitlines(), 1):
         if "rstate" in code:
             found.append((number, code))
     return found
@@ -84,7 +93,7 @@ Definitions = dict[str, tuple[list[str], str]]
 def definitions(text: str) -> Definitions:
     """Each definition before `Next ==` (the actions and their helpers): its parameters
     and its body, comments stripped."""
-    code = "\n".join(line.split("\\*", 1)[0] for line in text.splitlines())
+    code = check_models.tla_code(text)
     code = code[: code.index("\nNext ==")]
     found = list(DEFINITION.finditer(code))
     ends = [m.start() for m in found[1:]] + [len(code)]
@@ -188,17 +197,12 @@ FREEZE_SAFE = {
 
 def cfg_checks(text: str) -> tuple[str | None, set[str]]:
     """The VIEW of a cfg and the names under its INVARIANTS and PROPERTIES."""
-    view = re.search(r"^VIEW (\w+)", text, re.M)
-    names, section = set(), None
-    for line in text.splitlines():
-        word = line.split("\\*", 1)[0].strip()
-        if word in ("INVARIANTS", "PROPERTIES"):
-            section = word
-        elif word and not line[0].isspace():
-            section = None
-        elif section and word:
-            names.add(word)
-    return (view.group(1) if view else None), names
+    sections = check_models.parse_cfg(text)
+    view = check_models.cfg_entries(sections, "VIEW")
+    names = check_models.cfg_entries(sections, "INVARIANTS") | check_models.cfg_entries(
+        sections, "PROPERTIES"
+    )
+    return (min(view) if view else None), names
 
 
 def test_the_models_under_crash_view_check_only_what_a_freeze_keeps() -> None:
