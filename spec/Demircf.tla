@@ -763,6 +763,18 @@ CostlierExecutorYields ==
           /\ Cost[m.src][m.task] < Cost[m.dst][m.task] /\ m.src \notin coal[m.dst])
          => tstate'[m.dst][m.task] # "self_inexec"]_vars
 
+\* PROPERTY: coalition maintenance (§4.7): a robot working on a multi-robot task that is
+\* delivered an EXECUTING sent on behalf of its own leader (the holder the copy names)
+\* does not leave for others_inexec in that step.  A member does not know its fellow
+\* members, and without this a coalition of three broke itself up (finding 3).
+TeammatesAreNotRivals ==
+    [][\A m \in msgs :
+         (/\ m.type = "EXECUTING" /\ m \notin msgs' /\ faults'.losses = faults.losses
+          /\ alive'[m.dst] /\ ReqNo[m.task] > 1 /\ m.arg # {}
+          /\ tstate[m.dst][m.task] \in ExecutionTaskStates
+          /\ owner[m.dst][m.task] \in Robots /\ Holder(m) = owner[m.dst][m.task])
+         => tstate'[m.dst][m.task] # "others_inexec"]_vars
+
 \* PROPERTY: task switching goes to a cheaper robot (§4.4): a robot that believed another
 \* robot executes a task starts executing it itself only when it is cheaper than that one.
 TakeoversGoCheaper ==

@@ -64,6 +64,29 @@ def test_every_mutant_names_a_property_its_model_checks() -> None:
         assert job.expect in checked, job.name
 
 
+def unkilled(m: dict) -> set[str]:
+    """The invariants and properties some model or liveness job checks that no mutant of
+    `m` violates: a check nothing has been seen to fail may be vacuous."""
+    checks = set()
+    for cfg in (SPEC / "models").glob("*.cfg"):
+        sections = dict(check_models.parse_cfg(cfg.read_text()))
+        checks |= set(sections.get("INVARIANTS", []) + sections.get("PROPERTIES", []))
+    jobs_of_m = check_models.load_jobs(m)
+    checks |= {p for j in jobs_of_m if j.kind == "live" and not j.expect for p in j.properties}
+    killed = {j.expect for j in jobs_of_m if j.kind in ("mutant", "live") and j.expect}
+    return checks - killed
+
+
+def test_every_check_is_violated_by_some_mutant() -> None:
+    assert unkilled(manifest()) == set()
+
+
+def test_a_check_without_its_mutant_is_seen() -> None:
+    m = manifest()
+    m["mutants"] = [mu for mu in m["mutants"] if mu["violates"] != "TeammatesAreNotRivals"]
+    assert unkilled(m) == {"TeammatesAreNotRivals"}
+
+
 def test_every_predicate_a_job_names_is_defined_in_the_checking_modules() -> None:
     text = "".join(p.read_text() for p in SPEC.glob("*.tla"))
     for job in check_models.load_jobs(manifest()):

@@ -191,7 +191,7 @@ FREEZE_SAFE = {
     "TypeOK", "BelievedAchievedIsDone", "OneExclusiveRole", "HardDepsBeforeExecution",
     "ExecutorsCapable", "JointAchievement", "SyncBeforeJointExecution",
     "CopiesOfTheirTaskTypes", "CopiesToLiveRobots", "AchievedIsAbsorbing",
-    "CostlierExecutorYields", "CrashedRobotsFrozen",
+    "CostlierExecutorYields", "TeammatesAreNotRivals", "CrashedRobotsFrozen",
 }  # fmt: skip
 
 
