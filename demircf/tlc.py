@@ -225,8 +225,10 @@ def parse_output(
     return res
 
 
-# The collector TLC asks for (it warns without it).
-JVM_OPTIONS = ("-XX:+UseParallelGC",)
+# The collector TLC asks for (it warns without it), with a young generation of a fixed
+# 256 MB: TLC's states die young, and two runs at once on two cores then spend less in
+# collection (spec/README.md, "What make check proves").
+JVM_OPTIONS = ("-XX:+UseParallelGC", "-Xmn256m")
 
 
 def tlc_command(

@@ -313,6 +313,7 @@ def test_a_liveness_proof_checks_at_the_end_and_a_liveness_mutant_every_two_seco
         "-Dtlc2.TLC.stopAfter=60",
         "-Dtlc2.TLC.progressInterval=2",
         "-XX:+UseParallelGC",
+        "-Xmn256m",
     } <= set(jvm)
     assert command[-1] == "MC.tla"
 
