@@ -69,8 +69,9 @@ def unkilled(m: dict) -> set[str]:
     `m` violates: a check nothing has been seen to fail may be vacuous."""
     checks = set()
     for cfg in (SPEC / "models").glob("*.cfg"):
-        sections = dict(check_models.parse_cfg(cfg.read_text()))
-        checks |= set(sections.get("INVARIANTS", []) + sections.get("PROPERTIES", []))
+        sections = check_models.parse_cfg(cfg.read_text())
+        checks |= check_models.cfg_entries(sections, "INVARIANTS")
+        checks |= check_models.cfg_entries(sections, "PROPERTIES")
     jobs_of_m = check_models.load_jobs(m)
     checks |= {p for j in jobs_of_m if j.kind == "live" and not j.expect for p in j.properties}
     killed = {j.expect for j in jobs_of_m if j.kind in ("mutant", "live") and j.expect}
