@@ -246,7 +246,10 @@ def tlc_command(
 ) -> list[str]:
     """The command line of one TLC run (`run_tlc`): ``properties`` become Java system
     properties, after the time limit's ``tlc2.TLC.stopAfter``."""
-    system = {"tlc2.TLC.stopAfter": str(max(1, int(timeout)))} if timeout else {}
+    # TLC unpacks the standard modules into a folder of java.io.tmpdir and leaves that
+    # folder behind: inside ``states``, it goes when the run's temporary folder does.
+    system = {"java.io.tmpdir": states}
+    system |= {"tlc2.TLC.stopAfter": str(max(1, int(timeout)))} if timeout else {}
     system |= properties or {}
     # Coverage is printed every N minutes and at the end: only the end counts.
     cover = ["-coverage", "100000"] if coverage else []
@@ -340,12 +343,14 @@ def run_sany(module: Path) -> list[str]:
     SANY exits 0 after semantic errors, so its report is read, not its exit code."""
     jar = find_jar()
     java = check_java()
-    proc = subprocess.run(
-        [java, "-cp", class_path(jar), "tla2sany.SANY", module.name],
-        cwd=module.parent,
-        capture_output=True,
-        text=True,
-    )
+    with tempfile.TemporaryDirectory(prefix="demircf-sany-") as scratch:
+        scratch_option = f"-Djava.io.tmpdir={scratch}"
+        proc = subprocess.run(
+            [java, scratch_option, "-cp", class_path(jar), "tla2sany.SANY", module.name],
+            cwd=module.parent,
+            capture_output=True,
+            text=True,
+        )
     errors = sany_errors(proc.stdout + proc.stderr, module.name)
     if proc.returncode != 0 and not errors:
         errors.append(f"{module.name}: SANY exited with status {proc.returncode}")

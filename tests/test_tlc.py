@@ -103,6 +103,32 @@ def test_sany_parses_every_module_of_the_spec(tlc: Path, module: str, tmp_path: 
     assert run_sany(tmp_path / module) == []
 
 
+TOY = """---- MODULE Toy ----
+EXTENDS Naturals
+VARIABLE x
+Init == x = 0
+Next == x < 2 /\\ x' = x + 1
+====
+"""
+
+
+def test_tlc_and_sany_leave_no_scratch_in_the_system_temp_folder(
+    tlc: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # The JVM's temp folder stands in for the system's: TLC and SANY unpack the standard
+    # modules into a folder there (Naturals) and, unless told otherwise, leave it behind.
+    system_temp = tmp_path / "system-temp"
+    system_temp.mkdir()
+    monkeypatch.setenv("JAVA_TOOL_OPTIONS", f"-Djava.io.tmpdir={system_temp}")
+    spec = tmp_path / "spec"
+    spec.mkdir()
+    (spec / "Toy.tla").write_text(TOY)
+    (spec / "Toy.cfg").write_text("INIT Init\nNEXT Next\nCHECK_DEADLOCK FALSE\n")
+    assert run_tlc(spec / "Toy.tla", spec / "Toy.cfg", workers="1", timeout=60).exhaustive
+    assert run_sany(spec / "Toy.tla") == []
+    assert list(system_temp.iterdir()) == []
+
+
 @pytest.mark.parametrize(
     ("broken", "shift", "says"),
     [
