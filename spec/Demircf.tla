@@ -698,8 +698,16 @@ Fairness ==
 -----------------------------------------------------------------------------
 (* Properties *)
 
+\* The tasks each invariant is about, named once (constants, which TLC evaluates once):
+\* the invariants then skip the tasks they say nothing of (model b without faults, on one
+\* core: 20.7 -> 19.3 s, the same states; g, the largest model of make check: 178 -> 171 s).
+DependentTasks == {t \in Tasks : HardDeps[t] # {}}
+IncapableTasks == [r \in Robots |-> {t \in Tasks : ~Capable(r, t)}]
+MultiRobotTasks == {t \in Tasks : ReqNo[t] > 1}
+TaskMsgTypes == [t \in Tasks |-> TypesAbout(t)]
+
 \* INV: a robot believes a task achieved only if it really is.
-BelievedAchievedIsDone == \A r \in Robots, t \in Tasks : tstate[r][t] = "achieved" => done[t]
+BelievedAchievedIsDone == \A t \in Tasks : done[t] \/ \A r \in Robots : tstate[r][t] # "achieved"
 
 \* INV: at most one of auctioneer / coalition leader / coalition member per robot (§4.6.3).
 OneExclusiveRole ==
@@ -707,23 +715,23 @@ OneExclusiveRole ==
 
 \* INV: nobody starts a task before its hard predecessors are really achieved.
 HardDepsBeforeExecution ==
-    \A r \in Robots, t \in Tasks :
-        tstate[r][t] \in {"self_inexec_wait_sync", "self_inexec"} => \A h \in HardDeps[t] : done[h]
+    \A t \in DependentTasks : (\E h \in HardDeps[t] : ~done[h]) =>
+        \A r \in Robots : tstate[r][t] \notin {"self_inexec_wait_sync", "self_inexec"}
 
 \* INV: a robot only works on a task it has the capabilities for.
-ExecutorsCapable == \A r \in Robots, t \in Tasks : tstate[r][t] \in ExecutionTaskStates => Capable(r, t)
+ExecutorsCapable == \A r \in Robots : \A t \in IncapableTasks[r] : tstate[r][t] \notin ExecutionTaskStates
 
 \* INV: a multi-robot task is achieved only while reqno robots execute it together.
 JointAchievement == \A t \in Tasks : done[t] => Cardinality(achievers[t]) >= ReqNo[t]
 
 \* INV: a coalition robot executes only after hearing its partners' synchronization.
 SyncBeforeJointExecution ==
-    \A r \in Robots, t \in Tasks :
-        (tstate[r][t] = "self_inexec" /\ ReqNo[t] > 1) =>
+    \A r \in Robots, t \in MultiRobotTasks :
+        tstate[r][t] = "self_inexec" =>
             IF owner[r][t] = r THEN Partners(r) \subseteq synced[r] ELSE owner[r][t] \in coal[r]
 
 \* INV: copies about a single-robot task are of no coalition type (TypesAbout).
-CopiesOfTheirTaskTypes == \A m \in msgs : m.type \in TypesAbout(m.task)
+CopiesOfTheirTaskTypes == \A m \in msgs : m.type \in TaskMsgTypes[m.task]
 
 \* INV: no copy in flight is to a crashed robot (Carried, RobotCrash).
 CopiesToLiveRobots == \A m \in msgs : alive[m.dst]
