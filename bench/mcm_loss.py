@@ -31,7 +31,7 @@ from pathlib import Path
 from typing import Any
 
 from bench.options import positive_int
-from demircf.mission import MissionError
+from demircf.mission.model import MissionError
 from sim.pool import run_all
 from sim.runner import run_scenario
 from sim.scenario import Scenario, Thing, load_scenario
@@ -92,7 +92,7 @@ ROWS = (
 
 
 @dataclass(frozen=True)
-class Case:
+class McmCase:
     """One run: scenario file (relative to the repository when inside it), radio, loss
     rate, seed, variant, time limit (None: the scenario's) and object layout (0: the
     scenario's, k > 0: `random_layout` k)."""
@@ -106,7 +106,7 @@ class Case:
     layout: int = 0
 
 
-def run_case(case: Case) -> dict[str, Any]:
+def run_case(case: McmCase) -> dict[str, Any]:
     """Run `case`; its Table 6.1 figures and traffic."""
     scenario = load_scenario(ROOT / case.scenario).with_loss(case.loss)
     scenario = replace(scenario, mcm=replace(scenario.mcm, variant=case.variant))
@@ -220,6 +220,16 @@ def report(
     layouts: int | None = None,
 ) -> str:
     """The markdown report: one table per radio, ours beside the thesis's."""
+    lines = intro_section(seeds, command, scenario, variant, layouts)
+    for radio, cells in table.items():
+        lines += radio_section(radio, cells, losses)
+    return "\n".join(lines)
+
+
+def intro_section(
+    seeds: int, command: str, scenario: str, variant: str, layouts: int | None
+) -> list[str]:
+    """The title, how the runs were made and read, and how they differ from the thesis's."""
     survey = "by regions" if variant == "regions" else "one task per waypoint"
     drawn = (
         "its mines and mine-like objects placed anew, uniformly over the world, in each "
@@ -228,7 +238,7 @@ def report(
         else ""
     )
     runs = f"{layouts} layout(s) x {seeds} seed(s)" if layouts else f"{seeds} seed(s)"
-    lines = [
+    return [
         f"# Naval MCM under message loss, {survey} (thesis §6.3, Table 6.1)",
         "",
         f"Reproduce with `{command}`. Scenario `{scenario}` with `mcm.variant: {variant}`, "
@@ -256,41 +266,47 @@ def report(
         "cell's corner, beyond camera range of the crawler's path, can go unseen.",
         "",
     ]
-    for radio, cells in table.items():
-        lines += [f"## With {RADIO_TITLES[radio]}", ""]
-        header = ["loss rate"]
-        for loss in losses:
-            header += [f"{loss:g} ours", f"{loss:g} thesis"]
-        lines.append("| " + " | ".join(header) + " |")
-        lines.append("|---|" + "--:|" * (len(header) - 1))
-        for key, label in ROWS:
-            row = [label]
-            for index, loss in enumerate(losses):
-                ours = cells[key][index]
-                if key.endswith("_ratio"):
-                    mine = "N/A" if ours is None else f"{ours[0]:.2f}"
-                else:
-                    mine = _fmt(ours)
-                row.append(f"{mine} | {_thesis_cell(key, loss)}")
-            lines.append("| " + " | ".join(row) + " |")
-        alike = [
-            f"{loss:g}"
-            for index, loss in enumerate(losses)
-            if all(
-                c[index] is None or c[index][1] == 0.0
-                for key, c in cells.items()
-                if key != "visits_waypoints"
-            )
+
+
+def radio_section(
+    radio: str, cells: dict[str, list[tuple[float, float] | None]], losses: Sequence[float]
+) -> list[str]:
+    """One radio's table, ours beside the thesis's per loss rate, and which loss rates
+    gave the same run for every seed."""
+    lines = [f"## With {RADIO_TITLES[radio]}", ""]
+    header = ["loss rate"]
+    for loss in losses:
+        header += [f"{loss:g} ours", f"{loss:g} thesis"]
+    lines.append("| " + " | ".join(header) + " |")
+    lines.append("|---|" + "--:|" * (len(header) - 1))
+    for key, label in ROWS:
+        row = [label]
+        for index, loss in enumerate(losses):
+            ours = cells[key][index]
+            if key.endswith("_ratio"):
+                mine = "N/A" if ours is None else f"{ours[0]:.2f}"
+            else:
+                mine = _fmt(ours)
+            row.append(f"{mine} | {_thesis_cell(key, loss)}")
+        lines.append("| " + " | ".join(row) + " |")
+    alike = [
+        f"{loss:g}"
+        for index, loss in enumerate(losses)
+        if all(
+            c[index] is None or c[index][1] == 0.0
+            for key, c in cells.items()
+            if key != "visits_waypoints"
+        )
+    ]
+    if alike:
+        lines += [
+            "",
+            f"At loss {', '.join(alike)} every seed gave the same run: the seed drives "
+            "the radio's loss draws and the agents' retry jitter, and the scenario has "
+            "no sensor or odometry noise.",
         ]
-        if alike:
-            lines += [
-                "",
-                f"At loss {', '.join(alike)} every seed gave the same run: the seed drives "
-                "the radio's loss draws and the agents' retry jitter, and the scenario has "
-                "no sensor or odometry noise.",
-            ]
-        lines.append("")
-    return "\n".join(lines)
+    lines.append("")
+    return lines
 
 
 def plot(table: dict[str, Any], losses: Sequence[float], path: Path) -> None:
@@ -418,11 +434,11 @@ def _losses(text: str) -> tuple[float, ...]:
     return tuple(sorted(set(values)))
 
 
-def _stored(path: Path, cases: Sequence[Case]) -> list[dict[str, Any]]:
+def _stored(path: Path, cases: Sequence[McmCase]) -> list[dict[str, Any]]:
     """The runs of an earlier --json for `cases`, in their order."""
     stored = json.loads(path.read_text(encoding="utf-8"))["runs"]
-    fields = Case.__dataclass_fields__.items()
-    runs = {Case(**{k: r.get(k, f.default) for k, f in fields}): r for r in stored}
+    fields = McmCase.__dataclass_fields__.items()
+    runs = {McmCase(**{k: r.get(k, f.default) for k, f in fields}): r for r in stored}
     missing = [case for case in cases if case not in runs]
     if missing:
         raise ValueError(f"no run for {asdict(missing[0])} (and {len(missing) - 1} more)")
@@ -452,7 +468,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     shown = _shown(scenario)
     layouts = range(1, args.layouts + 1) if args.layouts else (0,)
     cases = [
-        Case(shown, r, loss, seed, args.variant, 300.0 if quick else None, layout)
+        McmCase(shown, r, loss, seed, args.variant, 300.0 if quick else None, layout)
         for r in radios
         for loss in losses
         for layout in layouts

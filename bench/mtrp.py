@@ -8,7 +8,7 @@ distance units) and the run time (Fig. 5.11).
 
 Methods: PRIM-ORG and PRIM-SD (Prim allocation), SSI with insertion bids, OR-Tools
 routing under a time limit (path and min-makespan), and DEMiR-CF headless
-(`demircf.team.run_team`: real agents, auctions and the generated FSMs over the
+(`demircf.harness.team.run_team`: real agents, auctions and the generated FSMs over the
 in-memory network) with the CC, FAC and insertion bid rules under the path objective and
 the insertion rule under the time objective. `--sim N` adds N instances per cell run
 through the Box2D simulator (CC and insertion bid rules, as headless).
@@ -34,6 +34,7 @@ import sys
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, field
+from functools import partial
 from pathlib import Path
 from typing import Any
 from unittest.mock import patch
@@ -49,11 +50,11 @@ from bench.mtrp_instances import (
     route_lengths,
 )
 from bench.options import positive_int
-from demircf.agent import Timing
-from demircf.network import LinkModel
-from demircf.objectives import Objective
-from demircf.rough import BidRule, RoughPlanner
-from demircf.team import Summary, run_team
+from demircf.harness.network import LinkModel
+from demircf.harness.team import Summary, run_team
+from demircf.mission.model import BidRule, Objective
+from demircf.runtime.agent import Timing
+from demircf.runtime.rough import RoughPlanner
 
 ROBOTS = (1, 2, 3, 5, 10, 15)
 TARGETS = (10, 20, 30, 40, 50)
@@ -80,7 +81,7 @@ RESULTS = Path(__file__).resolve().parents[1] / "docs" / "results"
 
 
 @dataclass(frozen=True)
-class Outcome:
+class MethodRun:
     """One method on one instance."""
 
     method: str
@@ -195,12 +196,12 @@ def methods(ortools_seconds: float, switching: float = SWITCH_MARGIN) -> dict[st
 TIME_METHODS = ("SSI MiniMax", "OR-Tools min-makespan", "DEMiR-CF insertion, time")
 
 
-def measure(instance: Instance, name: str, solve: Solver, seed: int) -> Outcome:
+def measure(instance: Instance, name: str, solve: Solver, seed: int) -> MethodRun:
     """Run one method on one instance."""
     started = time.perf_counter()
     routes, path, ok, messages = solve(instance, seed)
     seconds = time.perf_counter() - started
-    return Outcome(
+    return MethodRun(
         name,
         instance.key,
         instance.robots,
@@ -227,7 +228,7 @@ def _mean_std(values: Sequence[float]) -> str:
 
 
 def grid_tables(
-    outcomes: Sequence[Outcome],
+    outcomes: Sequence[MethodRun],
     optima: dict[str, float],
     robots: Sequence[int],
     targets: Sequence[int],
@@ -263,7 +264,7 @@ def grid_tables(
 
 
 def summary_table(
-    outcomes: Sequence[Outcome],
+    outcomes: Sequence[MethodRun],
     optima: dict[str, float],
     names: Sequence[str],
     makespans: dict[str, float],
@@ -294,7 +295,7 @@ def summary_table(
 
 
 def cell_wins(
-    outcomes: Sequence[Outcome], optima: dict[str, float], ours: str, others: Sequence[str]
+    outcomes: Sequence[MethodRun], optima: dict[str, float], ours: str, others: Sequence[str]
 ) -> list[str]:
     """The (R, T) cells where `ours` is not below every method of `others`."""
     means: dict[tuple[str, int, int], list[float]] = {}
@@ -327,7 +328,7 @@ def _pyplot() -> Any:
 
 
 def plot_grid(
-    outcomes: Sequence[Outcome],
+    outcomes: Sequence[MethodRun],
     optima: dict[str, float],
     robots: Sequence[int],
     targets: Sequence[int],
@@ -368,7 +369,7 @@ def plot_grid(
 
 
 def plot_runtime(
-    outcomes: Sequence[Outcome], solve_times: dict[str, float], names: Sequence[str], path: Path
+    outcomes: Sequence[MethodRun], solve_times: dict[str, float], names: Sequence[str], path: Path
 ) -> None:
     """Fig. 5.11: run time against T for one robot, the IP included."""
     plt = _pyplot()
@@ -603,8 +604,8 @@ def run_all(
     plan: Plan,
     cache: OptimumCache,
     progress: bool,
-    replay: list[Outcome] | None = None,
-    save: Callable[[list[Outcome]], None] | None = None,
+    replay: list[MethodRun] | None = None,
+    save: Callable[[list[MethodRun]], None] | None = None,
 ) -> dict[str, Any]:
     """Run every experiment of `plan`, or take the outcomes of `replay` (an earlier
     run's --json) instead of running the methods; optima come from `cache`. `save` is
@@ -702,15 +703,64 @@ def prec_rows(result: dict[str, Any], plan: Plan) -> list[dict[str, Any]]:
 def report(result: dict[str, Any], plan: Plan, out: Path, command: str) -> str:
     """Write the markdown and the plots; return the markdown."""
     out.mkdir(parents=True, exist_ok=True)
-    outcomes: list[Outcome] = result["outcomes"]
     optima: dict[str, float] = result["optima"]
     grid_keys = {i.key for i in result["grid"]}
-    on_grid = [o for o in outcomes if o.key in grid_keys]
+    on_grid = [o for o in result["outcomes"] if o.key in grid_keys]
     path_names = [n for n in plan.names if n not in TIME_METHODS]
     if plan.sim:
         path_names += list(SIM_METHODS)
     spans = {o.key: o.makespan for o in on_grid if o.method == "OR-Tools min-makespan"}
+    sweep = sweep_rows(result, plan)
+    prec = prec_rows(result, plan)
+    robots, targets = plan.decision_size
+    result["decisions"] = decision_times(plan.seed, targets, robots)
+    big = write_plots(result, plan, out, on_grid, path_names, sweep, prec)
     lines = [
+        *intro_section(plan, command),
+        *summary_section(on_grid, optima, plan, spans),
+        *(box2d_section(on_grid, optima) if plan.sim else []),
+        *path_section(on_grid, optima, plan, path_names),
+        *time_section(on_grid, plan, spans),
+        *runtime_section(on_grid, result["solve_times"], plan),
+        *sweep_section(sweep, plan),
+        *prec_section(prec),
+        *decisions_section(result["decisions"], plan),
+        *plots_section(big),
+    ]
+    text = "\n".join(lines) + "\n"
+    (out / "mtrp.md").write_text(text, encoding="utf-8")
+    return text
+
+
+def write_plots(
+    result: dict[str, Any],
+    plan: Plan,
+    out: Path,
+    on_grid: Sequence[MethodRun],
+    path_names: Sequence[str],
+    sweep: Sequence[dict[str, Any]],
+    prec: Sequence[dict[str, Any]],
+) -> Instance:
+    """Fig. 5.11-5.15 as PNGs in `out`; return the instance Fig. 5.13 pictures (the
+    grid's largest)."""
+    big = max(result["grid"], key=lambda i: (i.robots * i.targets, i.targets, -i.index))
+    panels = {"optimum": cache_routes(result, big)}
+    for name in ("PRIM-SD", "SSI", "OR-Tools", "DEMiR-CF CC", "DEMiR-CF insertion"):
+        found = next((o for o in result["outcomes"] if o.method == name and o.key == big.key), None)
+        if found is not None:
+            panels[name] = found.routes
+    optima = result["optima"]
+    plot_grid(on_grid, optima, plan.robots, plan.targets, path_names, out / "mtrp_fig5_12.png")
+    plot_runtime(on_grid, result["solve_times"], plan.names, out / "mtrp_fig5_11.png")
+    plot_allocations(big, panels, out / "mtrp_fig5_13.png")
+    plot_sweep(sweep, out / "mtrp_fig5_14.png")
+    plot_precautions(prec, out / "mtrp_fig5_15.png")
+    return big
+
+
+def intro_section(plan: Plan, command: str) -> list[str]:
+    """The title and how the run was made: command, instances, methods' settings."""
+    return [
         "# MTRP against exact optima (thesis §5.5.2, Fig. 5.11-5.15)",
         "",
         f"Reproduce with `{command}`. Instances: {plan.instances} per (R, T) cell on a "
@@ -726,9 +776,18 @@ def report(result: dict[str, Any], plan: Plan, out: Path, command: str) -> str:
         "another robot drives to when its cost is below the holder's by "
         f"{plan.switching:g} of the holder's.",
         "",
+    ]
+
+
+def summary_section(
+    on_grid: Sequence[MethodRun], optima: dict[str, float], plan: Plan, spans: dict[str, float]
+) -> list[str]:
+    """## Summary: one line per method, and the cells DEMiR-CF insertion does not win."""
+    names = [*plan.names, *(SIM_METHODS if plan.sim else [])]
+    lines = [
         "## Summary",
         "",
-        *summary_table(on_grid, optima, [*plan.names, *(SIM_METHODS if plan.sim else [])], spans),
+        *summary_table(on_grid, optima, names, spans),
         "",
         "Longest route: the largest single-robot path, compared per instance with OR-Tools' "
         "min-makespan solution (positive: longer).",
@@ -741,37 +800,51 @@ def report(result: dict[str, Any], plan: Plan, out: Path, command: str) -> str:
             + ("none." if not lost else "; ".join(lost)),
             "",
         ]
-    if plan.sim:
-        lines += [
-            "Box2D: the grid scaled into a 5 m x 5 m world; a target counts as visited "
-            "within the controller's reach of it, so a Box2D path can be shorter than the "
-            "optimum between the target points. Longest routes are not reported for Box2D "
-            "(the simulator's summary does not keep the visiting order). Both Box2D rows "
-            "plan by the same bid rule as their headless twins (`demircf.rough`); before, "
-            "Box2D CC ran the simulator's default agent, DPTSS priority selection of the "
-            "nearest target without Eq. 5.1's rough schedules, another algorithm.",
-            "",
-            "| Box2D method | runs | Box2D % above optimum | headless, same instances |",
-            "|---|---|---|---|",
-        ]
-        for name, twin in (("Box2D CC", "DEMiR-CF CC"), ("Box2D insertion", "DEMiR-CF insertion")):
-            sim = [o for o in on_grid if o.method == name]
-            keys = {o.key for o in sim}
-            same = [o for o in on_grid if o.method == twin and o.key in keys]
-            if sim and same:
-                lines.append(
-                    f"| {name} | {len(sim)} | "
-                    f"{statistics.fmean(above(o.path, optima[o.key]) for o in sim):.2f} | "
-                    f"{statistics.fmean(above(o.path, optima[o.key]) for o in same):.2f} |"
-                )
-        lines.append("")
-    lines += [
+    return lines
+
+
+def box2d_section(on_grid: Sequence[MethodRun], optima: dict[str, float]) -> list[str]:
+    """The Box2D runs (--sim) beside their headless twins on the same instances."""
+    lines = [
+        "Box2D: the grid scaled into a 5 m x 5 m world; a target counts as visited "
+        "within the controller's reach of it, so a Box2D path can be shorter than the "
+        "optimum between the target points. Longest routes are not reported for Box2D "
+        "(the simulator's summary does not keep the visiting order). Both Box2D rows "
+        "plan by the same bid rule as their headless twins (`demircf.runtime.rough`); before, "
+        "Box2D CC ran the simulator's default agent, DPTSS priority selection of the "
+        "nearest target without Eq. 5.1's rough schedules, another algorithm.",
+        "",
+        "| Box2D method | runs | Box2D % above optimum | headless, same instances |",
+        "|---|---|---|---|",
+    ]
+    for name, twin in (("Box2D CC", "DEMiR-CF CC"), ("Box2D insertion", "DEMiR-CF insertion")):
+        sim = [o for o in on_grid if o.method == name]
+        keys = {o.key for o in sim}
+        same = [o for o in on_grid if o.method == twin and o.key in keys]
+        if sim and same:
+            lines.append(
+                f"| {name} | {len(sim)} | "
+                f"{statistics.fmean(above(o.path, optima[o.key]) for o in sim):.2f} | "
+                f"{statistics.fmean(above(o.path, optima[o.key]) for o in same):.2f} |"
+            )
+    lines.append("")
+    return lines
+
+
+def path_section(
+    on_grid: Sequence[MethodRun], optima: dict[str, float], plan: Plan, path_names: list[str]
+) -> list[str]:
+    """Fig. 5.12: % above the optimum per cell, one table per path-objective method."""
+    return [
         "## Fig. 5.12: % above the optimum, mean ± std per cell (path objective)",
         "",
         *grid_tables(on_grid, optima, plan.robots, plan.targets, path_names),
-        "## Time objective: longest route, % above OR-Tools min-makespan per cell",
-        "",
     ]
+
+
+def time_section(on_grid: Sequence[MethodRun], plan: Plan, spans: dict[str, float]) -> list[str]:
+    """The time objective: each method's longest route against OR-Tools min-makespan."""
+    lines = ["## Time objective: longest route, % above OR-Tools min-makespan per cell", ""]
     for name in TIME_METHODS:
         if name not in plan.names or name == "OR-Tools min-makespan":
             continue
@@ -792,7 +865,14 @@ def report(result: dict[str, Any], plan: Plan, out: Path, command: str) -> str:
                 cells.append(_mean_std(values))
             lines.append(f"| {r} | " + " | ".join(cells) + " |")
         lines.append("")
-    lines += [
+    return lines
+
+
+def runtime_section(
+    on_grid: Sequence[MethodRun], solve_times: dict[str, float], plan: Plan
+) -> list[str]:
+    """Fig. 5.11: mean run time per target count with one robot, the IP's first."""
+    lines = [
         "## Fig. 5.11: mean run time (s), one robot",
         "",
         "| method | " + " | ".join(f"T={t}" for t in plan.targets) + " |",
@@ -800,7 +880,7 @@ def report(result: dict[str, Any], plan: Plan, out: Path, command: str) -> str:
     ]
     ip_row = []
     for t in plan.targets:
-        times = [v for k, v in result["solve_times"].items() if k.startswith(f"r1-t{t}-")]
+        times = [v for k, v in solve_times.items() if k.startswith(f"r1-t{t}-")]
         ip_row.append(f"{statistics.fmean(times):.3f}" if times else "-")
     lines.append("| IP (HiGHS) | " + " | ".join(ip_row) + " |")
     for name in plan.names:
@@ -811,9 +891,13 @@ def report(result: dict[str, Any], plan: Plan, out: Path, command: str) -> str:
             ]
             cells.append(f"{statistics.fmean(times):.3f}" if times else "-")
         lines.append(f"| {name} | " + " | ".join(cells) + " |")
-    sweep = sweep_rows(result, plan)
-    lines += [
-        "",
+    lines.append("")
+    return lines
+
+
+def sweep_section(sweep: Sequence[dict[str, Any]], plan: Plan) -> list[str]:
+    """Fig. 5.14: 10 fixed targets, more robots."""
+    lines = [
         f"## Fig. 5.14: 10 fixed targets, more robots ({plan.sweep_instances} placements each)",
         "",
         "| robots | optimum | DEMiR-CF CC | DEMiR-CF insertion |",
@@ -824,9 +908,13 @@ def report(result: dict[str, Any], plan: Plan, out: Path, command: str) -> str:
             f"| {row['robots']} | {row['optimum']:.1f} | {row['DEMiR-CF CC']:.1f} | "
             f"{row['DEMiR-CF insertion']:.1f} |"
         )
-    prec = prec_rows(result, plan)
-    lines += [
-        "",
+    lines.append("")
+    return lines
+
+
+def prec_section(prec: Sequence[dict[str, Any]]) -> list[str]:
+    """Fig. 5.15: precautions off and on over a lossy link."""
+    lines = [
         f"## Fig. 5.15: precautions off and on (CC, link loss {PREC_LOSS})",
         "",
         "NO_PREC: Table 4.5's timers and §4.8.2's periodic messages (heartbeats, "
@@ -845,10 +933,14 @@ def report(result: dict[str, Any], plan: Plan, out: Path, command: str) -> str:
             f"{row['USE_PREC path']:.1f} | "
             f"{row['NO_PREC ok']} | {row['USE_PREC ok']} |"
         )
+    lines.append("")
+    return lines
+
+
+def decisions_section(decisions: dict[str, dict[str, float]], plan: Plan) -> list[str]:
+    """The planner calls of one run, timed (Algorithms 3-4, bids)."""
     robots, targets = plan.decision_size
-    decisions = decision_times(plan.seed, targets, robots)
-    lines += [
-        "",
+    return [
         f"## Decisions at {targets} targets, {robots} robots (Algorithms 3-4, bids)",
         "",
         f"Every call of a robot's planner in one headless run of r{robots}-t{targets}-0 "
@@ -856,27 +948,21 @@ def report(result: dict[str, Any], plan: Plan, out: Path, command: str) -> str:
         "the cost a copy carries); first: the first call of the run. Under the insertion "
         "rule a robot keeps its team plan between calls; each call folds in what changed "
         "and does a bounded slice of the work the plan owes (SSI, 2-opt/Or-opt, moves "
-        "between routes, kicks: `demircf.anytime`), then answers with the best plan known.",
+        "between routes, kicks: `demircf.planning.anytime`), then answers with the best "
+        "plan known.",
         "",
         *decision_table(decisions),
         "",
         "The machine is shared: wall-clock figures include the process being descheduled; "
         "CPU figures (the calling thread's CPU time) do not, but include the garbage "
         "collections that fell into a call; the last clock leaves those out.",
+        "",
     ]
-    result["decisions"] = decisions
-    big = max(result["grid"], key=lambda i: (i.robots * i.targets, i.targets, -i.index))
-    panels = {"optimum": cache_routes(result, big)}
-    for name in ("PRIM-SD", "SSI", "OR-Tools", "DEMiR-CF CC", "DEMiR-CF insertion"):
-        found = next((o for o in outcomes if o.method == name and o.key == big.key), None)
-        if found is not None:
-            panels[name] = found.routes
-    plot_grid(on_grid, optima, plan.robots, plan.targets, path_names, out / "mtrp_fig5_12.png")
-    plot_runtime(on_grid, result["solve_times"], plan.names, out / "mtrp_fig5_11.png")
-    plot_allocations(big, panels, out / "mtrp_fig5_13.png")
-    plot_sweep(sweep, out / "mtrp_fig5_14.png")
-    plot_precautions(prec, out / "mtrp_fig5_15.png")
-    lines += ["", "## Plots", ""]
+
+
+def plots_section(big: Instance) -> list[str]:
+    """Links to the PNGs."""
+    lines = ["## Plots", ""]
     for name, what in (
         ("mtrp_fig5_12.png", "Fig. 5.12"),
         ("mtrp_fig5_11.png", "Fig. 5.11"),
@@ -885,12 +971,10 @@ def report(result: dict[str, Any], plan: Plan, out: Path, command: str) -> str:
         ("mtrp_fig5_15.png", "Fig. 5.15"),
     ):
         lines.append(f"![{what}]({name})")
-    text = "\n".join(lines) + "\n"
-    (out / "mtrp.md").write_text(text, encoding="utf-8")
-    return text
+    return lines
 
 
-def records(outcomes: Sequence[Outcome], optimum: Callable[[str], float]) -> list[dict[str, Any]]:
+def records(outcomes: Sequence[MethodRun], optimum: Callable[[str], float]) -> list[dict[str, Any]]:
     """The outcomes as JSON records, with the optimum and the % above it."""
     return [
         {**asdict(o), "optimum": optimum(o.key), "above_optimum": above(o.path, optimum(o.key))}
@@ -915,6 +999,13 @@ def build_parser() -> argparse.ArgumentParser:
         action="store_true",
         help="a small run for tests: R in {1, 3}, T in {10, 20}, 2 instances",
     )
+    add_experiment_options(parser)
+    add_output_options(parser)
+    return parser
+
+
+def add_experiment_options(parser: argparse.ArgumentParser) -> None:
+    """The options of what runs: instances, team sizes, methods and their settings."""
     parser.add_argument(
         "--instances", type=positive_int, default=10, help="instances per (R, T) cell (default 10)"
     )
@@ -959,6 +1050,10 @@ def build_parser() -> argparse.ArgumentParser:
         help="also run N instances per cell of at most "
         f"{SIM_CELL_SIZE} robots x targets through the Box2D simulator",
     )
+
+
+def add_output_options(parser: argparse.ArgumentParser) -> None:
+    """The options of where results go, and of the runs that only time or replay."""
     parser.add_argument(
         "--cache",
         type=Path,
@@ -988,32 +1083,36 @@ def build_parser() -> argparse.ArgumentParser:
         help="rebuild the report from an earlier run's --json (same other options) "
         "without running the methods again",
     )
-    return parser
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """Run the experiments, print the markdown, write the files."""
-    args = build_parser().parse_args(argv)
+class BenchInputError(Exception):
+    """An option or input file the bench cannot use (exit status 2)."""
+
+
+def chosen_methods(args: argparse.Namespace) -> list[str]:
+    """The --methods to run (all by default); each must be known, the margin in [0, 1)."""
     if not 0.0 <= args.task_switching < 1.0:
-        print("bench/mtrp.py: --task-switching must be in [0, 1)", file=sys.stderr)
-        return 2
+        raise BenchInputError("--task-switching must be in [0, 1)")
     known = methods(args.ortools_seconds, args.task_switching)
     names = list(args.methods or known)
     unknown = [n for n in names if n not in known]
     if unknown:
-        print(
-            f"bench/mtrp.py: unknown method(s) {unknown}; choose from {list(known)}",
-            file=sys.stderr,
-        )
-        return 2
-    if args.decisions:
-        robots, targets = (args.robots or [10])[0], (args.targets or [100])[0]
-        print(f"Decisions of r{robots}-t{targets}-0, seed {args.seed}, path objective\n")
-        print("\n".join(decision_table(decision_times(args.seed, targets, robots))))
-        return 0
+        raise BenchInputError(f"unknown method(s) {unknown}; choose from {list(known)}")
+    return names
+
+
+def print_decisions(args: argparse.Namespace) -> None:
+    """--decisions: time every planner call of one run and print the table."""
+    robots, targets = (args.robots or [10])[0], (args.targets or [100])[0]
+    print(f"Decisions of r{robots}-t{targets}-0, seed {args.seed}, path objective\n")
+    print("\n".join(decision_table(decision_times(args.seed, targets, robots))))
+
+
+def plan_of(args: argparse.Namespace, names: list[str]) -> Plan:
+    """What the options ask to run; --quick shrinks the defaults."""
     quick = args.quick
     instances = 2 if quick and args.instances == 10 else args.instances
-    plan = Plan(
+    return Plan(
         robots=args.robots or ((1, 3) if quick else ROBOTS),
         targets=args.targets or ((10, 20) if quick else TARGETS),
         instances=instances,
@@ -1027,40 +1126,61 @@ def main(argv: Sequence[str] | None = None) -> int:
         decision_size=(3, 20) if quick else (10, 100),
         switching=args.task_switching,
     )
-    out = args.out or (Path("out/mtrp-quick") if quick else RESULTS)
+
+
+def load_cache(path: Path, seed: int) -> OptimumCache:
+    """The optima cache at `path`."""
     try:
-        cache = OptimumCache(args.cache or out / "mtrp_optima.json", args.seed)
+        return OptimumCache(path, seed)
     except (ValueError, KeyError, json.JSONDecodeError) as err:
-        print(f"bench/mtrp.py: {err}", file=sys.stderr)
-        return 2
-    replay = None
-    if args.replay:
-        try:
-            stored = json.loads(args.replay.read_text(encoding="utf-8"))
-            fields = Outcome.__dataclass_fields__
-            replay = [Outcome(**{k: v for k, v in r.items() if k in fields}) for r in stored]
-        except (OSError, ValueError, TypeError) as err:
-            print(
-                f"bench/mtrp.py: {args.replay}: not a --json file of this bench: {err}",
-                file=sys.stderr,
-            )
-            return 2
+        raise BenchInputError(str(err)) from None
 
-    def save(outcomes: list[Outcome]) -> None:
-        if args.json:
-            args.json.parent.mkdir(parents=True, exist_ok=True)
-            args.json.write_text(json.dumps(records(outcomes, optima_of)) + "\n", encoding="utf-8")
 
-    optima_of = cache.value
-    result = run_all(plan, cache, not args.no_progress, replay, save if args.json else None)
-    result["cache"] = cache
+def load_replay(path: Path) -> list[MethodRun]:
+    """The method runs of an earlier run's --json file."""
+    try:
+        stored = json.loads(path.read_text(encoding="utf-8"))
+        fields = MethodRun.__dataclass_fields__
+        return [MethodRun(**{k: v for k, v in r.items() if k in fields}) for r in stored]
+    except (OSError, ValueError, TypeError) as err:
+        raise BenchInputError(f"{path}: not a --json file of this bench: {err}") from None
+
+
+def save_records(path: Path, optimum: Callable[[str], float], runs: list[MethodRun]) -> None:
+    """Write the runs so far as --json records."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(records(runs, optimum)) + "\n", encoding="utf-8")
+
+
+def reproduce_command(argv: Sequence[str] | None) -> str:
+    """The command that reproduces this run, --replay left out."""
     given = list(argv if argv is not None else sys.argv[1:])
     if "--replay" in given:
         at = given.index("--replay")
         del given[at : at + 2]
-    command = "python bench/mtrp.py " + shlex.join(given)
-    print(report(result, plan, out, command.strip()), end="")
-    if args.json:
+    return ("python bench/mtrp.py " + shlex.join(given)).strip()
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the experiments, print the markdown, write the files."""
+    args = build_parser().parse_args(argv)
+    try:
+        names = chosen_methods(args)
+        if args.decisions:
+            print_decisions(args)
+            return 0
+        plan = plan_of(args, names)
+        out = args.out or (Path("out/mtrp-quick") if args.quick else RESULTS)
+        cache = load_cache(args.cache or out / "mtrp_optima.json", args.seed)
+        replay = load_replay(args.replay) if args.replay else None
+    except BenchInputError as err:
+        print(f"bench/mtrp.py: {err}", file=sys.stderr)
+        return 2
+    save = partial(save_records, args.json, cache.value) if args.json else None
+    result = run_all(plan, cache, not args.no_progress, replay, save)
+    result["cache"] = cache
+    print(report(result, plan, out, reproduce_command(argv)), end="")
+    if save is not None:
         save(result["outcomes"])
     # NO_PREC runs that never visit every target are a finding of Fig. 5.15, not a failure.
     failed = [o for o in result["outcomes"] if not o.ok and not o.method.startswith("NO_PREC")]

@@ -8,7 +8,7 @@ Each takes an `Instance` and returns one route (target indices) per robot:
   children in the order they joined the tree; PRIM-SD walks the smallest subtree first
   (shortest subtree selection), so that the largest one, left last, is never walked back.
 * `ssi` — sequential single-item auctions with insertion bids (Lagoudakis et al. 2005),
-  without repair: `demircf.teamplan.insert_sequentially`.
+  without repair: `demircf.planning.teamplan.insert_sequentially`.
 * `ortools` — OR-Tools routing, open routes (each robot ends at a dummy node at distance
   0), guided local search under a time limit; for the time objective the longest route
   is minimized (a global span cost) with the total as a small secondary cost.
@@ -19,9 +19,9 @@ from __future__ import annotations
 import numpy as np
 
 from bench.mtrp_instances import Instance
-from demircf.costs import pairwise_distances
-from demircf.objectives import Objective
-from demircf.teamplan import insert_sequentially
+from demircf.mission.model import Objective
+from demircf.planning.costs import pairwise_distances
+from demircf.planning.teamplan import insert_sequentially
 
 Routes = list[list[int]]
 

@@ -26,8 +26,8 @@ import highspy
 import numpy as np
 from numpy.typing import NDArray
 
-from demircf.costs import pairwise_distances
-from demircf.mission import Mission, RelInfo, Robot, Task
+from demircf.mission.model import Mission, RelInfo, Robot, Task
+from demircf.planning.costs import pairwise_distances
 
 GRID = 100.0
 """Side of the square the robots and targets are drawn in (§5.5.2)."""

@@ -2,7 +2,7 @@
 
 The 100 x 100 grid is scaled into a 5 m x 5 m world (70 mm robots, the Khepera radio of
 `scenarios/mtrp_3x10.yaml`); the simulator's robots form rough schedules and bid by a
-`demircf.rough` bid rule from where their beacons place them, as the headless runs do.
+`demircf.runtime.rough` bid rule from where their beacons place them, as the headless runs do.
 (A mission without a bid rule would get the simulator's own CC costs with DPTSS's
 priority selection instead of Eq. 5.1's rough schedules and Algorithm 4: another
 algorithm, greedy nearest targets, far above the headless CC figure.) The total path
@@ -13,9 +13,8 @@ optimum.
 from __future__ import annotations
 
 from bench.mtrp_instances import GRID, Instance
-from demircf.agent import Timing
-from demircf.mission import Mission, RelInfo, Robot, Task, World
-from demircf.objectives import BidRule
+from demircf.mission.model import BidRule, Mission, RelInfo, Robot, Task, WorldBounds
+from demircf.runtime.agent import Timing
 from sim.radio import RadioConfig
 from sim.runner import run_scenario
 from sim.scenario import Body, Scenario
@@ -42,7 +41,7 @@ def scenario(instance: Instance, bid: BidRule) -> Scenario:
         Task(i, "VISIT", relinfo=RelInfo(location=(_scale(x), _scale(y))))
         for i, (x, y) in enumerate(instance.points)
     ]
-    mission = Mission(tasks, robots, [], name=instance.key, world=World(SIDE, SIDE), bid=bid)
+    mission = Mission(tasks, robots, [], name=instance.key, world=WorldBounds(SIDE, SIDE), bid=bid)
     return Scenario(
         name=instance.key,
         source=f"bench/mtrp_sim.py:{instance.key}",

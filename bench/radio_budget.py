@@ -21,8 +21,7 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-from bench.trace_validation import CI_SCENARIOS as ALL
-from bench.trace_validation import SCENARIOS
+from sim.catalogue import SCENARIO_FOLDER, TRACE_SCENARIOS
 from sim.outputs import Overrides, prepare, run_to
 
 QUICK = ["reference", "walled_target"]
@@ -30,7 +29,7 @@ QUICK = ["reference", "walled_target"]
 
 def measure(name: str, seed: int, thesis_radio: bool) -> dict[str, object]:
     """Run scenario `name` once; the radio figures of its summary."""
-    scenario = prepare(SCENARIOS / f"{name}.yaml", Overrides())
+    scenario = prepare(SCENARIO_FOLDER / f"{name}.yaml", Overrides())
     if thesis_radio:
         radio = replace(scenario.radio, baud=9600.0, buffer_bytes=1024)
         scenario = replace(scenario, radio=radio)
@@ -116,8 +115,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--before", type=Path, help="an earlier --json to compare with")
     parser.add_argument("--no-progress", action="store_true")
     args = parser.parse_args(argv)
-    names = args.scenario or (QUICK if args.quick else ALL)
-    unknown = [n for n in names if not (SCENARIOS / f"{n}.yaml").is_file()]
+    names = args.scenario or (QUICK if args.quick else TRACE_SCENARIOS)
+    unknown = [n for n in names if not (SCENARIO_FOLDER / f"{n}.yaml").is_file()]
     if unknown or args.seeds < 1:
         why = f"no scenario {unknown[0]!r}" if unknown else "--seeds must be >= 1"
         print(f"error: {why}", file=sys.stderr)

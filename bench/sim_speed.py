@@ -23,7 +23,7 @@ from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-from sim.controllers import GoTo, Outcome
+from sim.controllers import ControlOutcome, GoTo
 from sim.world import World
 
 SIZE = (10.0, 10.0)
@@ -35,7 +35,7 @@ AIM = 100.0
 
 
 @dataclass(frozen=True)
-class Row:
+class TeamRunSpeed:
     """One team's run."""
 
     robots: int
@@ -58,7 +58,7 @@ def free_point(world: World, rng: random.Random) -> tuple[float, float]:
             return (x, y)
 
 
-def measure(robots: int, seconds: float, seed: int) -> Row:
+def measure(robots: int, seconds: float, seed: int) -> TeamRunSpeed:
     """Run `robots` robots for `seconds` of simulated time and time it."""
     rng = random.Random(f"{seed}/{robots}")
     world = World(seed=seed, size=SIZE)
@@ -73,12 +73,12 @@ def measure(robots: int, seconds: float, seed: int) -> Row:
     start = time.perf_counter()
     for _ in range(round(seconds / world.dt)):
         for id, go in goals.items():
-            if go.step(world).outcome is not Outcome.RUNNING:
+            if go.step(world).outcome is not ControlOutcome.RUNNING:
                 reached += 1
                 goals[id] = GoTo(id, free_point(world, rng))
         world.step()
     wall = time.perf_counter() - start
-    return Row(
+    return TeamRunSpeed(
         robots=robots,
         sim_s=world.time,
         wall_s=wall,
@@ -89,7 +89,7 @@ def measure(robots: int, seconds: float, seed: int) -> Row:
     )
 
 
-def render(rows: Sequence[Row]) -> str:
+def render(rows: Sequence[TeamRunSpeed]) -> str:
     """The runs as an aligned table."""
     header = (
         f"{'robots':>7}{'sim s':>8}{'wall s':>9}{'steps':>7}{'goals':>7}"

@@ -1,9 +1,10 @@
 """How to share 2 cores among the TLC runs of make check: several runs of 1 worker,
 or one run of all workers at a time.
 
-Runs ``scripts/check_models.py`` (without coverage, so each job is one TLC process)
-once per configuration on the same jobs and prints, per configuration, the wall time,
-the sum of the jobs' own times and the verdicts.  Single-worker runs do not share a
+Runs the model-check runner (``demircf.verify.check_run``, without coverage, so each job
+is one TLC process; its per-job lines not shown) once per configuration on the same
+jobs and prints, per configuration, the wall time, the sum of the jobs' own times and
+the verdicts.  Single-worker runs do not share a
 state queue or fingerprint set, but one long job left alone at the end uses one core
 only: which configuration ends first depends on the mix of jobs.
 
@@ -14,21 +15,21 @@ only: which configuration ends first depends on the mix of jobs.
 from __future__ import annotations
 
 import argparse
+import contextlib
+import io
 import json
-import subprocess
 import sys
-import tempfile
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
 from tqdm import tqdm
 
-ROOT = Path(__file__).resolve().parents[1]
+from demircf.verify.check_run import CheckOptions, run_check
 
 
 @dataclass
-class Row:
+class PoolTiming:
     """One configuration's run of the same jobs."""
 
     config: str
@@ -39,22 +40,24 @@ class Row:
     failures: list[str]
 
 
-def run(config: str, filters: list[str], kinds: list[str]) -> Row:
+def run(config: str, names: list[str], kinds: list[str]) -> PoolTiming:
     """Run the check once as ``JOBSxWORKERS`` (e.g. 2x1, 1xauto)."""
     jobs, _, workers = config.partition("x")
-    with tempfile.TemporaryDirectory() as tmp:
-        out = Path(tmp) / "r.json"
-        cmd = [sys.executable, str(ROOT / "scripts" / "check_models.py"), "--no-coverage"]
-        cmd += [x for k in kinds for x in ("--only", k)]
-        cmd += ["--jobs", jobs, "--workers", workers, "--json", str(out), *filters]
-        start = time.monotonic()
-        subprocess.run(cmd, capture_output=True, text=True, check=False)
-        wall = time.monotonic() - start
-        report = json.loads(out.read_text())
-    jobs_s = sum(j["seconds"] for j in report["jobs"])
-    failures = [f"{j['name']}: {j['verdict']}" for j in report["jobs"] if not j["ok"]]
-    return Row(
-        config, round(wall, 1), round(jobs_s, 1), report["passed"], report["failed"], failures
+    options = CheckOptions(
+        kinds=frozenset(kinds),
+        names=tuple(names),
+        jobs=int(jobs),
+        workers=workers,
+        coverage=False,
+    )
+    start = time.monotonic()
+    with contextlib.redirect_stdout(io.StringIO()):
+        report = run_check(options)
+    wall = time.monotonic() - start
+    jobs_s = sum(v.seconds for v in report.verdicts)
+    failures = [f"{v.name}: {v.verdict}" for v in report.verdicts if not v.ok]
+    return PoolTiming(
+        config, round(wall, 1), round(jobs_s, 1), report.passed, report.failed, failures
     )
 
 
@@ -75,10 +78,9 @@ def main(argv: list[str] | None = None) -> int:
     )
     parser.add_argument("--json", type=Path, help="also write the rows to this JSON file")
     args = parser.parse_args(argv)
-    filters = [x for n in args.name for x in ("--name", n)]
     kinds = args.only or ["model", "reach", "mutant", "live"]
     configs = args.config or ["2x1", "1xauto"]
-    rows = [run(c, filters, kinds) for c in tqdm(configs, unit="config")]
+    rows = [run(c, args.name, kinds) for c in tqdm(configs, unit="config")]
     print(f"{'config':>8} {'wall s':>8} {'sum of jobs s':>14} {'passed':>7} {'failed':>7}")
     for r in rows:
         print(f"{r.config:>8} {r.wall_s:8.1f} {r.jobs_s:14.1f} {r.passed:7d} {r.failed:7d}")

@@ -1,4 +1,5 @@
-"""Trace validation time per scenario: run each CI scenario and check its trace with TLC.
+"""Trace validation time per scenario: run each of `sim.catalogue.TRACE_SCENARIOS` and
+check its trace with TLC.
 
 Prints one row per scenario (trace lines, TLC distinct states, seconds, verdict) and
 writes the rows as JSON. `--quick` takes the three smallest scenarios. Needs TLC
@@ -15,29 +16,17 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-from demircf.tracecheck import check_trace
+from demircf.verify.tracecheck import check_trace
+from sim.catalogue import SCENARIO_FOLDER, TRACE_SCENARIOS
 from sim.outputs import Overrides, prepare, run_to
 
-SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
-CI_SCENARIOS = [
-    "reference",
-    "mtrp_3x10",
-    "walled_target",
-    "heavy_box",
-    "box_mailing",
-    *(f"realrobot_s{k}" for k in range(1, 6)),
-    "naval_mcm_ci",
-    "pickup_delivery",
-    "homeland_security",
-]
-"""Every scenario of scenarios/ at CI size: naval_mcm_ci stands for naval_mcm."""
-
-QUICK = ["reference", "walled_target", "realrobot_s1"]
+QUICK = ("reference", "walled_target", "realrobot_s1")
+"""The three smallest of `TRACE_SCENARIOS`, for `--quick`."""
 
 
 def validate(name: str, seed: int, faults: tuple[str, ...] = ()) -> dict[str, object]:
     """Run `name` with `seed` (and `faults`), check its trace; one row of the table."""
-    scenario = prepare(SCENARIOS / f"{name}.yaml", Overrides(faults=faults))
+    scenario = prepare(SCENARIO_FOLDER / f"{name}.yaml", Overrides(faults=faults))
     with tempfile.TemporaryDirectory() as out:
         started = time.perf_counter()
         result = run_to(scenario, seed, Path(out), render=False)
@@ -63,7 +52,7 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=1, help="the runs' seed (1)")
     parser.add_argument("--json", type=Path, help="also write the rows to this file")
     args = parser.parse_args()
-    names = QUICK if args.quick else CI_SCENARIOS
+    names = QUICK if args.quick else TRACE_SCENARIOS
     rows = [validate(name, args.seed) for name in tqdm(names, unit="scenario")]
     print(f"{'scenario':<20} {'lines':>6} {'states':>7} {'run s':>6} {'check s':>7}  verdict")
     for row in rows:

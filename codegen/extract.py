@@ -12,7 +12,7 @@ from typing import Any, TypeVar
 
 from codegen.errors import Loc, SpecError, SpecErrors
 from codegen.ir import (
-    Emit,
+    EmitPair,
     GuardGroup,
     Messages,
     Name,
@@ -32,6 +32,8 @@ from codegen.tla import Evaluator, Module, Rec, SetV, Str, Tup, Value, parse_mod
 MODULES = ("DemircfTaskFSM", "DemircfRobotFSM", "DemircfMessages", "DemircfRoles")
 TASK_ROW_FIELDS = ("from", "on", "guard", "to", "owner", "emit", "do")
 ROBOT_ROW_FIELDS = ("from", "on", "to")
+STATE_SET_SUFFIX = "TaskStates"
+"""A constant of DemircfTaskFSM named ``<Name>TaskStates`` is a named set of task states."""
 
 T = TypeVar("T")
 
@@ -139,6 +141,20 @@ class _Reader:
             return None
         return Vocabulary(name, self._loc(module, name), self._doc(module, name), members)
 
+    def state_sets(self, module: str) -> tuple[Vocabulary, ...] | None:
+        """The named sets of task states: every constant ``<Name>TaskStates`` of the
+        module but ``TaskStates`` itself, in written order."""
+        names = [
+            name
+            for name, definition in self.modules[module].definitions.items()
+            if name.endswith(STATE_SET_SUFFIX)
+            and name != STATE_SET_SUFFIX
+            and not definition.params
+        ]
+        found = [self.vocabulary(module, name) for name in names]
+        sets = tuple(vocabulary for vocabulary in found if vocabulary is not None)
+        return sets if len(sets) == len(found) else None
+
     def name(self, module: str, name: str) -> Name | None:
         return self._read(module, name, _string)
 
@@ -190,8 +206,7 @@ class _Reader:
         parts: dict[str, Any] = {
             "states": self.vocabulary(m, "TaskStates"),
             "initial": self.name(m, "InitialTaskState"),
-            "exclusive": self.vocabulary(m, "ExclusiveTaskStates"),
-            "execution": self.vocabulary(m, "ExecutionTaskStates"),
+            "state_sets": self.state_sets(m),
             "local_events": self.vocabulary(m, "LocalTaskEvents"),
             "message_events": self.vocabulary(m, "MessageTaskEvents"),
             "events": self.vocabulary(m, "TaskEvents"),
@@ -254,10 +269,10 @@ class _Reader:
         return Roles(**parts)
 
 
-def _emit(value: Value) -> Emit:
+def _emit(value: Value) -> EmitPair:
     if not isinstance(value, Tup) or len(value.items) != 2:
         raise Shape(value, f"emit {value.label} is not a pair <<type, recipient>>")
-    return Emit(_string(value.items[0]), _string(value.items[1]))
+    return EmitPair(_string(value.items[0]), _string(value.items[1]))
 
 
 def _task_row(value: Value) -> TaskRow:

@@ -74,6 +74,11 @@ class Vocabulary:
         """The declared names."""
         return {member.text for member in self.members}
 
+    @property
+    def constant(self) -> str:
+        """The Python constant: ``ExclusiveTaskStates`` gives ``EXCLUSIVE_TASK_STATES``."""
+        return "_".join(words(self.definition)).upper()
+
 
 @dataclass(frozen=True)
 class Pairs:
@@ -86,7 +91,7 @@ class Pairs:
 
 
 @dataclass(frozen=True)
-class Emit:
+class EmitPair:
     """One ``<<type, recipient>>`` pair of a row's ``emit``."""
 
     msg_type: Name
@@ -105,7 +110,7 @@ class TaskRow:
     guard: Name
     to: Name
     owner: Name
-    emit: tuple[Emit, ...]
+    emit: tuple[EmitPair, ...]
     do: tuple[Name, ...]
 
 
@@ -144,8 +149,7 @@ class TaskFSM:
 
     states: Vocabulary
     initial: Name
-    exclusive: Vocabulary
-    execution: Vocabulary
+    state_sets: tuple[Vocabulary, ...]
     local_events: Vocabulary
     message_events: Vocabulary
     events: Vocabulary

@@ -12,12 +12,12 @@ from collections.abc import Iterable, Sequence
 
 import jinja2
 
-from codegen.ir import Emit, GuardGroup, Name, Pairs, Spec, TaskRow, Timer
+from codegen.ir import EmitPair, GuardGroup, Name, Pairs, Spec, TaskRow, Timer
 from codegen.pylayout import LINE_LENGTH, Atom, Brackets, Call, Expr, Keyed, render
 
 OUTPUTS = {
     "__init__.py": ("__init__.py.j2", ()),
-    "messages.py": ("messages.py.j2", ("DemircfMessages",)),
+    "message_types.py": ("message_types.py.j2", ("DemircfMessages",)),
     "task_fsm.py": ("task_fsm.py.j2", ("DemircfTaskFSM",)),
     "robot_fsm.py": ("robot_fsm.py.j2", ("DemircfRobotFSM",)),
     "roles.py": ("roles.py.j2", ("DemircfRoles",)),
@@ -166,7 +166,7 @@ def enum_tuple(enum: str, names: Iterable[Name]) -> Expr:
     return Brackets("(", ")", tuple(Atom(member(enum, name)) for name in names))
 
 
-def emit_expr(emits: Sequence[Emit]) -> Expr:
+def emit_expr(emits: Sequence[EmitPair]) -> Expr:
     """The ``emit`` field of a task row: ``(Emit(MsgType.X, Recipient.Y), ...)``."""
     calls = tuple(
         Call("Emit", (Atom(member("MsgType", e.msg_type)), Atom(member("Recipient", e.to))))

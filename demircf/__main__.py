@@ -1,5 +1,5 @@
 """`python -m demircf` runs the command-line interface."""
 
-from demircf.cli import main
+from demircf.cli.main import main
 
 raise SystemExit(main())

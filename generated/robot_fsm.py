@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from types import MappingProxyType
 from typing import Final
 
-from generated.messages import MsgType
+from generated.message_types import MsgType
 
 
 class RobotState(enum.StrEnum):

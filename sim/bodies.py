@@ -15,13 +15,13 @@ from enum import StrEnum
 
 import Box2D
 
+from demircf.mission.model import Point
+
 GRAVITY = 9.81
 """Gravity (m/s²) pressing loose bodies to the ground, for their friction only."""
 
 GROUND_FRICTION = 0.5
 """Default coefficient of ground friction of boxes and items."""
-
-Point = tuple[float, float]
 
 
 class MarkerKind(StrEnum):
@@ -34,7 +34,7 @@ class MarkerKind(StrEnum):
 
 
 @dataclass
-class Robot:
+class RobotBody:
     """A robot: a disc driven by a motor of bounded speed and force."""
 
     id: str
@@ -136,12 +136,12 @@ def make_robot(
     max_speed: float,
     max_force: float,
     mass: float,
-) -> Robot:
+) -> RobotBody:
     """A dynamic disc of `mass`; its motor (`World.drive`/`World.push`) does the rest."""
     body = world.CreateDynamicBody(position=pos, fixedRotation=True, bullet=False)
     body.CreateCircleFixture(radius=radius, density=mass / (math.pi * radius**2), friction=0.3)
     body.userData = id
-    return Robot(id, body, frozenset(capabilities), radius, max_speed, max_force)
+    return RobotBody(id, body, frozenset(capabilities), radius, max_speed, max_force)
 
 
 def make_obstacle(world: Box2D.b2World, vertices: Sequence[Point]) -> Obstacle:

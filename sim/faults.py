@@ -1,6 +1,7 @@
 """A composable fault schedule: from the scenario file and from `--fault SPEC` strings.
 
-Each fault is a small frozen record; a `FaultSchedule` is just their tuple, and two
+Each fault is a small frozen record (the loss, partition and blackout windows are
+`demircf.harness.windows`'s); a `FaultSchedule` is just their tuple, and two
 schedules compose with ``+``. Command-line specs read ``KIND:ARGS``:
 
 =====================================  ==================================================
@@ -19,9 +20,11 @@ schedules compose with ``+``. Command-line specs read ``KIND:ARGS``:
 from __future__ import annotations
 
 import re
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
+
+from demircf.harness.windows import Blackout, LossWindow, Partition
 
 
 class FaultError(ValueError):
@@ -47,33 +50,6 @@ class Trap:
 
 
 @dataclass(frozen=True)
-class Loss:
-    """The radio's loss probability is `loss` from `start` to `end`."""
-
-    loss: float
-    start: float
-    end: float
-
-
-@dataclass(frozen=True)
-class Split:
-    """The team is cut into `groups` from `start` to `end`."""
-
-    groups: tuple[tuple[str, ...], ...]
-    start: float
-    end: float
-
-
-@dataclass(frozen=True)
-class Blackout:
-    """The radios of `robots` (all when empty) are dead from `start` to `end`."""
-
-    robots: tuple[str, ...]
-    start: float
-    end: float
-
-
-@dataclass(frozen=True)
 class Arrive:
     """`robot` of the scenario is released into the mission at `at`."""
 
@@ -92,7 +68,19 @@ class OnlineTask:
     location: tuple[float, float] | None = None
 
 
-Fault = Crash | Trap | Loss | Split | Blackout | Arrive | OnlineTask
+Fault = Crash | Trap | LossWindow | Partition | Blackout | Arrive | OnlineTask
+"""A fault of the schedule: an event, or a fault window of `demircf.harness.windows`."""
+
+_KINDS: dict[type, str] = {
+    Crash: "crash",
+    Trap: "trap",
+    LossWindow: "loss",
+    Partition: "split",
+    Blackout: "blackout",
+    Arrive: "arrive",
+    OnlineTask: "onlinetask",
+}
+"""Each fault's kind in `FaultSchedule.describe` (the summary's ``faults`` block)."""
 
 
 @dataclass(frozen=True)
@@ -110,7 +98,7 @@ class FaultSchedule:
 
     def describe(self) -> list[dict[str, Any]]:
         """The schedule as plain data, for summaries."""
-        return [{"kind": type(f).__name__.lower(), **_fields(f)} for f in self.faults]
+        return [{"kind": _KINDS[type(f)], **_fields(f)} for f in self.faults]
 
 
 def _fields(fault: Fault) -> dict[str, Any]:
@@ -140,67 +128,69 @@ def parse_fault(spec: str) -> Fault:
     match = pattern.fullmatch(args)
     if match is None:
         raise FaultError(f"{spec!r}: cannot read {kind} arguments {args!r}; see --help")
-    g = match.groups()
-    fault: Fault
+    return _checked(_from_spec, kind, match.groups())
+
+
+def _from_spec(kind: str, g: tuple[str, ...]) -> Fault:
     if kind == "crash":
-        fault = Crash(g[0], float(g[1]) if g[1] else None, int(g[2]) if g[2] else None)
-    elif kind == "trap":
-        fault = Trap(g[0], float(g[1]), float(g[2]))
-    elif kind == "loss":
-        fault = Loss(float(g[0]), float(g[1]), float(g[2]))
-    elif kind == "partition":
+        return Crash(g[0], float(g[1]) if g[1] else None, int(g[2]) if g[2] else None)
+    if kind == "trap":
+        return Trap(g[0], float(g[1]), float(g[2]))
+    if kind == "loss":
+        return LossWindow(float(g[0]), float(g[1]), float(g[2]))
+    if kind == "partition":
         groups = tuple(tuple(part.split(",")) for part in g[0].split("|"))
-        fault = Split(groups, float(g[1]), float(g[2]))
-    elif kind == "blackout":
+        return Partition(groups, float(g[1]), float(g[2]))
+    if kind == "blackout":
         robots = () if g[0] == "*" else tuple(g[0].split(","))
-        fault = Blackout(robots, float(g[1]), float(g[2]))
-    elif kind == "arrive":
-        fault = Arrive(g[0], float(g[1]))
-    elif kind == "release":
-        fault = OnlineTask(float(g[1]), task=int(g[0]))
-    else:
-        fault = OnlineTask(float(g[1]), type=g[0], location=(float(g[2]), float(g[4])))
-    check_fault(fault)
-    return fault
+        return Blackout(robots, float(g[1]), float(g[2]))
+    if kind == "arrive":
+        return Arrive(g[0], float(g[1]))
+    if kind == "release":
+        return OnlineTask(float(g[1]), task=int(g[0]))
+    return OnlineTask(float(g[1]), type=g[0], location=(float(g[2]), float(g[4])))
 
 
 def fault_from_data(entry: Mapping[str, Any]) -> Fault:
     """Build a fault from a scenario file's `faults` entry (already schema-checked)."""
+    return _checked(_from_data, entry)
+
+
+def _from_data(entry: Mapping[str, Any]) -> Fault:
     kind = entry["kind"]
-    fault: Fault
     if kind == "crash":
-        fault = Crash(entry["robot"], entry.get("at"), entry.get("after_tasks"))
-    elif kind == "trap":
-        fault = Trap(entry["robot"], entry["at"], entry["duration"])
-    elif kind == "loss":
-        fault = Loss(entry["loss"], entry["start"], entry["end"])
-    elif kind == "partition":
+        return Crash(entry["robot"], entry.get("at"), entry.get("after_tasks"))
+    if kind == "trap":
+        return Trap(entry["robot"], entry["at"], entry["duration"])
+    if kind == "loss":
+        return LossWindow(entry["loss"], entry["start"], entry["end"])
+    if kind == "partition":
         groups = tuple(tuple(group) for group in entry["groups"])
-        fault = Split(groups, entry["start"], entry["end"])
-    elif kind == "blackout":
-        fault = Blackout(tuple(entry.get("robots", ())), entry["start"], entry["end"])
-    elif kind == "arrive":
-        fault = Arrive(entry["robot"], entry["at"])
-    else:
-        fault = OnlineTask(entry["at"], task=entry["task"])
+        return Partition(groups, entry["start"], entry["end"])
+    if kind == "blackout":
+        return Blackout(tuple(entry.get("robots", ())), entry["start"], entry["end"])
+    if kind == "arrive":
+        return Arrive(entry["robot"], entry["at"])
+    return OnlineTask(entry["at"], task=entry["task"])
+
+
+def _checked(build: Callable[..., Fault], *args: Any) -> Fault:
+    """`build(*args)`, a fault window's `ValueError` turned into a `FaultError`, checked."""
+    try:
+        fault = build(*args)
+    except ValueError as error:
+        raise FaultError(str(error)) from None
     check_fault(fault)
     return fault
 
 
 def check_fault(fault: Fault) -> None:
-    """Raise `FaultError` for values a pattern or a schema cannot rule out."""
+    """Raise `FaultError` for values a pattern or a schema cannot rule out (a fault window
+    checks its own when it is made)."""
     match fault:
         case Crash(at=None, after_tasks=None):
             raise FaultError("a crash needs a time (at) or a task count (after_tasks)")
         case Crash(after_tasks=int(k)) if k < 1:
             raise FaultError(f"after_tasks counts achieved tasks from 1, got {k}")
-        case Loss(loss=p) if not 0.0 <= p <= 1.0:
-            raise FaultError(f"loss is a probability in [0, 1], got {p}")
-        case Loss(start=a, end=b) | Split(start=a, end=b) | Blackout(start=a, end=b) if b < a:
-            raise FaultError(f"an interval must not end ({b}) before it starts ({a})")
-        case Split(groups=groups):
-            names = [robot for group in groups for robot in group]
-            if len(names) != len(set(names)):
-                raise FaultError("a robot is in two partition groups")
         case _:
             pass

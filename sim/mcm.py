@@ -3,7 +3,7 @@
 With ``mcm: {variant: regions}`` the mission's VISIT tasks are not handed to the robots
 as tasks: they are the survey's known waypoints. Each UUV (a robot with the waypoints'
 capabilities) keeps what it knows visited and, when it has reason to, cuts the
-waypoints it believes unvisited into REGION tasks (`demircf.regions.define`, Eq. 6.1),
+waypoints it believes unvisited into REGION tasks (`demircf.planning.regions.define`, Eq. 6.1),
 one per UUV it believes active, and hands them to its agent as online tasks, which the
 agents auction like any other. Reasons to cut anew (§6.2.2, §6.3): the first time, once
 a beacon period has passed; a change in the UUVs it believes active (one suspected
@@ -17,7 +17,7 @@ knows visited, and tells the other UUVs what it knows visited in a `VisitReport`
 after each visit (on `REPEAT` ticks running) and every `rebroadcast` period
 (bucket-brigade style, §6.2.2). With a `dwell`, a robot identifying a contact surveys
 its location for that long (§6.2.3).
-`Coverage` measures both variants alike for Table 6.1.
+`SurveyCoverage` measures both variants alike for Table 6.1.
 The same machinery executes a split Search task of reqno 1 (§6.4, `SearchArea`): its
 interest points are the waypoints, its instances the regions, cut among the robots able
 to search less those believed busy with another task (an intercept, a repair), and cut
@@ -36,9 +36,8 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
-from demircf.agent import RobotAgent
-from demircf.mission import Task
-from demircf.regions import (
+from demircf.mission.model import Point, Task
+from demircf.planning.regions import (
     RegionNames,
     define,
     local_rings,
@@ -47,8 +46,9 @@ from demircf.regions import (
     region_cost,
     region_task,
 )
-from generated.task_fsm import EXECUTION_TASK_STATES, TaskState
-from sim.controllers import DONE, RUNNING, GoTo, Outcome, Status
+from demircf.runtime.agent import RobotAgent
+from generated.task_fsm import EXECUTION_TASK_STATES, OPEN_TASK_STATES, TaskState
+from sim.controllers import DONE, RUNNING, ControlOutcome, GoTo, Status
 from sim.perception import DEFAULT_SENSORS
 from sim.scenario import Scenario
 from sim.world import World, distance
@@ -56,7 +56,6 @@ from sim.world import World, distance
 if TYPE_CHECKING:
     from sim.search import SearchArea
 
-Point = tuple[float, float]
 
 WAYPOINT_TYPE = "VISIT"
 """The mission's task type whose tasks are the survey's waypoints."""
@@ -79,7 +78,6 @@ NEWS = 0.1
 cut its regions anew (§6.3 scenario 3)."""
 
 _WORKING = EXECUTION_TASK_STATES | {TaskState.OTHERS_INEXEC}
-_OPEN = frozenset({TaskState.AVAILABLE, TaskState.UNCERTAIN})
 _HELD = EXECUTION_TASK_STATES
 
 
@@ -96,7 +94,7 @@ class VisitReport:
 
 
 @dataclass
-class Coverage:
+class SurveyCoverage:
     """Truth of the survey for Table 6.1: first visits and visits of every waypoint."""
 
     waypoints: frozenset[int]
@@ -148,7 +146,7 @@ class Survey:
         self,
         scenario: Scenario,
         world: World,
-        coverage: Coverage,
+        coverage: SurveyCoverage,
         search: SearchArea | None = None,
     ) -> None:
         mission = scenario.mission
@@ -276,7 +274,7 @@ class Survey:
             for t, belief in sorted(agent.tasks.items())
             if self.names.is_region(t)
         ]
-        if not any(self.names.epoch(t) == me.newest and s in _OPEN for t, s in regions):
+        if not any(self.names.epoch(t) == me.newest and s in OPEN_TASK_STATES for t, s in regions):
             return []
         return [t for t, s in regions if s in _HELD and self.names.epoch(t) < me.newest]
 
@@ -392,7 +390,7 @@ class SurveyRegion:
             self.leg = GoTo(self.robot, self.survey.points[self.target], self.survey.reach)
         assert self.leg is not None
         status = self.leg.step(world)
-        if status.outcome is Outcome.DONE:
+        if status.outcome is ControlOutcome.DONE:
             self.survey.visit(self.robot, self.target, world.time)
             self.target = self.leg = None
             return RUNNING
@@ -427,7 +425,7 @@ class LocalSearch:
     A crawler is a robot that can execute the tasks of the `discover` rules and surveys
     no waypoint. Its small area is the cells two camera ranges wide whose centres lie
     within `mcm.local_search` of where it was deployed; around it lie rings one cell
-    wide, outward to the world's farthest cell (`demircf.regions.local_rings`). While it
+    wide, outward to the world's farthest cell (`demircf.planning.regions.local_rings`). While it
     believes every other robot failed (none heard for a silence timeout, Table 4.5) and
     none has told it of a contact (a discovered task it did not sense itself), and it
     executes, auctions or is awarded nothing, it drives through the centres of the cells
@@ -519,10 +517,10 @@ class LocalSearch:
             target = left[next_waypoint(here, left)]
             me.leg = GoTo(robot, target, tolerance=self.reach)
         status = me.leg.step(self.world)
-        if status.outcome is Outcome.DONE:
+        if status.outcome is ControlOutcome.DONE:
             me.searched.add(me.leg.point)
             me.leg = None
-        elif status.outcome is Outcome.FAILED:
+        elif status.outcome is ControlOutcome.FAILED:
             me.skipped.add(me.leg.point)
             me.leg = None
 

@@ -1,16 +1,16 @@
 """The oracles a campaign applies to every run (what a run must and must never do).
 
-- ``exception``: the run raised (`sim.campaign.execute` catches it).
+- ``exception``: the run raised (`sim.fault_campaign.execute` catches it).
 - ``incomplete``: a feasible run did not complete within its time limit.
 - ``false_completion``: an infeasible run was reported complete, or a run was reported
   complete with no task achieved.
-- ``safety``: a safety invariant of the spec (spec/Demircf.tla, Properties; checked by
-  `demircf.invariants.Monitor` after every agent tick) was violated: a task believed
+- ``safety``: a safety invariant of the spec (spec/DemircfProperties.tla; checked by
+  `demircf.harness.invariants.Monitor` after every agent tick) was violated: a task believed
   achieved is achieved, one exclusive role, hard dependencies before execution,
   capable executors, joint achievement, synchronization before joint execution, and
   achieved is absorbing.
 - ``replay``: a belief change of the spec trace is no row of the generated tables
-  (`demircf.trace.table_problems`).
+  (`demircf.runtime.trace.table_problems`).
 - ``nondeterminism``: a run repeated with the same scenario, seed and faults gave
   another trace (checked on the campaign's first ``--repeat`` runs).
 """
@@ -21,9 +21,9 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from demircf.invariants import Monitor
-from demircf.standin import StandIn
-from demircf.trace import Line, table_problems
+from demircf.harness.invariants import Monitor
+from demircf.harness.standin import StandIn
+from demircf.runtime.trace import Line, table_problems
 from sim.runner import Run
 
 ORACLES = ("exception", "incomplete", "false_completion", "safety", "replay", "nondeterminism")

@@ -9,8 +9,8 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-from demircf.objectives import BidRule, Objective
-from demircf.trace import write_trace
+from demircf.mission.model import BidRule, Objective
+from demircf.runtime.trace import write_trace
 from sim.faults import FaultSchedule, parse_fault
 from sim.runner import Result, run_scenario
 from sim.scenario import Scenario, load_scenario
@@ -92,7 +92,7 @@ def run_to(
     write_trace(out / "trace.jsonl", result.header, result.lines)
     write_jsonl(out / "events.jsonl", result.trace)
     if render or recording:
-        from sim.render import record, render_paths
+        from sim.pictures import record, render_paths
 
         if render:
             render_paths(result, out / "paths.png")

@@ -13,7 +13,8 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-from sim.bodies import MarkerKind, Point
+from demircf.mission.model import Point
+from sim.bodies import MarkerKind
 from sim.world import Pose, World, distance
 
 DIVER = "diver"
@@ -56,7 +57,7 @@ class Detection:
         return self.kind != CONTACT
 
 
-class Perception:
+class RobotSensors:
     """Sensing for every robot of `world` with `sensors` and noise deviations (world units)."""
 
     def __init__(

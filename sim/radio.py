@@ -27,11 +27,11 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Generic, TypeVar
 
-from demircf.network import Partition
-from demircf.transport import Envelope
+from demircf.harness.windows import Blackout, LossWindow, Partition, loss_at
+from demircf.mission.model import Point
+from demircf.runtime.transport import Envelope
 
 M = TypeVar("M")
-Point = tuple[float, float]
 
 
 @dataclass(frozen=True)
@@ -69,30 +69,6 @@ class RadioConfig:
 
 
 @dataclass(frozen=True)
-class LossWindow:
-    """From `start` to `end` (excluded) the loss probability is `loss`."""
-
-    start: float
-    end: float
-    loss: float
-
-
-@dataclass(frozen=True)
-class Blackout:
-    """From `start` to `end` (excluded) `robots` (everyone when empty) neither send nor hear."""
-
-    start: float
-    end: float
-    robots: frozenset[str] = frozenset()
-
-    def cuts(self, src: str, dst: str, time: float) -> bool:
-        """Whether a copy from `src` to `dst` sent at `time` is blacked out."""
-        if not self.start <= time < self.end:
-            return False
-        return not self.robots or src in self.robots or dst in self.robots
-
-
-@dataclass(frozen=True)
 class RadioEvent:
     """One copy's fate: ``deliver`` or ``drop`` (with the reason)."""
 
@@ -119,7 +95,8 @@ class Radio(Generic[M]):
         config: the physical limits.
         position: where a robot is now (for the range limit).
         rng: the seeded random source.
-        partitions, blackouts, losses: the scheduled cuts and loss windows.
+        partitions, blackouts, losses: the scheduled cuts and loss windows
+            (`demircf.harness.windows`).
     """
 
     def __init__(
@@ -169,10 +146,7 @@ class Radio(Generic[M]):
 
     def loss_at(self, time: float) -> float:
         """The loss probability in force at `time`: the latest window covering it, or the base."""
-        for window in reversed(self.losses):
-            if window.start <= time < window.end:
-                return window.loss
-        return self.config.loss
+        return loss_at(self.losses, time, self.config.loss)
 
     def transmit(self, src: str, copies: Sequence[tuple[str, M]]) -> None:
         """Send one frame from `src` carrying a payload for each addressee."""
@@ -252,7 +226,7 @@ class Radio(Generic[M]):
 
 
 class RadioEndpoint(Generic[M]):
-    """One robot's `demircf.transport.Transport` over a `Radio`."""
+    """One robot's `demircf.runtime.transport.Transport` over a `Radio`."""
 
     def __init__(self, radio: Radio[M], robot: str) -> None:
         self._radio = radio

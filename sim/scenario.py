@@ -2,7 +2,7 @@
 
 The format (YAML or JSON) is published as `sim/scenario.schema.json` and documented in
 ``docs/scenario-format.md``. The mission part is the mission format of
-`demircf.mission_io`, inline or by a path relative to the scenario file. Loading checks
+`demircf.mission.files`, inline or by a path relative to the scenario file. Loading checks
 the schema, the mission and the cross-references (fault robots, withheld tasks, pushed
 boxes); every problem is reported as ``FILE:LINE: FIELD.PATH: problem``.
 """
@@ -20,15 +20,14 @@ from typing import Any
 import Box2D
 from jsonschema import Draft202012Validator
 
-from demircf.agent import Timing
-from demircf.mission import FieldPath, Mission, MissionError, Problem, Robot
-from demircf.mission_io import _line, _read_yaml, _schema_problem, load_mission, mission_from_data
+from demircf.mission.files import load_mission, mission_from_data
+from demircf.mission.located import line_of, parse_yaml_with_lines, schema_problem
+from demircf.mission.model import FieldPath, Mission, MissionError, Point, Problem, Robot
+from demircf.runtime.agent import Timing
 from sim.bodies import convex
 from sim.faults import Arrive, Crash, FaultError, FaultSchedule, OnlineTask, Trap, fault_from_data
 from sim.radio import RadioConfig
-from sim.search import interest_points, search_spacing
-
-Point = tuple[float, float]
+from sim.search_grid import interest_points
 
 CONTROLLERS: Mapping[str, str] = {
     "VISIT": "goto",
@@ -168,6 +167,11 @@ class Scenario:
         """The controller that executes tasks of `task_type`."""
         return self.controllers.get(task_type, "goto")
 
+    def search_spacing(self) -> float:
+        """The grid of a split search's interest points: two sensor ranges of the default
+        body, the width one pass of a robot sees (§6.4)."""
+        return 2.0 * self.body("").sensor_range
+
     def withheld(self) -> frozenset[int]:
         """Tasks the operator releases later (`task` faults)."""
         return frozenset(f.task for f in self.faults.of(OnlineTask) if f.task is not None)
@@ -295,7 +299,7 @@ def load_scenario(path: str | Path) -> Scenario:
     except (OSError, UnicodeDecodeError) as error:
         raise ScenarioError([Problem((), f"cannot read: {error}")], source) from None
     try:
-        data, lines = _read_yaml(text, source)
+        data, lines = parse_yaml_with_lines(text, source)
     except MissionError as error:
         raise ScenarioError(error.problems, source) from None
     try:
@@ -303,7 +307,7 @@ def load_scenario(path: str | Path) -> Scenario:
     except MissionError as error:
         if error.source not in (None, source):
             raise
-        located = [replace(p, line=p.line or _line(p.path, lines)) for p in error.problems]
+        located = [replace(p, line=p.line or line_of(p.path, lines)) for p in error.problems]
         located.sort(key=lambda problem: problem.line or 0)
         raise ScenarioError(located, source) from None
 
@@ -311,7 +315,7 @@ def load_scenario(path: str | Path) -> Scenario:
 def _scenario(data: Any, source: str, folder: Path) -> Scenario:
     validator = Draft202012Validator(scenario_schema())
     problems = list(_non_finite(data, ()))
-    problems += [_schema_problem(error) for error in validator.iter_errors(data)]
+    problems += [schema_problem(error) for error in validator.iter_errors(data)]
     if problems:
         raise ScenarioError(problems)
     obstacles = data.get("world", {}).get("obstacles", [])
@@ -598,10 +602,10 @@ def _controller_problems(scenario: Scenario) -> list[Problem]:
             problems.append(Problem((*path, "object"), message))
         elif kind in ("cover", "search") and not info.area:
             problems.append(Problem(path, f"task {task.id} ({task.type}) needs an area"))
-        elif kind == "search" and not interest_points(info.area, search_spacing(scenario)):
+        elif kind == "search" and not interest_points(info.area, scenario.search_spacing()):
             message = (
                 f"task {task.id} ({task.type}): the area holds no interest point of the "
-                f"{search_spacing(scenario):g} grid (two sensor ranges of bodies.sensor_range)"
+                f"{scenario.search_spacing():g} grid (two sensor ranges of bodies.sensor_range)"
             )
             problems.append(Problem((*path, "area"), message))
         elif kind == "spiral" and info.location is None:

@@ -24,25 +24,20 @@ import functools
 import math
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
-from typing import TYPE_CHECKING
 
 import numpy as np
 
-from demircf.agent import RobotAgent
-from demircf.costs import region_visit_order, relative_distances
-from demircf.messages import Message
-from demircf.mission import Task
-from generated.task_fsm import EXECUTION_TASK_STATES, TaskState
-from sim.bodies import Point
-from sim.controllers import DONE, FAILED, RUNNING, GoTo, Outcome, Status, polygon_distance
+from demircf.mission.model import Point, Task
+from demircf.planning.costs import region_visit_order, relative_distances
+from demircf.runtime.agent import RobotAgent
+from demircf.runtime.messages import Message
+from generated.task_fsm import EXECUTION_TASK_STATES, SETTLED_TASK_STATES
+from sim.controllers import DONE, FAILED, RUNNING, ControlOutcome, GoTo, Status
+from sim.scenario import Scenario
+from sim.search_grid import interest_points
 from sim.world import World, distance
 
-if TYPE_CHECKING:
-    from sim.scenario import Scenario
-
 Instances = tuple[tuple[str, tuple[Point, ...]], ...]
-
-_SETTLED = frozenset({TaskState.ACHIEVED, TaskState.UNACHIEVABLE})
 
 
 @dataclass(frozen=True)
@@ -66,27 +61,6 @@ class Searched:
     def type(self) -> str:
         """The frame's name in traces and message counts."""
         return "SEARCHED"
-
-
-def search_spacing(scenario: Scenario) -> float:
-    """The grid of a split search's interest points: two sensor ranges of the default
-    body, the width one pass of a robot sees."""
-    return 2.0 * scenario.body("").sensor_range
-
-
-def interest_points(area: Sequence[Point], spacing: float) -> tuple[Point, ...]:
-    """Centres of the `spacing` grid cells whose centre lies in the polygon `area`, row
-    by row from the bottom."""
-    xs, ys = [x for x, _ in area], [y for _, y in area]
-    cols = np.arange(min(xs) + 0.5 * spacing, max(xs), spacing)
-    rows = np.arange(min(ys) + 0.5 * spacing, max(ys), spacing)
-    gx, gy = np.meshgrid(cols, rows)
-    inside = polygon_distance(gx, gy, area) == 0.0
-    return tuple(
-        (round(float(x), 6), round(float(y), 6))
-        for x, y, keep in zip(gx.ravel(), gy.ravel(), inside.ravel(), strict=True)
-        if keep
-    )
 
 
 def split(points: Sequence[Point], members: Mapping[str, Point]) -> Instances:
@@ -167,7 +141,7 @@ class SearchInstance:
         status = self._go.step(world)
         if status.reason == "crashed":
             return status
-        if status.outcome is Outcome.FAILED:
+        if status.outcome is ControlOutcome.FAILED:
             self.skipped.add(target)
             self._go = None
         return RUNNING
@@ -207,7 +181,7 @@ class SearchTeam:
         """The interest points of `task`'s area."""
         area = task.relinfo.area
         if area not in self.grids:
-            self.grids[area] = interest_points(area, search_spacing(self.scenario))
+            self.grids[area] = interest_points(area, self.scenario.search_spacing())
         return self.grids[area]
 
     def knowledge(self, robot: str, task: int) -> set[Point]:
@@ -264,7 +238,7 @@ class SearchTeam:
         when that grew since it last told, or at every `periodic` rebroadcast."""
         for task, known in sorted(self.known.get(robot, {}).items()):
             belief = agent.tasks.get(task)
-            if not known or belief is None or belief.state in _SETTLED:
+            if not known or belief is None or belief.state in SETTLED_TASK_STATES:
                 continue
             told = self.told.setdefault(robot, {})
             if periodic or told.get(task) != known:

@@ -15,8 +15,8 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 
-from demircf.mission import RelInfo, Task
-from sim.perception import DEFAULT_SENSORS, Detection, Perception
+from demircf.mission.model import RelInfo, Task
+from sim.perception import DEFAULT_SENSORS, Detection, RobotSensors
 from sim.scenario import DiscoveryRule, Scenario
 from sim.world import World
 
@@ -41,7 +41,7 @@ class Sensing:
             name: replace(sensor, range=scenario.sensors.get(name, sensor.range))
             for name, sensor in DEFAULT_SENSORS.items()
         }
-        self.perception = Perception(world, sensors)
+        self.perception = RobotSensors(world, sensors)
         self.rules = {rule.sensed: rule for rule in scenario.discover}
         self.allocate = allocate
         self.tasks: dict[str, Task] = {}

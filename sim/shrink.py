@@ -13,7 +13,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
-from sim.campaign import Case, Outcome, execute, with_faults
+from sim.fault_campaign import FaultCase, FaultCaseResult, execute, with_faults
 
 LOSS = "<loss>"
 """The element that stands for the case's base loss."""
@@ -23,8 +23,8 @@ LOSS = "<loss>"
 class Shrunk:
     """The smallest failing case found and how many runs it took."""
 
-    case: Case
-    outcome: Outcome
+    case: FaultCase
+    outcome: FaultCaseResult
     runs: int
 
 
@@ -53,11 +53,11 @@ def ddmin(items: Sequence[str], fails: Callable[[list[str]], bool], budget: int)
     return current
 
 
-def shrink(case: Case, failed: Outcome, budget: int = 40) -> Shrunk:
+def shrink(case: FaultCase, failed: FaultCaseResult, budget: int = 40) -> Shrunk:
     """The smallest variant of `case` that still fails one of `failed`'s oracles."""
     wanted = set(failed.oracles())
     items = [*case.faults, *([LOSS] if case.loss is not None else [])]
-    failing: dict[tuple[str, ...], Outcome] = {tuple(items): failed}
+    failing: dict[tuple[str, ...], FaultCaseResult] = {tuple(items): failed}
     runs = 0
 
     def fails(subset: list[str]) -> bool:

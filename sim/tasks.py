@@ -13,24 +13,24 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
-from demircf.mission import Task
+from demircf.mission.model import Task
 from sim.controllers import (
     DONE,
     FAILED,
     RUNNING,
     Carry,
     Controller,
+    ControlOutcome,
     CoverRegion,
     Drop,
     Dwell,
     GoTo,
-    Outcome,
     PickUp,
-    PushBox,
     SpiralSearch,
     Status,
     head_for,
 )
+from sim.pushing import PushBox
 from sim.scenario import Scenario
 from sim.world import World, distance
 
@@ -44,7 +44,7 @@ class Chain:
     def step(self, world: World) -> Status:
         while self.steps:
             status = self.steps[0].step(world)
-            if status.outcome is not Outcome.DONE:
+            if status.outcome is not ControlOutcome.DONE:
                 return status
             self.steps.pop(0)
         return DONE
@@ -60,7 +60,7 @@ class Unplannable:
         return FAILED(self.reason)
 
 
-class Searched:
+class SearchToDeadline:
     """A search that runs to its deadline has searched its area: done (§5.4)."""
 
     def __init__(self, search: SpiralSearch) -> None:
@@ -122,7 +122,7 @@ def controller_for(
             return Unplannable("no location")
         sensor = scenario.body(robot).sensor_range
         deadline = world.time + (scenario.search_deadline or 60.0 * max(1.0, sensor))
-        return Searched(SpiralSearch(robot, info.location, 0.0, sensor / math.pi, deadline))
+        return SearchToDeadline(SpiralSearch(robot, info.location, 0.0, sensor / math.pi, deadline))
     if kind == "intercept":
         if info.object not in world.divers:
             return Unplannable("no diver")

@@ -24,7 +24,7 @@ from sim.bodies import (
     MarkerKind,
     Obstacle,
     Point,
-    Robot,
+    RobotBody,
     make_box,
     make_diver,
     make_item,
@@ -52,7 +52,7 @@ class World:
         self.steps = 0
         self.b2 = Box2D.b2World(gravity=(0.0, 0.0), doSleep=True)
         self.ground = self.b2.CreateStaticBody()
-        self.robots: dict[str, Robot] = {}
+        self.robots: dict[str, RobotBody] = {}
         self.boxes: dict[str, Box] = {}
         self.items: dict[str, Item] = {}
         self.markers: dict[str, Marker] = {}
@@ -93,7 +93,7 @@ class World:
         max_speed: float,
         max_force: float,
         mass: float = 1.0,
-    ) -> Robot:
+    ) -> RobotBody:
         """A robot at `pos`; speed in units/s, force in N, mass in kg."""
         self._fresh(id)
         robot = make_robot(self.b2, id, pos, capabilities, radius, max_speed, max_force, mass)
@@ -301,7 +301,9 @@ class World:
 
     # Internals.
 
-    def _motor(self, robot: Robot, full: bool, vector: tuple[float, float]) -> tuple[float, float]:
+    def _motor(
+        self, robot: RobotBody, full: bool, vector: tuple[float, float]
+    ) -> tuple[float, float]:
         """The force the robot's motor exerts to follow a command, at most `max_force`.
 
         Driving tracks the velocity (deadbeat, saturating); pushing spends the whole force
@@ -329,7 +331,7 @@ class World:
         return (fx, fy)
 
     @staticmethod
-    def _cap_speed(robot: Robot) -> None:
+    def _cap_speed(robot: RobotBody) -> None:
         """A motor at full force still turns no faster than the robot's top speed."""
         vx, vy = robot.body.linearVelocity
         speed = math.hypot(vx, vy)

@@ -31,13 +31,17 @@
 (*    bucket brigade of DemircfBrigade.tla, checked on its own: it         *)
 (*    delivers this service (spec/README.md, "The bucket brigade").        *)
 (*  - soft dependencies order the rough schedule (DPTSS priority) but do   *)
-(*    not gate any protocol step, so SoftDeps only appears in TypeOK.      *)
+(*    not gate any protocol step, so SoftDeps appears only in an ASSUME.   *)
 (*  - DPTSS's choice among eligible tasks: any eligible task may be picked.*)
 (* Fault budgets (MaxLosses, MaxDuplicates, MaxCrashes, MaxFalseSuspicions *)
 (* and MaxEarlyTimeouts) bound the faults in a run; after they are spent   *)
-(* the network is reliable and                                             *)
-(* timeouts fire only on stale beliefs.  Liveness is claimed under that    *)
-(* assumption and the fairness of Fairness.                                *)
+(* the network is reliable and timeouts fire only on stale beliefs.        *)
+(* Liveness is claimed under that assumption and the fairness of Fairness. *)
+(*                                                                         *)
+(* The module reads top-down: constants and what they must satisfy, the    *)
+(* sets derived from them, the variables, Init, the actions, Next and      *)
+(* Fairness.  What is claimed of it (invariants, action properties and     *)
+(* liveness) is in DemircfProperties; the models are in MCDemircf.         *)
 (***************************************************************************)
 EXTENDS Naturals, FiniteSets, Sequences, DemircfMessages, DemircfTaskFSM, DemircfRobotFSM, DemircfRoles
 
@@ -56,6 +60,9 @@ CONSTANTS
     MaxCrashes, MaxLosses, MaxDuplicates, MaxFalseSuspicions, MaxEarlyTimeouts,
     MaxAbandons,        \* how often robots may give a task up in a run (RobotAbandonTask)
     MaxTakeovers        \* how often robots may take a task over in a run (RobotTakeOverTask)
+
+-----------------------------------------------------------------------------
+(* What the constants and the tables of DemircfTaskFSM and DemircfRobotFSM must be *)
 
 ASSUME RobotsAssumption == Robots # {} /\ NoRobot \notin Robots
 ASSUME CapsAssumption ==
@@ -84,11 +91,6 @@ ASSUME TaskTableAssumption ==
             \E G \in TaskGuardGroups : {x.guard, y.guard} \subseteq G /\ x.guard # y.guard /\ G # {"Always"}
 \* RobotTimeoutTask and RobotCloseAuction fire exactly in the states whose timers say so.
 TimerStates(tm) == {x.state : x \in {y \in TaskTimers : y.timer = tm}}
-\* The states of each timer, named once: TLC evaluates a constant definition without
-\* arguments once, but an operator with arguments at every use.
-HolderTimerStates == TimerStates("HolderTimeout")
-SyncTimerStates == TimerStates("SyncTimeout")
-CoalitionTimerStates == TimerStates("CoalitionTimeout")
 ASSUME TimerAssumption ==
     /\ TimerStates("HolderTimeout") = {"others_auctioned", "others_inexec"}
     /\ TimerStates("SyncTimeout") = {"self_inexec_wait_sync"}
@@ -98,6 +100,15 @@ ASSUME RobotTableAssumption ==
     \A x, y \in RobotTransitions :
         /\ {x.from, x.to} \subseteq RobotStates /\ x.on \in RobotEvents
         /\ (x.from = y.from /\ x.on = y.on) => x = y
+
+-----------------------------------------------------------------------------
+(* Sets and operators derived from the constants *)
+
+\* The states of each timer, named once: TLC evaluates a constant definition without
+\* arguments once, but an operator with arguments at every use.
+HolderTimerStates == TimerStates("HolderTimeout")
+SyncTimerStates == TimerStates("SyncTimeout")
+CoalitionTimerStates == TimerStates("CoalitionTimeout")
 
 \* The tables indexed by state, then event: constant-level, so TLC evaluates them once.
 \* Nested rather than keyed by <<state, event>>: TLC looked the tuple-keyed tables up so
@@ -110,18 +121,42 @@ RobotIndex == [s \in RobotStates |-> [e \in RobotEvents |->
 
 Messages == [type : ModelledMsgTypes, src : Robots, dst : Robots, task : Tasks, arg : SUBSET Robots]
 
+\* The types of the copies that can be in flight about t: a single-robot task forms no
+\* coalition (CopiesOfTheirTaskTypes checks it in every model), so delivery fairness for
+\* the coalition types of such a task would only ever be satisfied trivially.
+CoalitionMsgTypes ==
+    {"AWARD_COAL_MEMBER", "SYNCHRONIZATION", "QUERY_LEADER", "LEADER_INFO",
+     "JOIN_REQUEST", "JOIN_ACCEPT", "TERMINATE_COAL", "RELEASE"}
+TypesAbout(t) == IF ReqNo[t] = 1 THEN ModelledMsgTypes \ CoalitionMsgTypes ELSE ModelledMsgTypes
+
+Others(r) == Robots \ {r}
+Capable(r, t) == ReqCap[t] \subseteq RobotCaps[r]
+Msg(ty, s, d, t, a) == [type |-> ty, src |-> s, dst |-> d, task |-> t, arg |-> a]
+NoMsg(r, t) == Msg("NONE", r, r, t, {})
+Cheapest(S, t) == CHOOSE x \in S : \A y \in S : Cost[x][t] <= Cost[y][t]
+Costliest(S, t) == CHOOSE x \in S : \A y \in S : Cost[x][t] >= Cost[y][t]
+Holder(m) == CHOOSE x \in m.arg : TRUE
+
+-----------------------------------------------------------------------------
+(* State *)
+
 VARIABLES
-    alive,       \* world: [Robots -> BOOLEAN], FALSE once crashed
-    done,        \* world: [Tasks -> BOOLEAN], the task is really achieved
-    achievers,   \* aux: [Tasks -> SUBSET Robots], who executed it when it was achieved
-    tstate,      \* belief: [Robots -> [Tasks -> TaskStates]], task-model FSMs
-    owner,       \* belief: [Robots -> [Tasks -> Robots \cup {NoRobot}]], believed holder
-    rstate,      \* belief: [Robots -> [Robots -> RobotStates]], robot-model FSMs
-    bids,        \* own: [Robots -> SUBSET Robots], bidders of the robot's open auction
-    coal,        \* own: [Robots -> SUBSET Robots], the robot's coalition (itself included)
-    synced,      \* own: [Robots -> SUBSET Robots], partners it heard SYNCHRONIZATION from
-    msgs,        \* network: SUBSET Messages, copies in flight
-    faults       \* aux: budgets used, [crashes, losses, dups, suspicions, early, abandons]
+    \* the world, and who achieved each task (what JointAchievement reads)
+    alive,       \* [Robots -> BOOLEAN], FALSE once crashed
+    done,        \* [Tasks -> BOOLEAN], the task is really achieved
+    achievers,   \* [Tasks -> SUBSET Robots], who executed it when it was achieved
+    \* each robot's beliefs: its task-model and robot-model FSMs
+    tstate,      \* [Robots -> [Tasks -> TaskStates]], task-model FSMs
+    owner,       \* [Robots -> [Tasks -> Robots \cup {NoRobot}]], believed holder
+    rstate,      \* [Robots -> [Robots -> RobotStates]], robot-model FSMs
+    \* each robot's own bookkeeping
+    bids,        \* [Robots -> SUBSET Robots], bidders of the robot's open auction
+    coal,        \* [Robots -> SUBSET Robots], the robot's coalition (itself included)
+    synced,      \* [Robots -> SUBSET Robots], partners it heard SYNCHRONIZATION from
+    \* the network
+    msgs,        \* SUBSET Messages, copies in flight
+    \* the fault budgets spent in the run
+    faults       \* [crashes, losses, dups, suspicions, early, abandons, takeovers]
 
 worldVars == <<alive, done, achievers>>
 beliefVars == <<tstate, owner, rstate>>
@@ -143,19 +178,26 @@ TypeOK ==
                    suspicions : 0..MaxFalseSuspicions, early : 0..MaxEarlyTimeouts,
                    abandons : 0..MaxAbandons, takeovers : 0..MaxTakeovers]
 
------------------------------------------------------------------------------
-(* Derived notions *)
+Init ==
+    /\ alive = [r \in Robots |-> TRUE]
+    /\ done = [t \in Tasks |-> FALSE]
+    /\ achievers = [t \in Tasks |-> {}]
+    /\ tstate = [r \in Robots |-> [t \in Tasks |-> InitialTaskState]]
+    /\ owner = [r \in Robots |-> [t \in Tasks |-> NoRobot]]
+    /\ rstate = [r \in Robots |-> [q \in Robots |-> InitialRobotState]]
+    /\ bids = [r \in Robots |-> {}]
+    /\ coal = [r \in Robots |-> {}]
+    /\ synced = [r \in Robots |-> {}]
+    /\ msgs = {}
+    /\ faults = [crashes |-> 0, losses |-> 0, dups |-> 0, suspicions |-> 0, early |-> 0, abandons |-> 0,
+                takeovers |-> 0]
 
-Others(r) == Robots \ {r}
-Capable(r, t) == ReqCap[t] \subseteq RobotCaps[r]
+-----------------------------------------------------------------------------
+(* What a robot's state says *)
+
 Free(r) == \A t \in Tasks : tstate[r][t] \notin ExclusiveTaskStates
 DepsBelievedAchieved(r, t) == \A h \in HardDeps[t] : tstate[r][h] = "achieved"
-Msg(ty, s, d, t, a) == [type |-> ty, src |-> s, dst |-> d, task |-> t, arg |-> a]
-NoMsg(r, t) == Msg("NONE", r, r, t, {})
-Cheapest(S, t) == CHOOSE x \in S : \A y \in S : Cost[x][t] <= Cost[y][t]
-Costliest(S, t) == CHOOSE x \in S : \A y \in S : Cost[x][t] >= Cost[y][t]
 Partners(r) == coal[r] \ {r}
-Holder(m) == CHOOSE x \in m.arg : TRUE
 
 \* The bids of r's auction from robots r does not believe failed (its own included): a
 \* bidder suspected after it bid must not be awarded, for nothing would ever again tell
@@ -603,20 +645,7 @@ RobotCrash(r) ==
     /\ UNCHANGED <<done, achievers, beliefVars, ownVars>>
 
 -----------------------------------------------------------------------------
-
-Init ==
-    /\ alive = [r \in Robots |-> TRUE]
-    /\ done = [t \in Tasks |-> FALSE]
-    /\ achievers = [t \in Tasks |-> {}]
-    /\ tstate = [r \in Robots |-> [t \in Tasks |-> InitialTaskState]]
-    /\ owner = [r \in Robots |-> [t \in Tasks |-> NoRobot]]
-    /\ rstate = [r \in Robots |-> [q \in Robots |-> InitialRobotState]]
-    /\ bids = [r \in Robots |-> {}]
-    /\ coal = [r \in Robots |-> {}]
-    /\ synced = [r \in Robots |-> {}]
-    /\ msgs = {}
-    /\ faults = [crashes |-> 0, losses |-> 0, dups |-> 0, suspicions |-> 0, early |-> 0, abandons |-> 0,
-                takeovers |-> 0]
+(* The next-state relation *)
 
 \* Every action is its own disjunct, so that TLC names (and covers) each on its own.
 \* Each action tests its task state first, which keeps the disabled ones cheap.
@@ -643,6 +672,9 @@ Next ==
     \/ \E r \in Robots, q \in Robots : RobotSuspectRobot(r, q)
     \/ \E m \in msgs : NetworkDropMessage(m)
     \/ \E r \in Robots : RobotCrash(r)
+
+-----------------------------------------------------------------------------
+(* Fairness, and the specifications *)
 
 \* Fair-lossy, bounded-fault environment: every robot action that stays enabled is
 \* eventually taken, every copy of type ty from s to r about t is eventually delivered
@@ -673,13 +705,6 @@ CopyLeaves(r, s, t, ty) ==
                     /\ (m \notin msgs' \/ faults'.dups > faults.dups)
 FairDelivery(r, s, t, ty) == []<>~CopyWaiting(r, s, t, ty) \/ []<><<CopyLeaves(r, s, t, ty)>>_vars
 
-\* The types of the copies that can be in flight about t: a single-robot task forms no
-\* coalition (CopiesOfTheirTaskTypes checks it in every model), so delivery fairness for
-\* the coalition types of such a task would only ever be satisfied trivially.
-CoalitionMsgTypes ==
-    {"AWARD_COAL_MEMBER", "SYNCHRONIZATION", "QUERY_LEADER", "LEADER_INFO",
-     "JOIN_REQUEST", "JOIN_ACCEPT", "TERMINATE_COAL", "RELEASE"}
-TypesAbout(t) == IF ReqNo[t] = 1 THEN ModelledMsgTypes \ CoalitionMsgTypes ELSE ModelledMsgTypes
 RobotTimeoutStaleTask(r, t) == TimerStale(r, t) /\ RobotTimeoutTask(r, t)
 RobotSuspectCrashed(r, q) == ~alive[q] /\ RobotSuspectRobot(r, q)
 
@@ -694,151 +719,6 @@ Fairness ==
     /\ \A r \in Robots : \A s \in Others(r), t \in Tasks : \A ty \in TypesAbout(t) :
          FairDelivery(r, s, t, ty)
     /\ \A r, q \in Robots : WF_vars(RobotSuspectCrashed(r, q))
-
------------------------------------------------------------------------------
-(* Properties *)
-
-\* The tasks each invariant is about, named once (constants, which TLC evaluates once):
-\* the invariants then skip the tasks they say nothing of (model b without faults, on one
-\* core: 20.7 -> 19.3 s, the same states; g, the largest model of make check: 178 -> 171 s).
-DependentTasks == {t \in Tasks : HardDeps[t] # {}}
-IncapableTasks == [r \in Robots |-> {t \in Tasks : ~Capable(r, t)}]
-MultiRobotTasks == {t \in Tasks : ReqNo[t] > 1}
-TaskMsgTypes == [t \in Tasks |-> TypesAbout(t)]
-
-\* INV: a robot believes a task achieved only if it really is.
-BelievedAchievedIsDone == \A t \in Tasks : done[t] \/ \A r \in Robots : tstate[r][t] # "achieved"
-
-\* INV: at most one of auctioneer / coalition leader / coalition member per robot (§4.6.3).
-OneExclusiveRole ==
-    \A r \in Robots : Cardinality({t \in Tasks : tstate[r][t] \in ExclusiveTaskStates}) <= 1
-
-\* INV: nobody starts a task before its hard predecessors are really achieved.
-HardDepsBeforeExecution ==
-    \A t \in DependentTasks : (\E h \in HardDeps[t] : ~done[h]) =>
-        \A r \in Robots : tstate[r][t] \notin {"self_inexec_wait_sync", "self_inexec"}
-
-\* INV: a robot only works on a task it has the capabilities for.
-ExecutorsCapable == \A r \in Robots : \A t \in IncapableTasks[r] : tstate[r][t] \notin ExecutionTaskStates
-
-\* INV: a multi-robot task is achieved only while reqno robots execute it together.
-JointAchievement == \A t \in Tasks : done[t] => Cardinality(achievers[t]) >= ReqNo[t]
-
-\* INV: a coalition robot executes only after hearing its partners' synchronization.
-SyncBeforeJointExecution ==
-    \A r \in Robots, t \in MultiRobotTasks :
-        tstate[r][t] = "self_inexec" =>
-            IF owner[r][t] = r THEN Partners(r) \subseteq synced[r] ELSE owner[r][t] \in coal[r]
-
-\* INV: copies about a single-robot task are of no coalition type (TypesAbout).
-CopiesOfTheirTaskTypes == \A m \in msgs : m.type \in TaskMsgTypes[m.task]
-
-\* INV: no copy in flight is to a crashed robot (Carried, RobotCrash).
-CopiesToLiveRobots == \A m \in msgs : alive[m.dst]
-
-\* INV: CopyWaiting is exactly the enabledness of a delivery (FairDelivery): ENABLED
-\* <<RobotReceiveCopy(r, s, t, ty)>>_vars <=> CopyWaiting(r, s, t, ty) for every slot, put
-\* copy by copy (ENABLED of an \E over msgs is the \E of the ENABLEDs), which TLC
-\* evaluates once per copy in flight rather than once per slot.
-DeliveryEnabledExact ==
-    /\ \A m \in msgs :
-         (ENABLED <<RobotReceive(m.dst, m)>>_vars) <=> CopyWaiting(m.dst, m.src, m.task, m.type)
-    /\ \A r \in Robots : \A s \in Others(r), t \in Tasks, ty \in ModelledMsgTypes :
-         CopyWaiting(r, s, t, ty) => \E m \in msgs : m.dst = r /\ m.src = s /\ m.task = t /\ m.type = ty
-
-\* PROPERTY: every delivery step is a CopyLeaves step (FairDelivery), copy by copy.
-DeliveryStepsLeave ==
-    [][\A m \in msgs : RobotReceive(m.dst, m) => CopyLeaves(m.dst, m.src, m.task, m.type)]_vars
-
-Safety ==
-    /\ TypeOK /\ BelievedAchievedIsDone /\ OneExclusiveRole /\ HardDepsBeforeExecution
-    /\ ExecutorsCapable /\ JointAchievement /\ SyncBeforeJointExecution
-
-\* PROPERTY: achieved is absorbing, in the world and in every belief.
-AchievedIsAbsorbing ==
-    [][\A t \in Tasks : /\ done[t] => done'[t]
-                        /\ \A r \in Robots : tstate[r][t] = "achieved" => tstate'[r][t] = "achieved"]_vars
-
-\* PROPERTY: Table 4.4 row 4 at the step it applies: a robot executing a single-robot
-\* task that is delivered an EXECUTING from a cheaper robot outside its coalition stops
-\* executing it in that step.  (A copy leaves msgs by delivery, by a loss, which spends
-\* the budget, or by its receiver's crash; a duplicated delivery keeps the copy and is
-\* not judged here.)
-CostlierExecutorYields ==
-    [][\A m \in msgs :
-         (/\ m.type = "EXECUTING" /\ m \notin msgs' /\ faults'.losses = faults.losses
-          /\ alive'[m.dst] /\ ReqNo[m.task] = 1 /\ tstate[m.dst][m.task] = "self_inexec"
-          /\ Cost[m.src][m.task] < Cost[m.dst][m.task] /\ m.src \notin coal[m.dst])
-         => tstate'[m.dst][m.task] # "self_inexec"]_vars
-
-\* PROPERTY: coalition maintenance (§4.7): a robot working on a multi-robot task that is
-\* delivered an EXECUTING sent on behalf of its own leader (the holder the copy names)
-\* does not leave for others_inexec in that step.  A member does not know its fellow
-\* members, and without this a coalition of three broke itself up (finding 3).
-TeammatesAreNotRivals ==
-    [][\A m \in msgs :
-         (/\ m.type = "EXECUTING" /\ m \notin msgs' /\ faults'.losses = faults.losses
-          /\ alive'[m.dst] /\ ReqNo[m.task] > 1 /\ m.arg # {}
-          /\ tstate[m.dst][m.task] \in ExecutionTaskStates
-          /\ owner[m.dst][m.task] \in Robots /\ Holder(m) = owner[m.dst][m.task])
-         => tstate'[m.dst][m.task] # "others_inexec"]_vars
-
-\* PROPERTY: task switching goes to a cheaper robot (§4.4): a robot that believed another
-\* robot executes a task starts executing it itself only when it is cheaper than that one.
-TakeoversGoCheaper ==
-    [][\A r \in Robots, t \in Tasks :
-         (tstate[r][t] = "others_inexec" /\ tstate'[r][t] = "self_inexec")
-            => owner[r][t] \in Robots /\ Cost[r][t] < Cost[owner[r][t]][t]]_vars
-
-\* A task can still be achieved: it is traversable, enough live robots can do it,
-\* and so can all its hard predecessors.
-RECURSIVE HardPreds(_)
-HardPreds(t) == HardDeps[t] \cup UNION {HardPreds(h) : h \in HardDeps[t]}
-Doable(t) == t \notin Untraversable /\ Cardinality({r \in Robots : alive[r] /\ Capable(r, t)}) >= ReqNo[t]
-Achievable(t) == Doable(t) /\ \A h \in HardPreds(t) : Doable(h)
-
-\* Two live robots execute the same single-robot task.
-ParallelExecution(t) ==
-    ReqNo[t] = 1 /\ Cardinality({r \in Robots : alive[r] /\ tstate[r][t] = "self_inexec"}) > 1
-
-AgreeOnAchieved ==
-    \A r, q \in Robots : (alive[r] /\ alive[q]) =>
-        \A t \in Tasks : (tstate[r][t] = "achieved") <=> (tstate[q][t] = "achieved")
-
-\* LIVENESS: every achievable task is eventually achieved.
-AchievableTasksAchieved == \A t \in Tasks : <>(done[t] \/ ~Achievable(t))
-
-\* LIVENESS: parallel executions of a single-robot task are transient (Table 4.4 row 4).
-ParallelExecutionTransient == \A t \in Tasks : ParallelExecution(t) ~> ~ParallelExecution(t)
-
-\* LIVENESS: all live robots eventually agree, for good, on the achieved tasks.
-LiveRobotsAgree == <>[]AgreeOnAchieved
-
-\* The team has settled: the live robots agree on the achieved tasks, every task that
-\* can still be achieved is, no live robot holds a role in one that can (auctioneer,
-\* awarded, leader, member), and none is committed to one that can no longer be achieved.
-Settled ==
-    /\ AgreeOnAchieved
-    /\ \A t \in Tasks : done[t] \/ ~Achievable(t)
-    /\ \A r \in Robots, t \in Tasks :
-         alive[r] => tstate[r][t] \notin IF Achievable(t) THEN ExclusiveTaskStates ELSE ExecutionTaskStates
-
-\* LIVENESS: the team settles for good.  Settles implies AchievableTasksAchieved,
-\* LiveRobotsAgree, ParallelExecutionTransient and CommitmentsEnd, and AuctionsClose
-\* for every task that stays achievable (spec/README.md, "Properties"); TLC checks it as
-\* one branch, where those five take one branch per robot and task each.
-Settles == <>[]Settled
-
-\* LIVENESS: every auction of a live auctioneer closes (§4.6.1).
-AuctionsClose ==
-    \A r \in Robots, t \in Tasks :
-        tstate[r][t] = "self_auctioned" ~> (~alive[r] \/ tstate[r][t] # "self_auctioned")
-
-\* LIVENESS: no live robot stays committed to a task for ever: it achieves it, finds it
-\* unachievable, yields it or leaves its coalition.
-CommitmentsEnd ==
-    \A r \in Robots, t \in Tasks :
-        tstate[r][t] \in ExecutionTaskStates ~> (~alive[r] \/ tstate[r][t] \notin ExecutionTaskStates)
 
 Spec == Init /\ [][Next]_vars
 LivenessSpec == Spec /\ Fairness

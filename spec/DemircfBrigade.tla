@@ -20,6 +20,34 @@
 (* believed failed, any copy or beacon from it makes it believed alive.    *)
 (* Task beliefs other than "achieved" do not matter here, so a robot's     *)
 (* task model is just the set of tasks it believes achieved.              *)
+(*                                                                         *)
+(* How it relates to Demircf.tla, whose RobotRebroadcastAchieved it        *)
+(* implements (spec/README.md, "The bucket brigade"):                      *)
+(*  - known[r] is Demircf's {t : tstate[r][t] = "achieved"} and failed[r]  *)
+(*    its {q : rstate[r][q] = "failed"}; alive, msgs (the ACHIEVED and     *)
+(*    WARNING copies only) and faults are Demircf's; agreed has no         *)
+(*    counterpart there: it is what lets a robot know whom to send to.     *)
+(*  - RobotAchieveTask is Demircf's RobotAchieveTask (its Achieve row:     *)
+(*    ACHIEVED to all, naming the achiever).                               *)
+(*  - RobotReceive is Demircf's RobotReceive of an ACHIEVED (the           *)
+(*    RecvAchieved rows) or of a WARNING naming no holder                  *)
+(*    (RecvWarningAchieved); its answer (Reply) is one more ACHIEVED that  *)
+(*    Demircf's RobotRebroadcastAchieved stands for, and the runtime logs  *)
+(*    it as a RobotRebroadcastAchieved line.                               *)
+(*  - RobotRebroadcastAchieved is Demircf's RobotRebroadcastAchieved:      *)
+(*    there to a live robot that does not believe the task achieved, here  *)
+(*    to a robot outside agreed that the sender does not believe failed.   *)
+(*  - RobotWarnAuctioneer is Demircf's RobotReceive of an AUCTION of a     *)
+(*    task the receiver believes achieved (the achieved/RecvAuction row:   *)
+(*    WARNING to the sender); the AUCTION is left to the environment.      *)
+(*  - RobotSuspectRobot is Demircf's RobotSuspectRobot (Silence);          *)
+(*    RobotHearRobot is the robot-model step of any copy Demircf's         *)
+(*    RobotReceive takes from q (Table 4.6 row 1), and of a beacon;        *)
+(*    NetworkDropMessage and RobotCrash are Demircf's.                     *)
+(*  - LiveRobotsAgree is Demircf's LiveRobotsAgree over known; with        *)
+(*    BrigadeQuiet it is the service Demircf's Fairness assumes of         *)
+(*    WF_vars(RobotRebroadcastAchieved): a live robot that does not know   *)
+(*    is eventually sent a copy, and the sending stops.                    *)
 (***************************************************************************)
 EXTENDS Naturals, FiniteSets
 
@@ -29,8 +57,9 @@ CONSTANTS
     Executors,          \* [Tasks -> SUBSET Robots]: the robots that may achieve each task
     MaxLosses, MaxDuplicates, MaxCrashes, MaxFalseSuspicions, MaxWarnings
 
-ASSUME Executors \in [Tasks -> SUBSET Robots]
-ASSUME {MaxLosses, MaxDuplicates, MaxCrashes, MaxFalseSuspicions, MaxWarnings} \subseteq Nat
+ASSUME ExecutorsAssumption == Executors \in [Tasks -> SUBSET Robots]
+ASSUME BudgetAssumption ==
+    {MaxLosses, MaxDuplicates, MaxCrashes, MaxFalseSuspicions, MaxWarnings} \subseteq Nat
 
 BrigadeMsgTypes == {"ACHIEVED", "WARNING"}
 
@@ -78,7 +107,7 @@ Init ==
 
 \* ACTION: an executor achieves t and tells every other robot (the Achieve row of
 \* DemircfTaskFSM: ACHIEVED to "all", naming itself).
-Achieve(r, t) ==
+RobotAchieveTask(r, t) ==
     /\ alive[r] /\ r \in Executors[t] /\ t \notin known[r]
     /\ known' = [known EXCEPT ![r] = @ \cup {t}]
     /\ agreed' = [agreed EXCEPT ![r][t] = {r}]
@@ -95,7 +124,7 @@ Reply(r, m, k) == IF m.type = "ACHIEVED" /\ k # m.arg THEN {Msg("ACHIEVED", r, m
 \* ACTION: r handles a copy: it believes the task achieved, merges whom it is told agrees,
 \* answers if the copy told less than it knows, and believes the sender alive.  A copy
 \* may stay in flight to be delivered again (duplication) while the budget lasts.
-Receive(r, m) ==
+RobotReceive(r, m) ==
     /\ m \in msgs /\ m.dst = r /\ alive[r]
     /\ LET k == agreed[r][m.task] \cup {r} \cup Told(m) IN
        /\ known' = [known EXCEPT ![r] = @ \cup {m.task}]
@@ -108,7 +137,7 @@ Receive(r, m) ==
 
 \* ACTION: the brigade's periodic re-send: t to a robot r does not know to agree and does
 \* not believe failed, unless that very copy is still in flight.
-Rebroadcast(r, t) ==
+RobotRebroadcastAchieved(r, t) ==
     /\ alive[r] /\ t \in known[r]
     /\ \E q \in Others(r) \ (agreed[r][t] \cup failed[r]) :
          /\ Msg("ACHIEVED", r, q, t, agreed[r][t]) \notin msgs
@@ -117,7 +146,7 @@ Rebroadcast(r, t) ==
 
 \* ACTION: r answers q's AUCTION of a task r believes achieved with a WARNING naming no
 \* holder (Table 4.6 row 2); q's AUCTION is the environment here, within a budget.
-Warn(r, q, t) ==
+RobotWarnAuctioneer(r, q, t) ==
     /\ alive[r] /\ alive[q] /\ q # r /\ t \in known[r] /\ t \notin known[q]
     /\ faults.warnings < MaxWarnings
     /\ msgs' = Post(msgs, {Msg("WARNING", r, q, t, {})})
@@ -126,7 +155,7 @@ Warn(r, q, t) ==
 
 \* ACTION: r has not heard from q past the silence threshold (Table 4.5 row 1); a live q
 \* is suspected only within the budget of false suspicions.
-Suspect(r, q) ==
+RobotSuspectRobot(r, q) ==
     /\ alive[r] /\ q # r /\ q \notin failed[r]
     /\ \/ ~alive[q] /\ UNCHANGED faults
        \/ alive[q] /\ faults.suspicions < MaxFalseSuspicions
@@ -136,7 +165,7 @@ Suspect(r, q) ==
 
 \* ACTION: a beacon or any other copy of a live q reaches r, which believes q alive again
 \* (Table 4.6 row 1; the copies of the rest of the protocol, abstracted).
-Hear(r, q) ==
+RobotHearRobot(r, q) ==
     /\ alive[r] /\ alive[q] /\ q \in failed[r]
     /\ failed' = [failed EXCEPT ![r] = @ \ {q}]
     /\ UNCHANGED <<alive, known, agreed, msgs, faults>>
@@ -145,14 +174,14 @@ Hear(r, q) ==
 (* Environment actions: faults *)
 
 \* ACTION: the radio loses one copy.
-Drop(m) ==
+NetworkDropMessage(m) ==
     /\ m \in msgs /\ faults.losses < MaxLosses
     /\ msgs' = msgs \ {m}
     /\ faults' = [faults EXCEPT !.losses = @ + 1]
     /\ UNCHANGED <<alive, known, agreed, failed>>
 
 \* ACTION: a robot crashes (fail-stop); the copies in flight to it are gone.
-Crash(r) ==
+RobotCrash(r) ==
     /\ alive[r] /\ faults.crashes < MaxCrashes
     /\ alive' = [alive EXCEPT ![r] = FALSE]
     /\ faults' = [faults EXCEPT !.crashes = @ + 1]
@@ -160,22 +189,24 @@ Crash(r) ==
     /\ UNCHANGED <<known, agreed, failed>>
 
 Next ==
-    \/ \E r \in Robots, t \in Tasks : Achieve(r, t) \/ Rebroadcast(r, t)
-    \/ \E m \in msgs : Receive(m.dst, m) \/ Drop(m)
-    \/ \E r, q \in Robots, t \in Tasks : Warn(r, q, t)
-    \/ \E r, q \in Robots : Suspect(r, q) \/ Hear(r, q)
-    \/ \E r \in Robots : Crash(r)
+    \/ \E r \in Robots, t \in Tasks : RobotAchieveTask(r, t) \/ RobotRebroadcastAchieved(r, t)
+    \/ \E m \in msgs : RobotReceive(m.dst, m) \/ NetworkDropMessage(m)
+    \/ \E r, q \in Robots, t \in Tasks : RobotWarnAuctioneer(r, q, t)
+    \/ \E r, q \in Robots : RobotSuspectRobot(r, q) \/ RobotHearRobot(r, q)
+    \/ \E r \in Robots : RobotCrash(r)
 
 \* Every copy to a live robot is eventually delivered (drops are bounded), the brigade
 \* re-sends while it has something to send, a crash is eventually suspected and a live
 \* robot is eventually heard again.  Achieving, warning and faults are never forced.
-ReceiveCopy(r, s, t, ty) == \E m \in msgs : m.src = s /\ m.task = t /\ m.type = ty /\ Receive(r, m)
-SuspectCrashed(r, q) == ~alive[q] /\ Suspect(r, q)
+RobotReceiveCopy(r, s, t, ty) ==
+    \E m \in msgs : m.src = s /\ m.task = t /\ m.type = ty /\ RobotReceive(r, m)
+RobotSuspectCrashed(r, q) == ~alive[q] /\ RobotSuspectRobot(r, q)
 
 Fairness ==
-    /\ \A r \in Robots, t \in Tasks : WF_vars(Rebroadcast(r, t))
-    /\ \A r \in Robots, s \in Robots, t \in Tasks, ty \in BrigadeMsgTypes : WF_vars(ReceiveCopy(r, s, t, ty))
-    /\ \A r, q \in Robots : WF_vars(SuspectCrashed(r, q)) /\ WF_vars(Hear(r, q))
+    /\ \A r \in Robots, t \in Tasks : WF_vars(RobotRebroadcastAchieved(r, t))
+    /\ \A r \in Robots, s \in Robots, t \in Tasks, ty \in BrigadeMsgTypes :
+         WF_vars(RobotReceiveCopy(r, s, t, ty))
+    /\ \A r, q \in Robots : WF_vars(RobotSuspectCrashed(r, q)) /\ WF_vars(RobotHearRobot(r, q))
 
 Spec == Init /\ [][Next]_vars
 LivenessSpec == Spec /\ Fairness

@@ -37,6 +37,21 @@ ExclusiveTaskStates == {"self_auctioned", "awarded", "self_inexec_wait_sync", "s
 \* States in which the robot works on (or is committed to) the task.
 ExecutionTaskStates == {"awarded", "self_inexec_wait_sync", "self_inexec"}
 
+\* States from which the robot may select the task: nobody holds it.
+OpenTaskStates == {"available", "uncertain"}
+
+\* States in which another robot auctions or executes the task.
+HeldByOthersTaskStates == {"others_auctioned", "others_inexec"}
+
+\* States in which the robot itself executes the task.
+SelfInexecTaskStates == {"self_inexec_wait_sync", "self_inexec"}
+
+\* States in which some robot executes the task: T_ie of DPTSS (§4.4).
+InExecTaskStates == SelfInexecTaskStates \cup {"others_inexec"}
+
+\* States in which no robot works on the task any more.
+SettledTaskStates == {"achieved", "unachievable"}
+
 \* Local events: decisions and timers of the robot itself.
 LocalTaskEvents == {
     "Select", "DirectExecute", "AuctionWon", "AuctionJoined", "AuctionDelegated",

@@ -4,7 +4,7 @@
 (* Robots and tasks are strings so TLC and tla-checker read the same cfg.  *)
 (* Each model picks its constants with `Name <- MC_x_Name` substitutions.  *)
 (***************************************************************************)
-EXTENDS Demircf
+EXTENDS DemircfProperties
 
 \* The "sometimes" checks: each is an invariant that must be VIOLATED (the goal is reachable).
 NeverAchieved == ~\E t \in Tasks : done[t]

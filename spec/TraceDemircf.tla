@@ -8,11 +8,12 @@
 (* team and the mission, then one line per spec action an agent took; the  *)
 (* header alone is also in the file named by DEMIRCF_TRACE_HEADER.         *)
 (* `demircf check-trace` writes the cfg that sets Demircf's constants from *)
-(* the header, and derives TraceDemircfCore from Demircf.tla with one      *)
-(* change: Cost is a variable, not a constant.  The runtime's costs move   *)
-(* with the robots; each line carries the order of the costs its robot     *)
-(* read, and Cost holds that order while the line is matched, so every     *)
-(* comparison the spec makes is the one the robot made.                    *)
+(* the header.  Cost is the exception: the runtime's costs move with the  *)
+(* robots, so each line carries the order of the costs its robot read,    *)
+(* and the variable Cost holds that order while the line is matched.      *)
+(* Demircf is instantiated with its constant Cost set to that table       *)
+(* (Core), and each step reads the table of its line, so every            *)
+(* comparison the spec makes is the one the robot made.                   *)
 (*                                                                         *)
 (* Line l is matched by the spec action of the same name, with the logged  *)
 (* robot, task and copy as parameters and the logged outcome as            *)
@@ -37,13 +38,28 @@
 (* late) must change no task belief and only refreshes the receiver's      *)
 (* model of its sender (ExtraCopy), as do geometry copies (Hear lines).    *)
 (***************************************************************************)
-EXTENDS TraceDemircfCore, Json, IOUtils, TLC
+EXTENDS Naturals, FiniteSets, Sequences, Json, IOUtils, TLC
+
+\* Demircf's constants but Cost, set by the cfg and passed on to Demircf by name.
+CONSTANTS
+    Robots, Tasks, Capabilities, RobotCaps, ReqCap, ReqNo, HardDeps, SoftDeps, Untraversable,
+    NoRobot, MaxCrashes, MaxLosses, MaxDuplicates, MaxFalseSuspicions, MaxEarlyTimeouts,
+    MaxAbandons, MaxTakeovers
+
+\* Demircf's variables, passed on by name.
+VARIABLES alive, done, achievers, tstate, owner, rstate, bids, coal, synced, msgs, faults
 
 VARIABLES
+    Cost,       \* [Robots -> [Tasks -> Nat]]: the cost orders the line being matched read
     l,          \* the next trace line to match
     pending     \* copies the last matched line sent that are never delivered
 
 traceVars == <<l, pending, Cost>>
+
+\* Demircf under the cost table c.  SANY allows only a constant-level expression for a
+\* constant parameter, so a step binds c to the current Cost (\E c \in {Cost}): within
+\* the step, c is the fixed table Demircf assumes.
+Core(c) == INSTANCE Demircf WITH Cost <- c
 
 \* The run: its lines, read once (TLC evaluates a constant definition when it starts),
 \* and its header, which check-trace also writes alone to DEMIRCF_TRACE_HEADER: the
@@ -125,61 +141,62 @@ Matches(e) ==
     /\ SentMatch(e)
 
 -----------------------------------------------------------------------------
-(* Lines that are not one Demircf action by themselves. *)
+(* Lines that are not one Demircf action by themselves; c is the line's cost table. *)
 
 \* A delivered copy the spec does not have in flight: the runtime's extra periodic
 \* copies and late copies.  It must change no task belief; it refreshes the
 \* receiver's model of the sender, as any copy does (Table 4.6 row 1).
-ExtraCopy(r, m) ==
+ExtraCopy(c, r, m) ==
     /\ alive[r]
-    /\ LET res == TaskStep(r, m.task, MsgEvent(m), m.src, m) IN
+    /\ LET res == Core(c)!TaskStep(r, m.task, Core(c)!MsgEvent(m), m.src, m) IN
        /\ res.to = tstate[r][m.task] /\ res.owner = owner[r][m.task]
        /\ res.bids = bids[r] /\ res.coal = coal[r] /\ res.synced = synced[r]
        /\ res.out \subseteq msgs
-    /\ rstate' = [rstate EXCEPT ![r][m.src] = RobotStep(@, MsgRobotEvent[m.type])]
-    /\ UNCHANGED <<worldVars, tstate, owner, ownVars, msgs, faults>>
+    /\ rstate' = [rstate EXCEPT ![r][m.src] = Core(c)!RobotStep(@, Core(c)!MsgRobotEvent[m.type])]
+    /\ UNCHANGED <<alive, done, achievers, tstate, owner, bids, coal, synced, msgs, faults>>
 
-ReceiveLine(e) ==
+ReceiveLine(c, e) ==
     LET m == CopyOf(e.msg) IN
-    \/ /\ m \in msgs /\ RobotReceive(e.robot, m)
+    \/ /\ m \in msgs /\ Core(c)!RobotReceive(e.robot, m)
        /\ IF e.dup THEN m \in msgs' ELSE m \notin msgs'
-    \/ m \notin msgs /\ ExtraCopy(e.robot, m)
+    \/ m \notin msgs /\ ExtraCopy(c, e.robot, m)
 
 \* A geometry copy (or one about a task the robot cannot learn): the robot model only.
-HearLine(e) ==
+HearLine(c, e) ==
     /\ alive[e.robot]
-    /\ rstate' = [rstate EXCEPT ![e.robot][e.msg.src] = RobotStep(@, e.heard[1].on)]
-    /\ UNCHANGED <<worldVars, tstate, owner, ownVars, msgs, faults>>
+    /\ rstate' = [rstate EXCEPT ![e.robot][e.msg.src] = Core(c)!RobotStep(@, e.heard[1].on)]
+    /\ UNCHANGED <<alive, done, achievers, tstate, owner, bids, coal, synced, msgs, faults>>
 
-\* The sender-side condition of each periodic action: the runtime sends c in that state.
-Sends(e, c) ==
+\* The sender-side condition of each periodic action: the runtime sends copy x in that
+\* state.
+Sends(c, e, x) ==
     LET r == e.robot
         t == e.task
     IN
-    /\ alive[r] /\ c.src = r /\ c.task = t
+    /\ alive[r] /\ x.src = r /\ x.task = t
     /\ CASE e.action = "RobotBroadcastExecuting" ->
-              c.type = "EXECUTING" /\ tstate[r][t] \in {"self_inexec_wait_sync", "self_inexec"}
+              x.type = "EXECUTING" /\ tstate[r][t] \in {"self_inexec_wait_sync", "self_inexec"}
          [] e.action = "RobotRebroadcastAchieved" ->
-              c.type = "ACHIEVED" /\ tstate[r][t] = "achieved"
+              x.type = "ACHIEVED" /\ tstate[r][t] = "achieved"
          [] e.action = "RobotQueryLeader" ->
-              /\ c.type = "QUERY_LEADER" /\ tstate[r][t] = "self_inexec_wait_sync"
-              /\ owner[r][t] = c.dst /\ c.dst \notin {r, NoRobot}
+              /\ x.type = "QUERY_LEADER" /\ tstate[r][t] = "self_inexec_wait_sync"
+              /\ owner[r][t] = x.dst /\ x.dst \notin {r, NoRobot}
          [] e.action = "RobotBroadcastLeaderInfo" ->
-              /\ c.type = "LEADER_INFO" /\ tstate[r][t] = "self_inexec" /\ owner[r][t] = r
-              /\ ReqNo[t] > 1 /\ Partners(r) # {} /\ c.dst \notin coal[r]
-              /\ c.arg = {Costliest(Partners(r), t)}
+              /\ x.type = "LEADER_INFO" /\ tstate[r][t] = "self_inexec" /\ owner[r][t] = r
+              /\ ReqNo[t] > 1 /\ Core(c)!Partners(r) # {} /\ x.dst \notin coal[r]
+              /\ x.arg = {Core(c)!Costliest(Core(c)!Partners(r), t)}
 
-PeriodicAction(e) ==
+PeriodicAction(c, e) ==
     LET r == e.robot
         t == e.task
     IN
-    \/ e.action = "RobotBroadcastExecuting" /\ RobotBroadcastExecuting(r, t)
-    \/ e.action = "RobotRebroadcastAchieved" /\ RobotRebroadcastAchieved(r, t)
-    \/ e.action = "RobotQueryLeader" /\ RobotQueryLeader(r, t)
-    \/ e.action = "RobotBroadcastLeaderInfo" /\ RobotBroadcastLeaderInfo(r, t)
+    \/ e.action = "RobotBroadcastExecuting" /\ Core(c)!RobotBroadcastExecuting(r, t)
+    \/ e.action = "RobotRebroadcastAchieved" /\ Core(c)!RobotRebroadcastAchieved(r, t)
+    \/ e.action = "RobotQueryLeader" /\ Core(c)!RobotQueryLeader(r, t)
+    \/ e.action = "RobotBroadcastLeaderInfo" /\ Core(c)!RobotBroadcastLeaderInfo(r, t)
 
-\* The spec's periodic action of line e sends copy c now.
-SpecSends(e, c) == ENABLED (PeriodicAction(e) /\ msgs' = msgs \cup {c})
+\* The spec's periodic action of line e sends copy x now.
+SpecSends(c, e, x) == ENABLED (PeriodicAction(c, e) /\ msgs' = msgs \cup {x})
 
 \* One periodic broadcast: its copies, each a step of the spec's periodic action when
 \* that action sends it now (the steps commute: each only adds its copy).  A copy the
@@ -188,44 +205,45 @@ SpecSends(e, c) == ENABLED (PeriodicAction(e) /\ msgs' = msgs \cup {c})
 \* spec's receiver conditions name), or, with StrictPeriodic, not (a stutter step).
 CONSTANT StrictPeriodic
 
-PeriodicLine(e) ==
+PeriodicLine(c, e) ==
     LET C == Copies(e.sent) IN
-    /\ \A c \in C : Sends(e, c)
-    /\ msgs' = msgs \cup IF StrictPeriodic THEN {c \in C : SpecSends(e, c)} ELSE Carried(C)
-    /\ UNCHANGED <<worldVars, beliefVars, ownVars, faults>>
+    /\ \A x \in C : Sends(c, e, x)
+    /\ msgs' = msgs \cup IF StrictPeriodic THEN {x \in C : SpecSends(c, e, x)} ELSE Core(c)!Carried(C)
+    /\ UNCHANGED <<alive, done, achievers, tstate, owner, rstate, bids, coal, synced, faults>>
 
 -----------------------------------------------------------------------------
 (* A trace line, by the name of its action. *)
 
-LineAction(e) ==
+LineAction(c, e) ==
     LET r == e.robot IN
-    \/ e.action = "RobotReceive" /\ ReceiveLine(e)
-    \/ e.action = "Hear" /\ HearLine(e)
-    \/ e.action = "RobotSelectTask" /\ RobotSelectTask(r, e.task)
-    \/ e.action = "RobotDirectExecute" /\ RobotDirectExecute(r, e.task)
-    \/ e.action = "RobotCloseAuction" /\ RobotCloseAuction(r, e.task)
-    \/ e.action = "RobotYieldAuction" /\ RobotYieldAuction(r, e.task)
-    \/ e.action = "RobotStartTask" /\ RobotStartTask(r, e.task)
-    \/ e.action = "RobotSynchronizeCoalition" /\ RobotSynchronizeCoalition(r, e.task)
-    \/ e.action = "RobotAchieveTask" /\ RobotAchieveTask(r, e.task)
-    \/ e.action = "RobotFindUnachievable" /\ RobotFindUnachievable(r, e.task)
-    \/ e.action = "RobotAbandonTask" /\ RobotAbandonTask(r, e.task)
-    \/ e.action = "RobotTakeOverTask" /\ RobotTakeOverTask(r, e.task)
-    \/ e.action = "RobotTimeoutTask" /\ RobotTimeoutTask(r, e.task)
-    \/ e.action = "RobotSuspectRobot" /\ RobotSuspectRobot(r, e.other)
-    \/ e.action = "RobotCrash" /\ RobotCrash(r)
-    \/ e.action \in PeriodicNames /\ PeriodicLine(e)
+    \/ e.action = "RobotReceive" /\ ReceiveLine(c, e)
+    \/ e.action = "Hear" /\ HearLine(c, e)
+    \/ e.action = "RobotSelectTask" /\ Core(c)!RobotSelectTask(r, e.task)
+    \/ e.action = "RobotDirectExecute" /\ Core(c)!RobotDirectExecute(r, e.task)
+    \/ e.action = "RobotCloseAuction" /\ Core(c)!RobotCloseAuction(r, e.task)
+    \/ e.action = "RobotYieldAuction" /\ Core(c)!RobotYieldAuction(r, e.task)
+    \/ e.action = "RobotStartTask" /\ Core(c)!RobotStartTask(r, e.task)
+    \/ e.action = "RobotSynchronizeCoalition" /\ Core(c)!RobotSynchronizeCoalition(r, e.task)
+    \/ e.action = "RobotAchieveTask" /\ Core(c)!RobotAchieveTask(r, e.task)
+    \/ e.action = "RobotFindUnachievable" /\ Core(c)!RobotFindUnachievable(r, e.task)
+    \/ e.action = "RobotAbandonTask" /\ Core(c)!RobotAbandonTask(r, e.task)
+    \/ e.action = "RobotTakeOverTask" /\ Core(c)!RobotTakeOverTask(r, e.task)
+    \/ e.action = "RobotTimeoutTask" /\ Core(c)!RobotTimeoutTask(r, e.task)
+    \/ e.action = "RobotSuspectRobot" /\ Core(c)!RobotSuspectRobot(r, e.other)
+    \/ e.action = "RobotCrash" /\ Core(c)!RobotCrash(r)
+    \/ e.action \in PeriodicNames /\ PeriodicLine(c, e)
 
 \* The copies line e sends that are never delivered: those the trace marks lost, and
 \* those the spec sends to a late robot that the runtime, not knowing it yet, did not.
 Undelivered(e) ==
     (IF "lost" \in DOMAIN e THEN Copies(e.lost) ELSE {})
-        \cup {c \in msgs' \ msgs : c.dst \in Late /\ c \notin Copies(e.sent)}
+        \cup {x \in msgs' \ msgs : x.dst \in Late /\ x \notin Copies(e.sent)}
 
-\* Match line l; the copies it sent that are never delivered are dropped next.
+\* Match line l under its cost table; the copies it sent that are never delivered are
+\* dropped next.
 MatchLine ==
     /\ pending = {} /\ InTrace(l)
-    /\ LineAction(Trace(l))
+    /\ \E c \in {Cost} : LineAction(c, Trace(l))
     /\ Matches(Trace(l))
     /\ l' = l + 1
     /\ pending' = Undelivered(Trace(l))
@@ -238,47 +256,50 @@ DropLost ==
     /\ msgs' = msgs \ pending
     /\ faults' = [faults EXCEPT !.losses = @ + Cardinality(pending \cap msgs)]
     /\ pending' = {}
-    /\ UNCHANGED <<worldVars, beliefVars, ownVars, l, Cost>>
+    /\ UNCHANGED <<alive, done, achievers, tstate, owner, rstate, bids, coal, synced, l, Cost>>
+
+\* The cost table of line 1; Demircf's Init reads no cost.
+InitialCost == LineCost(1, DefaultCost)
 
 TraceInit ==
-    /\ Init
+    /\ Core(InitialCost)!Init
     /\ l = 1
     /\ pending = {}
-    /\ Cost = LineCost(1, DefaultCost)
+    /\ Cost = InitialCost
 
 TraceNext == MatchLine \/ DropLost
 
 -----------------------------------------------------------------------------
 (* What check-trace asks of TLC. *)
 
-\* The spec actions of robot r enabled now, with their parameters.
+\* The spec actions of robot r enabled now under the cost table c, with their parameters.
 TaskActionNames ==
     {"RobotSelectTask", "RobotDirectExecute", "RobotCloseAuction", "RobotYieldAuction",
      "RobotStartTask", "RobotSynchronizeCoalition", "RobotQueryLeader", "RobotAchieveTask",
      "RobotFindUnachievable", "RobotAbandonTask", "RobotTakeOverTask", "RobotTimeoutTask",
      "RobotBroadcastExecuting", "RobotBroadcastLeaderInfo", "RobotRebroadcastAchieved"}
 
-TaskActionEnabled(n, r, t) ==
-    CASE n = "RobotSelectTask" -> ENABLED RobotSelectTask(r, t)
-      [] n = "RobotDirectExecute" -> ENABLED RobotDirectExecute(r, t)
-      [] n = "RobotCloseAuction" -> ENABLED RobotCloseAuction(r, t)
-      [] n = "RobotYieldAuction" -> ENABLED RobotYieldAuction(r, t)
-      [] n = "RobotStartTask" -> ENABLED RobotStartTask(r, t)
-      [] n = "RobotSynchronizeCoalition" -> ENABLED RobotSynchronizeCoalition(r, t)
-      [] n = "RobotQueryLeader" -> ENABLED RobotQueryLeader(r, t)
-      [] n = "RobotAchieveTask" -> ENABLED RobotAchieveTask(r, t)
-      [] n = "RobotFindUnachievable" -> ENABLED RobotFindUnachievable(r, t)
-      [] n = "RobotAbandonTask" -> ENABLED RobotAbandonTask(r, t)
-      [] n = "RobotTakeOverTask" -> ENABLED RobotTakeOverTask(r, t)
-      [] n = "RobotTimeoutTask" -> ENABLED RobotTimeoutTask(r, t)
-      [] n = "RobotBroadcastExecuting" -> ENABLED RobotBroadcastExecuting(r, t)
-      [] n = "RobotBroadcastLeaderInfo" -> ENABLED RobotBroadcastLeaderInfo(r, t)
-      [] n = "RobotRebroadcastAchieved" -> ENABLED RobotRebroadcastAchieved(r, t)
+TaskActionEnabled(c, n, r, t) ==
+    CASE n = "RobotSelectTask" -> ENABLED Core(c)!RobotSelectTask(r, t)
+      [] n = "RobotDirectExecute" -> ENABLED Core(c)!RobotDirectExecute(r, t)
+      [] n = "RobotCloseAuction" -> ENABLED Core(c)!RobotCloseAuction(r, t)
+      [] n = "RobotYieldAuction" -> ENABLED Core(c)!RobotYieldAuction(r, t)
+      [] n = "RobotStartTask" -> ENABLED Core(c)!RobotStartTask(r, t)
+      [] n = "RobotSynchronizeCoalition" -> ENABLED Core(c)!RobotSynchronizeCoalition(r, t)
+      [] n = "RobotQueryLeader" -> ENABLED Core(c)!RobotQueryLeader(r, t)
+      [] n = "RobotAchieveTask" -> ENABLED Core(c)!RobotAchieveTask(r, t)
+      [] n = "RobotFindUnachievable" -> ENABLED Core(c)!RobotFindUnachievable(r, t)
+      [] n = "RobotAbandonTask" -> ENABLED Core(c)!RobotAbandonTask(r, t)
+      [] n = "RobotTakeOverTask" -> ENABLED Core(c)!RobotTakeOverTask(r, t)
+      [] n = "RobotTimeoutTask" -> ENABLED Core(c)!RobotTimeoutTask(r, t)
+      [] n = "RobotBroadcastExecuting" -> ENABLED Core(c)!RobotBroadcastExecuting(r, t)
+      [] n = "RobotBroadcastLeaderInfo" -> ENABLED Core(c)!RobotBroadcastLeaderInfo(r, t)
+      [] n = "RobotRebroadcastAchieved" -> ENABLED Core(c)!RobotRebroadcastAchieved(r, t)
 
-EnabledFor(r) ==
-    {<<"RobotReceive", m.type, m.src, m.task>> : m \in {x \in msgs : ENABLED RobotReceive(r, x)}}
-    \cup {p \in TaskActionNames \X Tasks : TaskActionEnabled(p[1], r, p[2])}
-    \cup {<<"RobotSuspectRobot", q>> : q \in {x \in Robots : ENABLED RobotSuspectRobot(r, x)}}
+EnabledFor(c, r) ==
+    {<<"RobotReceive", m.type, m.src, m.task>> : m \in {x \in msgs : ENABLED Core(c)!RobotReceive(r, x)}}
+    \cup {p \in TaskActionNames \X Tasks : TaskActionEnabled(c, p[1], r, p[2])}
+    \cup {<<"RobotSuspectRobot", q>> : q \in {x \in Robots : ENABLED Core(c)!RobotSuspectRobot(r, x)}}
 
 \* Register 1 holds the deepest line reached: Len(TraceLines) + 1 when every line matched,
 \* the first line no behaviour matches otherwise.
@@ -294,7 +315,7 @@ Progress ==
        ELSE TRUE
     /\ IF pending = {} /\ l = ReportAt /\ InTrace(l)
        THEN LET r == Trace(l).robot IN
-            /\ PrintT(<<"TRACE-ENABLED", l, EnabledFor(r)>>)
+            /\ \E c \in {Cost} : PrintT(<<"TRACE-ENABLED", l, EnabledFor(c, r)>>)
             /\ PrintT(<<"TRACE-STATE", [tstate |-> tstate[r], owner |-> owner[r],
                         bids |-> bids[r], coal |-> coal[r], synced |-> synced[r],
                         inbox |-> {m \in msgs : m.dst = r}]>>)

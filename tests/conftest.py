@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from demircf.tlc import TlcSetupError, check_java, find_jar
+from demircf.verify.tlc import TlcSetupError, check_java, find_jar
 
 
 @pytest.fixture(scope="session")

@@ -5,11 +5,11 @@ from __future__ import annotations
 
 import math
 
-from demircf.agent import Perception, RobotAgent, Timing
-from demircf.messages import Message, problem
-from demircf.mission import Dependency, DepKind, Mission, Robot, Task
-from demircf.objectives import path_response
-from generated.messages import MsgType
+from demircf.mission.model import Dependency, DepKind, Mission, Robot, Task
+from demircf.planning.objectives import path_response
+from demircf.runtime.agent import Perception, RobotAgent, Timing
+from demircf.runtime.messages import Message, problem
+from generated.message_types import MsgType
 from generated.robot_fsm import RobotState
 from generated.task_fsm import LocalTaskEvent, TaskState
 

@@ -1,14 +1,14 @@
-"""demircf.anytime: every decision does bounded plan work and answers with a whole plan;
+"""demircf.planning.anytime: every decision does bounded plan work and answers with a whole plan;
 repeated decisions converge to the plan made in one go (issue 10's worst-case goal)."""
 
 from __future__ import annotations
 
 import random
 
-from demircf.anytime import DECISION_OPS, AnytimePlan, replan
-from demircf.objectives import Objective
-from demircf.routing import STEP_OPS
-from demircf.teamplan import Point, team_plan
+from demircf.mission.model import Objective, Point
+from demircf.planning.anytime import DECISION_OPS, AnytimePlan, replan
+from demircf.planning.routing import STEP_OPS
+from demircf.planning.teamplan import team_plan
 
 
 def _targets(count: int, seed: int) -> dict[int, Point]:

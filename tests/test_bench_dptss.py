@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from bench.dptss import main, random_beliefs, random_mission
+from bench.dptss_speed import main, random_beliefs, random_mission
 
 
 def test_random_missions_are_reproducible_dags_of_the_asked_size() -> None:

@@ -12,7 +12,7 @@ import pytest
 from bench.mtrp import main
 from bench.mtrp_baselines import prim, ssi
 from bench.mtrp_instances import Instance, OptimumCache, generate, optimum, path_cost
-from demircf.objectives import Objective
+from demircf.mission.model import Objective
 
 
 def brute_force(instance: Instance) -> float:

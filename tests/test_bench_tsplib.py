@@ -1,4 +1,4 @@
-"""bench/tsplib.py, the Table 5.1 comparison: its rows, outputs and exit statuses."""
+"""bench/tsp_table.py, the Table 5.1 comparison: its rows, outputs and exit statuses."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from bench.tsplib import TOLERANCE_PERCENT, main
+from bench.tsp_table import TOLERANCE_PERCENT, main
 
 TSPLIB_DIR = Path(__file__).resolve().parents[2] / "shared" / "data" / "tsplib"
 INSTANCES = {"att48", "eil51", "berlin52", "eil101"}
@@ -41,4 +41,4 @@ def test_a_folder_without_the_instances_exits_2(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     assert main(["--data", str(tmp_path)]) == 2
-    assert "bench/tsplib.py" in capsys.readouterr().err
+    assert "bench/tsp_table.py" in capsys.readouterr().err

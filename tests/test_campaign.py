@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 from generated.task_fsm import TaskState
-from sim.campaign import Case, draw_cases, execute, feasibility, with_faults
+from sim.fault_campaign import FaultCase, draw_cases, execute, feasibility, with_faults
 from sim.oracles import Watch, judge
 from sim.outputs import Overrides, prepare
 from sim.pool import run_all
@@ -78,7 +78,7 @@ def test_the_safety_oracle_sees_a_belief_that_is_not_the_truth() -> None:
 
 
 def test_the_replay_oracle_sees_a_forged_transition() -> None:
-    outcome = execute(Case(0, S1, "trap", 1, ("trap:R1@5+30",)))
+    outcome = execute(FaultCase(0, S1, "trap", 1, ("trap:R1@5+30",)))
     assert outcome.completed and not outcome.findings
     result = Run(prepare(S1, Overrides(faults=("trap:R1@5+30",))), 1).run()
     forged = [
@@ -96,16 +96,16 @@ def test_the_exception_oracle_catches_an_error_of_the_run(monkeypatch) -> None:
         raise ZeroDivisionError("boom")
 
     monkeypatch.setattr(Run, "run", broken)
-    outcome = execute(Case(0, S1, "crash", 1))
+    outcome = execute(FaultCase(0, S1, "crash", 1))
     assert outcome.oracles() == ["exception"]
     assert "ZeroDivisionError: boom" in outcome.findings[0].detail
 
 
 def test_the_nondeterminism_oracle_compares_the_traces_of_a_repeated_run(monkeypatch) -> None:
-    case = Case(0, S1, "crash", 1, ("crash:R2@5",), repeat=True)
+    case = FaultCase(0, S1, "crash", 1, ("crash:R2@5",), repeat=True)
     assert execute(case).findings == []
     digests = iter(["one", "two"])
-    monkeypatch.setattr("sim.campaign.digest", lambda trace: next(digests))
+    monkeypatch.setattr("sim.fault_campaign.digest", lambda trace: next(digests))
     assert execute(case).oracles() == ["nondeterminism"]
     assert [c.repeat for c in draw_cases([S1], 4, 1, ["trap"], repeat=2)] == [1, 1, 0, 0]
 
@@ -137,7 +137,7 @@ def _short(tmp_path: Path, limit: float) -> str:
 def test_shrink_keeps_only_the_fault_that_makes_the_run_fail(tmp_path: Path) -> None:
     path = _short(tmp_path, 45)
     faults = ("partition:R1|R2,R3@100-110", "trap:R1@5+30", "loss:0.2@300-310")
-    case = with_faults(Case(0, path, "combo", 1), faults, None)
+    case = with_faults(FaultCase(0, path, "combo", 1), faults, None)
     failed = execute(case)
     assert failed.oracles() == ["incomplete"]
     small = shrink(case, failed, budget=30)

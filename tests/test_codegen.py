@@ -13,7 +13,7 @@ import pytest
 
 from codegen.extract import MODULES, read_spec
 from codegen.pipeline import generate
-from demircf.cli import main
+from demircf.cli.main import main
 
 ROOT = Path(__file__).resolve().parents[1]
 SPEC = ROOT / "spec"
@@ -66,12 +66,12 @@ def test_check_lists_the_files_that_differ_and_exits_1(
     shutil.copytree(GENERATED, out, ignore=shutil.ignore_patterns("__pycache__"))
     assert main(["generate", "--check", "--out", str(out)]) == 0
     (out / "roles.py").write_text((out / "roles.py").read_text() + "# hand edit\n")
-    (out / "messages.py").unlink()
+    (out / "message_types.py").unlink()
     capsys.readouterr()
     assert main(["generate", "--check", "--out", str(out)]) == 1
     err = capsys.readouterr().err
     assert f"{out / 'roles.py'}: differs" in err
-    assert f"{out / 'messages.py'}: differs" in err
+    assert f"{out / 'message_types.py'}: differs" in err
     assert "task_fsm.py" not in err
     assert (out / "roles.py").read_text().endswith("# hand edit\n"), "--check must write nothing"
 

@@ -15,8 +15,8 @@ from itertools import product
 from pathlib import Path
 from typing import Any
 
-from demircf.tlc import check_java, class_path
-from generated import messages, robot_fsm, roles, task_fsm
+from demircf.verify.tlc import check_java, class_path
+from generated import message_types, robot_fsm, roles, task_fsm
 
 ROOT = Path(__file__).resolve().parents[1]
 MODULES = ("DemircfTaskFSM", "DemircfRobotFSM", "DemircfMessages", "DemircfRoles")
@@ -55,6 +55,9 @@ EXTENDS DemircfTaskFSM, DemircfRobotFSM, DemircfMessages, DemircfRoles, TLC, Seq
 ASSUME PrintT("XCHECK " \\o ToString(
     [taskStates |-> TaskStates, initialTask |-> InitialTaskState,
      exclusive |-> ExclusiveTaskStates, execution |-> ExecutionTaskStates,
+     open |-> OpenTaskStates, heldByOthers |-> HeldByOthersTaskStates,
+     selfInexec |-> SelfInexecTaskStates, inExec |-> InExecTaskStates,
+     settled |-> SettledTaskStates,
      local |-> LocalTaskEvents, message |-> MessageTaskEvents,
      msgTask |-> MsgTaskEvent, groups |-> TaskGuardGroups, owners |-> OwnerUpdates,
      effects |-> TaskEffects, timers |-> TaskTimers,
@@ -212,6 +215,11 @@ def test_vocabulary_matches_the_checker(tlc: Path, tmp_path: Path) -> None:
     assert v["initialTask"] == task_fsm.INITIAL_TASK_STATE
     assert v["exclusive"] == names(task_fsm.EXCLUSIVE_TASK_STATES)
     assert v["execution"] == names(task_fsm.EXECUTION_TASK_STATES)
+    assert v["open"] == names(task_fsm.OPEN_TASK_STATES)
+    assert v["heldByOthers"] == names(task_fsm.HELD_BY_OTHERS_TASK_STATES)
+    assert v["selfInexec"] == names(task_fsm.SELF_INEXEC_TASK_STATES)
+    assert v["inExec"] == names(task_fsm.IN_EXEC_TASK_STATES)
+    assert v["settled"] == names(task_fsm.SETTLED_TASK_STATES)
     assert v["local"] == names(task_fsm.LocalTaskEvent)
     assert v["message"] == names(task_fsm.MessageTaskEvent)
     assert dict(v["msgTask"]) == {str(k): str(e) for k, e in task_fsm.MSG_TASK_EVENT.items()}
@@ -228,11 +236,11 @@ def test_vocabulary_matches_the_checker(tlc: Path, tmp_path: Path) -> None:
     assert v["initialRobot"] == robot_fsm.INITIAL_ROBOT_STATE
     assert v["robotEvents"] == names(robot_fsm.RobotEvent)
     assert dict(v["msgRobot"]) == {str(k): str(e) for k, e in robot_fsm.MSG_ROBOT_EVENT.items()}
-    assert v["msgTypes"] == names(messages.MsgType)
-    assert v["geometry"] == names(messages.GEOMETRY_MSG_TYPES)
-    assert v["modelled"] == names(messages.MODELLED_MSG_TYPES)
-    assert dict(v["argMeaning"]) == {str(k): m for k, m in messages.MSG_ARG_MEANING.items()}
-    assert v["recipients"] == names(messages.Recipient)
+    assert v["msgTypes"] == names(message_types.MsgType)
+    assert v["geometry"] == names(message_types.GEOMETRY_MSG_TYPES)
+    assert v["modelled"] == names(message_types.MODELLED_MSG_TYPES)
+    assert dict(v["argMeaning"]) == {str(k): m for k, m in message_types.MSG_ARG_MEANING.items()}
+    assert v["recipients"] == names(message_types.Recipient)
     assert v["roles"] == names(roles.Role)
     assert v["exclusiveRoles"] == names(roles.EXCLUSIVE_ROLES)
     assert dict(v["roleOfState"]) == {str(s): str(r) for s, r in roles.ROLE_OF_STATE.items()}

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from demircf.cli import main
+from demircf.cli.main import main
 
 FIXTURES = Path(__file__).resolve().parent / "fixtures" / "broken_specs"
 CASES = sorted(p.name for p in FIXTURES.iterdir() if p.is_dir() and not p.name.startswith("_"))

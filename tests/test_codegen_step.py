@@ -10,9 +10,9 @@ from pathlib import Path
 
 import pytest
 
-from demircf.cli import main
+from demircf.cli.main import main
 from generated import robot_fsm, task_fsm
-from generated.messages import MODELLED_MSG_TYPES, MsgType, Recipient
+from generated.message_types import MODELLED_MSG_TYPES, MsgType, Recipient
 from generated.robot_fsm import RobotEvent, RobotState
 from generated.task_fsm import (
     TASK_TABLE,

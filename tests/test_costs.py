@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from demircf.costs import (
+from demircf.planning.costs import (
     FAC_ALPHA,
     MCM_ALPHA,
     boundary_targets,

@@ -7,10 +7,10 @@ from pathlib import Path
 
 import pytest
 
-from demircf.cli import main
-from demircf.coverage import UNEXERCISABLE, measure, row_keys, spec_actions
-from demircf.schedule import Schedule, run
-from demircf.trace import read_trace
+from demircf.cli.main import main
+from demircf.harness.sandbox import Schedule, run
+from demircf.runtime.trace import read_trace
+from demircf.verify.trace_coverage import UNEXERCISABLE, measure, row_keys, spec_actions
 
 SPEC = Path(__file__).parent.parent / "spec" / "Demircf.tla"
 CORPUS = Path(__file__).parent / "corpus"

@@ -11,16 +11,16 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from demircf.dptss import (
-    IN_EXECUTION,
+from demircf.mission.files import load_mission
+from demircf.mission.model import TASK_STATES, Dependency, DepKind, Mission, RelInfo, Robot, Task
+from demircf.runtime.dptss import (
     Beliefs,
     Choice,
     decide,
     rough_schedule,
     task_sets,
 )
-from demircf.mission import TASK_STATES, Dependency, DepKind, Mission, RelInfo, Robot, Task
-from demircf.mission_io import load_mission
+from generated.task_fsm import IN_EXEC_TASK_STATES
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples" / "missions"
 
@@ -440,7 +440,7 @@ def test_the_schedule_respects_every_binding_dependency(beliefs: Beliefs, rule: 
         for dep in beliefs.mission.task(task_id).deplist:
             binding = dep.kind is DepKind.HARD or beliefs.state(
                 beliefs.mission.task(dep.task)
-            ) not in (IN_EXECUTION | {"achieved"})
+            ) not in (IN_EXEC_TASK_STATES | {"achieved"})
             if dep.task in place and binding:
                 assert place[dep.task] < place[task_id]
 
@@ -460,6 +460,6 @@ def test_a_selected_task_is_active_affordable_and_ready(beliefs: Beliefs) -> Non
         if dep.kind is DepKind.HARD:
             assert state == "achieved"
         else:
-            assert state == "achieved" or state in IN_EXECUTION
+            assert state == "achieved" or state in IN_EXEC_TASK_STATES
     if beliefs.capacity is not None:
         assert (task_.relinfo.reqcs or 0.0) <= beliefs.capacity

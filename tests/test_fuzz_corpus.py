@@ -7,7 +7,7 @@ now sends the leader back to waiting for synchronization after the swap.
 mutual_suspicion_idle.json is the schedule with which it found that DPTSS selection,
 plugged in as is, lost liveness: two robots of a reqno-2 task silent past the threshold
 suspect each other, find the task not executable and idle for good
-(`demircf.selection.DptssSelector.decide` now retakes such an IDLE decision).
+(`demircf.runtime.selection.DptssSelector.decide` now retakes such an IDLE decision).
 
 The schedules with a `note` were written to take rows of the task table that random
 schedules rarely reach (a copy that arrives after its sender, or its receiver, moved
@@ -22,12 +22,12 @@ from pathlib import Path
 
 import pytest
 
-from demircf.cli import main
-from demircf.coverage import measure, row_keys
-from demircf.messages import Message
-from demircf.schedule import Sandbox, Schedule, run
-from demircf.trace import TraceRecorder, read_trace
-from generated.messages import MsgType
+from demircf.cli.main import main
+from demircf.harness.sandbox import Sandbox, Schedule, run
+from demircf.runtime.messages import Message
+from demircf.runtime.trace import TraceRecorder, read_trace
+from demircf.verify.trace_coverage import measure, row_keys
+from generated.message_types import MsgType
 from generated.task_fsm import TaskState
 
 CORPUS_DIR = Path(__file__).parent / "corpus"

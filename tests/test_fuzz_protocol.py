@@ -1,6 +1,6 @@
 """Hypothesis fuzzing of message orderings, losses, duplicates, crashes and timers.
 
-The strategy draws a small scenario and a schedule of adversary steps (demircf.schedule):
+The strategy draws a small scenario and a schedule of adversary steps (demircf.harness.sandbox):
 which in-flight copy is delivered, dropped or duplicated, which robot crashes and when,
 when the clock advances, when timers fire early and when a robot gives its task up
 (a stalled motion). After every step the spec's safety
@@ -22,7 +22,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from tqdm import tqdm
 
-from demircf.schedule import Scenario, Schedule, TaskDef, run
+from demircf.harness.sandbox import SandboxSetup, Schedule, TaskDef, run
 
 EXAMPLES = int(os.environ.get("FUZZ_EXAMPLES", "1000"))
 FAILURE = Path(os.environ.get("FUZZ_FAILURE", "fuzz-failure.json"))
@@ -31,7 +31,7 @@ CAPS = ("A", "B")
 
 
 @st.composite
-def scenarios(draw: st.DrawFn) -> Scenario:
+def scenarios(draw: st.DrawFn) -> SandboxSetup:
     """2-3 robots with capabilities, 1-3 tasks (hard deps on earlier ones), a cost table,
     task switching on or off."""
     n_robots = draw(st.integers(2, 3))
@@ -54,7 +54,7 @@ def scenarios(draw: st.DrawFn) -> Scenario:
     untraversable = draw(st.sets(st.sampled_from([t.id for t in tasks]), max_size=1))
     work = draw(st.integers(1, 12))
     switching = draw(st.sampled_from([None, 0.0]))  # task switching (RobotTakeOverTask)
-    return Scenario(robots, tuple(tasks), costs, frozenset(untraversable), work, switching)
+    return SandboxSetup(robots, tuple(tasks), costs, frozenset(untraversable), work, switching)
 
 
 INDEX = st.integers(0, 50)
@@ -75,7 +75,7 @@ STEP = st.one_of(
 
 
 @st.composite
-def schedules(draw: st.DrawFn, scenario: st.SearchStrategy[Scenario] | None = None) -> Schedule:
+def schedules(draw: st.DrawFn, scenario: st.SearchStrategy[SandboxSetup] | None = None) -> Schedule:
     """A scenario (drawn by `scenarios` unless given) and up to 60 adversary steps."""
     chosen = scenarios() if scenario is None else scenario
     return Schedule(draw(chosen), draw(st.lists(STEP, max_size=60)))

@@ -14,10 +14,10 @@ from hypothesis import HealthCheck, find, settings
 from hypothesis import strategies as st
 from test_fuzz_protocol import schedules
 
-from demircf.agent import RobotAgent
-from demircf.guards import Guards
-from demircf.messages import Message
-from demircf.schedule import Scenario, Schedule, TaskDef, run
+from demircf.harness.sandbox import SandboxSetup, Schedule, TaskDef, run
+from demircf.runtime.agent import RobotAgent
+from demircf.runtime.guards import Guards
+from demircf.runtime.messages import Message
 
 
 class CostBlindGuards(Guards):
@@ -43,7 +43,7 @@ class CostBlindAgent(RobotAgent):
         return CostBlindGuards(self, task, sender, msg)
 
 
-PAIR = Scenario(
+PAIR = SandboxSetup(
     robots={"R1": ("A",), "R2": ("A",)},
     tasks=(TaskDef(0, ("A",), 1),),
     costs={"R1": {0: 1}, "R2": {0: 2}},

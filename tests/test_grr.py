@@ -9,10 +9,10 @@ from __future__ import annotations
 
 import math
 
-from demircf.agent import RobotAgent, Timing
-from demircf.messages import Message
-from demircf.mission import Mission, Robot, Task
-from generated.messages import MsgType
+from demircf.mission.model import Mission, Robot, Task
+from demircf.runtime.agent import RobotAgent, Timing
+from demircf.runtime.messages import Message
+from generated.message_types import MsgType
 from generated.task_fsm import LocalTaskEvent, TaskState
 
 S = TaskState

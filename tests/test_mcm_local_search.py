@@ -7,7 +7,8 @@ from __future__ import annotations
 from dataclasses import replace
 from pathlib import Path
 
-from sim.faults import Blackout, FaultSchedule
+from demircf.harness.windows import Blackout
+from sim.faults import FaultSchedule
 from sim.runner import Result, run_scenario
 from sim.scenario import Scenario, Thing, load_scenario
 

@@ -7,7 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from demircf.mission import (
+from demircf.mission.files import load_mission
+from demircf.mission.model import (
     START,
     TASK_STATES,
     TERMINAL,
@@ -20,10 +21,9 @@ from demircf.mission import (
     RelInfo,
     Robot,
     Task,
-    World,
+    WorldBounds,
     format_path,
 )
-from demircf.mission_io import load_mission
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples" / "missions"
 
@@ -314,7 +314,7 @@ def test_mission_constructor_reports_every_problem_at_once() -> None:
     tasks = [task(0, "H1", reqcap=("LASER",)), task(1, "H0"), task(1)]
     robots = [robot("R1", "BUMPER"), robot("R1")]
     with pytest.raises(MissionError) as caught:
-        Mission(tasks, robots, ["BUMPER", "LASER"], world=World(5.0, 5.0))
+        Mission(tasks, robots, ["BUMPER", "LASER"], world=WorldBounds(5.0, 5.0))
     assert [format_path(problem.path) for problem in caught.value.problems] == [
         "robots[1].id",
         "tasks[0].reqcap",

@@ -12,19 +12,8 @@ import pytest
 import yaml
 from jsonschema import Draft202012Validator
 
-from demircf.cli import main
-from demircf.mission import (
-    Dependency,
-    DepKind,
-    Mission,
-    MissionError,
-    PrecInfo,
-    RelInfo,
-    Robot,
-    Task,
-    World,
-)
-from demircf.mission_io import (
+from demircf.cli.main import main
+from demircf.mission.files import (
     dump_mission,
     format_of,
     load_mission,
@@ -33,6 +22,17 @@ from demircf.mission_io import (
     mission_to_data,
     parse_mission,
     save_mission,
+)
+from demircf.mission.model import (
+    Dependency,
+    DepKind,
+    Mission,
+    MissionError,
+    PrecInfo,
+    RelInfo,
+    Robot,
+    Task,
+    WorldBounds,
 )
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples" / "missions"
@@ -186,7 +186,7 @@ def test_parsed_mission_equals_one_built_in_code() -> None:
         [Robot("R1", frozenset(), 0.5, (0.0, 0.0))],
         [],
         name="tiny",
-        world=World(5.0, 5.0),
+        world=WorldBounds(5.0, 5.0),
     )
     text = """\
     name: tiny

@@ -11,18 +11,18 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from demircf.network import (
+from demircf.harness.network import (
     DelayCopy,
     DropCopy,
     DuplicateCopy,
     Fault,
     LinkModel,
     Network,
-    Partition,
     RandomSource,
     TraceEvent,
 )
-from demircf.transport import Envelope, Transport
+from demircf.harness.windows import Partition
+from demircf.runtime.transport import Envelope, Transport
 
 ROBOTS = ("R1", "R2", "R3")
 NOISY = LinkModel(loss=0.3, duplication=0.2, delay=0.1, jitter=1.0)
@@ -216,7 +216,7 @@ def test_robots_in_no_group_form_one_group() -> None:
 
 
 def test_partition_groups_must_be_disjoint() -> None:
-    with pytest.raises(ValueError, match="in two groups"):
+    with pytest.raises(ValueError, match="in two partition groups"):
         Partition([{"R1", "R2"}, {"R2"}], 0.0, 1.0)
 
 

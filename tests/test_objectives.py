@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from demircf.objectives import (
+from demircf.planning.objectives import (
     Objective,
     Response,
     near_rough_schedule,

@@ -6,8 +6,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from demircf.mission import DepKind
-from demircf.priority import (
+from demircf.mission.model import DepKind
+from demircf.runtime.priority import (
     DEFAULT_RULE,
     RULES,
     ActivityNetwork,

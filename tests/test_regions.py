@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import math
 
-from demircf.regions import (
+from demircf.planning.regions import (
     REGION_TYPE,
     RegionNames,
     define,

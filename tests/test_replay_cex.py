@@ -11,11 +11,11 @@ from pathlib import Path
 
 import pytest
 
-from demircf.agent import RobotAgent
-from demircf.cex import CexError, model_counterexample, replay
-from demircf.cli import main
-from demircf.schedule import Schedule
-from demircf.schedule import run as run_schedule
+from demircf.cli.main import main
+from demircf.harness.sandbox import Schedule
+from demircf.harness.sandbox import run as run_schedule
+from demircf.runtime.agent import RobotAgent
+from demircf.verify.cex import CexError, model_counterexample, replay
 from generated.task_fsm import LocalTaskEvent, TaskState
 
 pytestmark = pytest.mark.skipif(

@@ -1,18 +1,17 @@
-"""demircf.rough and demircf.anytime: the team plan a robot keeps between decisions
+"""demircf.runtime.rough and demircf.planning.anytime: the team plan a robot keeps between decisions
 (insertion bid rule), and the responses of Algorithms 5 and 6."""
 
 from __future__ import annotations
 
 import random
 
-from demircf.agent import RobotAgent
-from demircf.anytime import AnytimePlan, replan
-from demircf.messages import Message
-from demircf.mission import Mission, RelInfo, Robot, Task
-from demircf.objectives import BidRule, Objective
-from demircf.rough import Point, RoughPlanner
-from demircf.teamplan import team_plan
-from generated.messages import MsgType
+from demircf.mission.model import BidRule, Mission, Objective, Point, RelInfo, Robot, Task
+from demircf.planning.anytime import AnytimePlan, replan
+from demircf.planning.teamplan import team_plan
+from demircf.runtime.agent import RobotAgent
+from demircf.runtime.messages import Message
+from demircf.runtime.rough import RoughPlanner
+from generated.message_types import MsgType
 from generated.task_fsm import TaskState
 
 

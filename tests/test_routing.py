@@ -11,9 +11,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from demircf.cli import main
-from demircf.routing import HEURISTICS, Heuristic, construct_route, improve, route_length
-from demircf.tsplib import load_tsplib
+from demircf.cli.main import main
+from demircf.planning.routing import HEURISTICS, Heuristic, construct_route, improve, route_length
+from demircf.planning.tsplib import load_tsplib
 
 TSPLIB_DIR = Path(__file__).resolve().parents[2] / "shared" / "data" / "tsplib"
 needs_tsplib = pytest.mark.skipif(

@@ -1,8 +1,8 @@
-"""A fault-free schedule achieves every task of a small mission (demircf.schedule)."""
+"""A fault-free schedule achieves every task of a small mission (demircf.harness.sandbox)."""
 
-from demircf.schedule import Scenario, Schedule, TaskDef, run
+from demircf.harness.sandbox import SandboxSetup, Schedule, TaskDef, run
 
-SCENARIO = Scenario(
+SCENARIO = SandboxSetup(
     robots={"R1": ("A",), "R2": ("A",), "R3": ("A",)},
     tasks=(TaskDef(0, ("A",), 1), TaskDef(1, ("A",), 2, (0,)), TaskDef(2, ("A",), 1)),
     costs={"R1": {0: 3, 1: 5, 2: 7}, "R2": {0: 4, 1: 2, 2: 1}, "R3": {0: 1, 1: 9, 2: 6}},

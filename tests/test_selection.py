@@ -1,16 +1,16 @@
-"""DPTSS plugged into the agent (demircf.selection): the beliefs it is given and the
+"""DPTSS plugged into the agent (demircf.runtime.selection): the beliefs it is given and the
 mapping of its decisions onto the spec's local events (§4.4, §4.7, §6.4)."""
 
 from __future__ import annotations
 
 import math
 
-from demircf.agent import RobotAgent, Timing
-from demircf.dptss import Choice
-from demircf.messages import Message
-from demircf.mission import Dependency, DepKind, Mission, RelInfo, Robot, Task
-from demircf.selection import DptssSelector
-from generated.messages import MsgType
+from demircf.mission.model import Dependency, DepKind, Mission, RelInfo, Robot, Task
+from demircf.runtime.agent import RobotAgent, Timing
+from demircf.runtime.dptss import Choice
+from demircf.runtime.messages import Message
+from demircf.runtime.selection import DptssSelector
+from generated.message_types import MsgType
 from generated.task_fsm import LocalTaskEvent, TaskState
 
 S = TaskState

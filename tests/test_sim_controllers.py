@@ -16,17 +16,16 @@ from sim.controllers import (
     FAILED,
     Carry,
     Controller,
+    ControlOutcome,
     CoverRegion,
     Drop,
     GoTo,
-    Outcome,
     PickUp,
-    PushBox,
     SpiralSearch,
     Status,
-    box_depth,
     lawnmower,
 )
+from sim.pushing import PushBox, box_depth
 from sim.world import World
 
 RADIUS = 0.07
@@ -39,12 +38,12 @@ def robot(world: World, id: str, pos: tuple[float, float], *caps: str) -> None:
 
 def run(world: World, controllers: dict[str, Controller], limit: float) -> dict[str, Status]:
     """Step every controller until none is running or `limit` simulated seconds pass."""
-    status = {id: Status(Outcome.RUNNING) for id in controllers}
+    status = {id: Status(ControlOutcome.RUNNING) for id in controllers}
     while world.time < limit:
         for id, controller in controllers.items():
-            if status[id].outcome is Outcome.RUNNING:
+            if status[id].outcome is ControlOutcome.RUNNING:
                 status[id] = controller.step(world)
-        if all(s.outcome is not Outcome.RUNNING for s in status.values()):
+        if all(s.outcome is not ControlOutcome.RUNNING for s in status.values()):
             break
         world.step()
     return status
@@ -103,7 +102,7 @@ def test_two_robots_push_the_heavy_box_to_its_goal() -> None:
 def test_one_robot_alone_cannot_push_the_heavy_box() -> None:
     world, controllers = heavy_box_world(1)
     status = run(world, controllers, 20.0)
-    assert status["r0"].outcome is Outcome.RUNNING
+    assert status["r0"].outcome is ControlOutcome.RUNNING
     assert math.dist(world.position("box"), (2.0, 2.5)) < 0.02
     assert controllers["r0"].pushing  # type: ignore[attr-defined]
 
@@ -152,7 +151,7 @@ def test_the_spiral_grows_as_a_plus_b_theta_and_stops_at_the_deadline() -> None:
     robot(world, "r", (5.2, 5.0))
     search = SpiralSearch("r", (5.0, 5.0), a=0.2, b=0.1, deadline=30.0)
     samples = []
-    while (status := search.step(world)).outcome is Outcome.RUNNING:
+    while (status := search.step(world)).outcome is ControlOutcome.RUNNING:
         world.step()
         samples.append((search.theta, math.dist(world.position("r"), (5.0, 5.0))))
     assert status == FAILED("deadline")

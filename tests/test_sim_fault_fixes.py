@@ -7,11 +7,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from demircf.agent import RobotAgent, Timing
-from demircf.mission import Mission, Robot, Task
-from generated.messages import MsgType
+from demircf.mission.model import Mission, Robot, Task
+from demircf.runtime.agent import RobotAgent, Timing
+from generated.message_types import MsgType
 from generated.task_fsm import LocalTaskEvent, TaskState
-from sim.controllers import GoTo, Outcome
+from sim.controllers import ControlOutcome, GoTo
 from sim.outputs import Overrides, prepare
 from sim.runner import run_scenario
 from sim.world import World
@@ -68,10 +68,10 @@ def test_a_goal_under_a_crashed_robot_is_unreachable_not_stalled() -> None:
     world.robot_crash("dead")
     go = GoTo("r", (1.0, 1.0))
     status = go.step(world)
-    while status.outcome is Outcome.RUNNING and world.time < 60.0:
+    while status.outcome is ControlOutcome.RUNNING and world.time < 60.0:
         world.step()
         status = go.step(world)
-    assert status.outcome is Outcome.FAILED and status.reason == "unreachable"
+    assert status.outcome is ControlOutcome.FAILED and status.reason == "unreachable"
 
 
 def test_a_mission_feasible_once_a_robot_arrives_runs_with_a_warning() -> None:

@@ -8,7 +8,7 @@ import math
 import pytest
 
 from sim.bodies import GRAVITY, GROUND_FRICTION
-from sim.perception import CONTACT, DIVER, Perception
+from sim.perception import CONTACT, DIVER, RobotSensors
 from sim.world import World
 
 MAX_FORCE = 2.0
@@ -166,7 +166,7 @@ def test_sonar_detects_contacts_and_the_camera_identifies_them() -> None:
     world.add_mine("clutter", (10.0, 25.0), "mine_like")
     world.add_mine("far", (100.0, 100.0))
     world.add_diver("diver", [(10.0, 20.0)], speed=0.0)
-    sensing = Perception(world)
+    sensing = RobotSensors(world)
     assert [(d.id, d.kind) for d in sensing.sense("uuv")] == [
         ("near", CONTACT),
         ("clutter", CONTACT),
@@ -183,7 +183,7 @@ def test_noise_is_gaussian_and_seeded() -> None:
     def noisy(seed: int) -> list[tuple[float, float, float]]:
         world = World(seed=seed, size=(10.0, 10.0))
         world.add_robot("r", (5.0, 5.0), frozenset({"CAMERA"}), 0.1, 1.0, 5.0)
-        sensing = Perception(world, sensor_noise=0.1, odometry_noise=0.05)
+        sensing = RobotSensors(world, sensor_noise=0.1, odometry_noise=0.05)
         return [sensing.odometry("r") for _ in range(500)]
 
     poses = noisy(3)
@@ -193,7 +193,7 @@ def test_noise_is_gaussian_and_seeded() -> None:
     spread = math.sqrt(sum((x - mean) ** 2 for x in xs) / len(xs))
     assert mean == pytest.approx(5.0, abs=0.01)
     assert spread == pytest.approx(0.05, rel=0.15)
-    assert Perception(World(seed=0, size=(1.0, 1.0))).sensors["CAMERA"].range == 20.0
+    assert RobotSensors(World(seed=0, size=(1.0, 1.0))).sensors["CAMERA"].range == 20.0
 
 
 def test_obstacles_must_be_convex_polygons() -> None:

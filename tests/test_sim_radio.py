@@ -8,8 +8,8 @@ from collections.abc import Sequence
 
 import pytest
 
-from demircf.network import Partition
-from sim.radio import Blackout, LossWindow, Radio, RadioConfig
+from demircf.harness.windows import Blackout, LossWindow, Partition
+from sim.radio import Radio, RadioConfig
 
 SPOTS = {"A": (0.0, 0.0), "B": (1.0, 0.0), "C": (5.0, 0.0)}
 
@@ -52,7 +52,7 @@ def test_range_limit_holds() -> None:
 
 def test_partition_and_blackout_block_delivery() -> None:
     cut = Partition([{"A"}, {"B", "C"}], 0.0, 10.0)
-    air = radio(RadioConfig(), partitions=[cut], blackouts=[Blackout(10.0, 20.0, frozenset("C"))])
+    air = radio(RadioConfig(), partitions=[cut], blackouts=[Blackout(("C",), 10.0, 20.0)])
     air.attach("A").broadcast("cut")
     air.advance(10.0)
     air.attach("A").broadcast("dark")
@@ -64,7 +64,7 @@ def test_partition_and_blackout_block_delivery() -> None:
 
 
 def test_loss_window_overrides_the_base_rate() -> None:
-    air = radio(RadioConfig(), losses=[LossWindow(0.0, 5.0, 1.0)])
+    air = radio(RadioConfig(), losses=[LossWindow(1.0, 0.0, 5.0)])
     air.transmit("A", [("B", "lost")])
     air.advance(5.0)
     air.transmit("A", [("B", "kept")])

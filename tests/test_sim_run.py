@@ -7,7 +7,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from demircf.trace import read_trace, table_problems
+from demircf.runtime.trace import read_trace, table_problems
 from sim.outputs import Overrides, prepare, run_to
 
 SCENARIOS = Path(__file__).parent.parent / "scenarios"

@@ -10,12 +10,13 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-from demircf.regions import REGION_BASE, members
-from sim.bodies import Point
-from sim.faults import Blackout, FaultSchedule
+from demircf.harness.windows import Blackout
+from demircf.mission.model import Point
+from demircf.planning.regions import REGION_BASE, members
+from sim.faults import FaultSchedule
 from sim.runner import Result, Run, run_scenario
 from sim.scenario import load_scenario
-from sim.search import interest_points, search_spacing
+from sim.search_grid import interest_points
 
 SCENARIOS = Path(__file__).parent.parent / "scenarios"
 
@@ -226,7 +227,7 @@ def test_homeland_security_search_is_cut_into_one_instance_task_per_auv() -> Non
     (search,) = scenario.mission.tasks
     assert search.type == "SEARCH" and search.reqno == 1
     assert (scenario.radio.baud, scenario.radio.buffer_bytes) == (9600, 1024)  # the thesis's
-    points = set(interest_points(search.relinfo.area, search_spacing(scenario)))
+    points = set(interest_points(search.relinfo.area, scenario.search_spacing()))
     started = [task for r in ("R1", "R2", "R3") for _, task in _controller(result, r, "start")]
     assert search.id not in started and search.id not in result.summary["achievers"]
     first_at, _, parts = watched.cuts()[0]

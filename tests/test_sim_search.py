@@ -5,7 +5,8 @@ from __future__ import annotations
 
 import math
 
-from sim.search import instance_of, interest_points, split
+from sim.search import instance_of, split
+from sim.search_grid import interest_points
 
 SQUARE = ((0.0, 0.0), (60.0, 0.0), (60.0, 40.0), (0.0, 40.0))
 

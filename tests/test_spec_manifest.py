@@ -1,40 +1,39 @@
-"""The check manifest and the runner's logic (scripts/check_models.py), without TLC:
+"""The check manifest and the runner's logic (demircf.verify), without TLC:
 what each job checks, how a mutant edits the spec, and how a run is judged (on
 outputs TLC printed, fixtures/tlc/)."""
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import re
 import shutil
-import sys
 from dataclasses import replace
 from pathlib import Path
 
 import pytest
 
-from demircf.mission import TASK_STATES
-from demircf.tlc import parse_output, tlc_command
-from demircf.tlc_coverage import Coverage, CoverageSetupError, instrument
+from demircf.mission.model import TASK_STATES
+from demircf.verify.check_run import CheckOptions, CheckSetupError, run_check
+from demircf.verify.jobs import prepare, tlc_options
+from demircf.verify.manifest import load_jobs, load_manifest, select_jobs, update_pins
+from demircf.verify.model_cfg import cfg_entries, job_cfg, parse_cfg, render_cfg
+from demircf.verify.spec_coverage import CoverageSetupError, ModelCoverage, instrument
+from demircf.verify.subsumption import budget_misreads
+from demircf.verify.tlc import parse_output, tlc_command
+from demircf.verify.tlc_job import KINDS, ROOT_COVERED, ManifestError, TlcJob
+from demircf.verify.verdicts import failure_details, judge
 
 ROOT = Path(__file__).resolve().parents[1]
 SPEC = ROOT / "spec"
 FIXTURES = Path(__file__).parent / "fixtures" / "tlc"
-spec = importlib.util.spec_from_file_location("check_models", ROOT / "scripts" / "check_models.py")
-assert spec and spec.loader
-check_models = importlib.util.module_from_spec(spec)
-sys.modules["check_models"] = check_models
-spec.loader.exec_module(check_models)
-Job = check_models.Job
 
 
 def manifest() -> dict:
-    return check_models.load_manifest(SPEC / "manifest.json")
+    return load_manifest(SPEC / "manifest.json")
 
 
 def jobs(kind: str) -> list:
-    return [j for j in check_models.load_jobs(manifest()) if j.kind == kind]
+    return [j for j in load_jobs(manifest()) if j.kind == kind]
 
 
 def fixture(name: str, seconds: float = 1.0):
@@ -45,7 +44,7 @@ def fixture(name: str, seconds: float = 1.0):
 
 
 def test_the_manifest_is_valid_and_every_kind_has_jobs() -> None:
-    kinds = {j.kind for j in check_models.load_jobs(manifest())}
+    kinds = {j.kind for j in load_jobs(manifest())}
     assert kinds == {"model", "reach", "mutant", "live"}
 
 
@@ -59,7 +58,7 @@ def test_every_mutant_edit_matches_the_spec_exactly_once() -> None:
 
 def test_every_mutant_names_a_property_its_model_checks() -> None:
     for job in jobs("mutant"):
-        sections = dict(check_models.parse_cfg((SPEC / job.cfg).read_text()))
+        sections = dict(parse_cfg((SPEC / job.cfg).read_text()))
         checked = sections.get("INVARIANTS", []) + sections.get("PROPERTIES", [])
         assert job.expect in checked, job.name
 
@@ -69,10 +68,10 @@ def unkilled(m: dict) -> set[str]:
     `m` violates: a check nothing has been seen to fail may be vacuous."""
     checks = set()
     for cfg in (SPEC / "models").glob("*.cfg"):
-        sections = check_models.parse_cfg(cfg.read_text())
-        checks |= check_models.cfg_entries(sections, "INVARIANTS")
-        checks |= check_models.cfg_entries(sections, "PROPERTIES")
-    jobs_of_m = check_models.load_jobs(m)
+        sections = parse_cfg(cfg.read_text())
+        checks |= cfg_entries(sections, "INVARIANTS")
+        checks |= cfg_entries(sections, "PROPERTIES")
+    jobs_of_m = load_jobs(m)
     checks |= {p for j in jobs_of_m if j.kind == "live" and not j.expect for p in j.properties}
     killed = {j.expect for j in jobs_of_m if j.kind in ("mutant", "live") and j.expect}
     return checks - killed
@@ -90,7 +89,7 @@ def test_a_check_without_its_mutant_is_seen() -> None:
 
 def test_every_predicate_a_job_names_is_defined_in_the_checking_modules() -> None:
     text = "".join(p.read_text() for p in SPEC.glob("*.tla"))
-    for job in check_models.load_jobs(manifest()):
+    for job in load_jobs(manifest()):
         for name in [*(job.invariants or ()), *job.properties, job.constraint]:
             if name:
                 assert f"\n{name} ==" in text, (job.name, name)
@@ -98,9 +97,9 @@ def test_every_predicate_a_job_names_is_defined_in_the_checking_modules() -> Non
 
 def test_a_model_runs_on_its_own_module_and_only_demircf_models_are_covered() -> None:
     """The brigade models check MCDemircfBrigade; coverage counts Demircf's actions."""
-    roots = {j.model: j.root for j in check_models.load_jobs(manifest())}
+    roots = {j.model: j.root for j in load_jobs(manifest())}
     assert roots["brigade_loss"] == "MCDemircfBrigade.tla"
-    assert roots["d_one_task_exhaustive"] == check_models.ROOT_COVERED == "MCDemircf.tla"
+    assert roots["d_one_task_exhaustive"] == ROOT_COVERED == "MCDemircf.tla"
 
 
 def test_every_table_row_starts_in_a_state_the_mission_model_knows() -> None:
@@ -123,21 +122,20 @@ def test_every_table_row_starts_in_a_state_the_mission_model_knows() -> None:
         (lambda m: m["models"][0].update(module="None.tla"), "no file spec/None.tla"),
     ],
 )
-def test_a_bad_manifest_is_a_clear_error(tmp_path: Path, change, says: str, capsys) -> None:
+def test_a_bad_manifest_is_a_clear_error(tmp_path: Path, change, says: str) -> None:
     bad = manifest()
     change(bad)
     path = tmp_path / "manifest.json"
     path.write_text(json.dumps(bad))
-    assert check_models.main(["--manifest", str(path)]) == 1
-    err = capsys.readouterr().err
-    assert err.startswith("error: ") and says in err, err
+    with pytest.raises(CheckSetupError, match=re.escape(says)):
+        run_check(CheckOptions(manifest=path))
 
 
-def test_a_manifest_that_is_not_json_names_the_line(tmp_path: Path, capsys) -> None:
+def test_a_manifest_that_is_not_json_names_the_line(tmp_path: Path) -> None:
     path = tmp_path / "manifest.json"
     path.write_text('{\n  "checker": {\n  oops\n}')
-    assert check_models.main(["--manifest", str(path)]) == 1
-    assert f"{path}:3: not JSON" in capsys.readouterr().err
+    with pytest.raises(CheckSetupError, match=re.escape(f"{path}:3: not JSON")):
+        run_check(CheckOptions(manifest=path))
 
 
 SUBSUMED = {
@@ -184,15 +182,15 @@ def test_a_subsumption_that_does_not_hold_is_a_clear_error(small: str, big: str,
             e.pop("deep", None)
         if e.get("subsumed_by") == small:
             e.pop("subsumed_by")
-    with pytest.raises(check_models.ManifestError, match=re.escape(says)):
-        check_models.load_jobs(bad)
+    with pytest.raises(ManifestError, match=re.escape(says)):
+        load_jobs(bad)
 
 
 def test_a_subsumed_model_must_be_deep() -> None:
     bad = manifest()
     model_entry(bad, "e_pair").pop("deep")
-    with pytest.raises(check_models.ManifestError, match="must be deep"):
-        check_models.load_jobs(bad)
+    with pytest.raises(ManifestError, match="must be deep"):
+        load_jobs(bad)
 
 
 def test_the_fault_budgets_are_read_only_as_budgets() -> None:
@@ -201,7 +199,7 @@ def test_the_fault_budgets_are_read_only_as_budgets() -> None:
     text = "".join(p.read_text() for p in SPEC.glob("*.tla"))
     budgets = set(re.findall(r"\bMax[A-Z]\w*", text))
     assert {"MaxLosses", "MaxCrashes", "MaxTakeovers"} <= budgets
-    assert {b: check_models.budget_misreads(b) for b in budgets} == {b: [] for b in budgets}
+    assert {b: budget_misreads(b) for b in budgets} == {b: [] for b in budgets}
 
 
 @pytest.mark.parametrize(
@@ -220,9 +218,9 @@ def test_a_budget_read_otherwise_is_seen_with_its_line(tmp_path: Path, read: str
     find = "    /\\ msgs' = msgs \\ {m}\n"
     assert spec_text.count(find) == 1
     (tmp_path / "Demircf.tla").write_text(spec_text.replace(find, f"    /\\ msgs' = {read}\n"))
-    found = check_models.budget_misreads("MaxLosses", tmp_path)
+    found = budget_misreads("MaxLosses", tmp_path)
     assert len(found) == 1 and found[0].startswith("spec/Demircf.tla:") and read in found[0]
-    assert check_models.budget_misreads("MaxCrashes", tmp_path) == []
+    assert budget_misreads("MaxCrashes", tmp_path) == []
 
 
 # ---------------------------------------------------------------- preparing a run
@@ -230,7 +228,7 @@ def test_a_budget_read_otherwise_is_seen_with_its_line(tmp_path: Path, read: str
 
 def test_a_mutant_applies_each_edit_exactly_once(tmp_path: Path) -> None:
     job = jobs("mutant")[0]
-    check_models.prepare(job, tmp_path)
+    prepare(job, tmp_path)
     for file, find, new in job.edits:
         text = (tmp_path / file).read_text()
         assert find not in text.replace(new, "") and new in text
@@ -243,27 +241,27 @@ def test_a_mutant_whose_text_is_missing_or_ambiguous_is_a_clear_error(
     tmp_path: Path, find: str
 ) -> None:
     job = replace(jobs("mutant")[0], edits=(("Demircf.tla", find, "x"),))
-    with pytest.raises(check_models.ManifestError, match=r"occurs \d+ times in spec/Demircf"):
-        check_models.prepare(job, tmp_path)
+    with pytest.raises(ManifestError, match=r"occurs \d+ times in spec/Demircf"):
+        prepare(job, tmp_path)
 
 
 def test_the_cfg_sections_survive_a_round_trip() -> None:
     for m in manifest()["models"]:
-        sections = check_models.parse_cfg((SPEC / m["cfg"]).read_text())
-        rendered = check_models.render_cfg(sections)
-        assert check_models.parse_cfg(rendered) == sections
+        sections = parse_cfg((SPEC / m["cfg"]).read_text())
+        rendered = render_cfg(sections)
+        assert parse_cfg(rendered) == sections
         assert dict(sections)["CONSTANTS"], m["name"]
 
 
 def test_a_model_job_keeps_its_cfg() -> None:
     job = jobs("model")[0]
     cfg = (SPEC / job.cfg).read_text()
-    assert check_models.parse_cfg(check_models.job_cfg(job, cfg)) == check_models.parse_cfg(cfg)
+    assert parse_cfg(job_cfg(job, cfg)) == parse_cfg(cfg)
 
 
 def test_a_reachability_job_checks_its_witness_alone_under_its_guide() -> None:
     job = next(j for j in jobs("reach") if j.constraint)
-    sections = check_models.parse_cfg(check_models.job_cfg(job, (SPEC / job.cfg).read_text()))
+    sections = parse_cfg(job_cfg(job, (SPEC / job.cfg).read_text()))
     assert ("INVARIANTS", [job.expect]) in sections
     assert ("CONSTRAINTS", [job.constraint]) in sections
     assert "PROPERTIES" not in dict(sections)
@@ -271,7 +269,7 @@ def test_a_reachability_job_checks_its_witness_alone_under_its_guide() -> None:
 
 def test_a_liveness_job_checks_the_liveness_spec_on_the_model_view() -> None:
     job = next(j for j in jobs("live") if j.expect is None)
-    sections = dict(check_models.parse_cfg(check_models.job_cfg(job, (SPEC / job.cfg).read_text())))
+    sections = dict(parse_cfg(job_cfg(job, (SPEC / job.cfg).read_text())))
     assert sections["SPECIFICATION"] == ["LivenessSpec"]
     assert sections["PROPERTIES"] == list(job.properties) and len(job.properties) > 1
     assert sections["VIEW"] == ["ModelView"]
@@ -280,12 +278,10 @@ def test_a_liveness_job_checks_the_liveness_spec_on_the_model_view() -> None:
 
 def test_an_unreduced_liveness_job_and_a_symmetric_view_drop_the_view() -> None:
     job = next(j for j in jobs("live") if j.unreduced)
-    assert "VIEW" not in dict(
-        check_models.parse_cfg(check_models.job_cfg(job, (SPEC / job.cfg).read_text()))
-    )
+    assert "VIEW" not in dict(parse_cfg(job_cfg(job, (SPEC / job.cfg).read_text())))
     a2 = replace(job, cfg="models/a2_loss.cfg", unreduced=False)
-    cfg = check_models.job_cfg(a2, (SPEC / a2.cfg).read_text())
-    assert "VIEW" not in dict(check_models.parse_cfg(cfg))
+    cfg = job_cfg(a2, (SPEC / a2.cfg).read_text())
+    assert "VIEW" not in dict(parse_cfg(cfg))
 
 
 def test_a_liveness_mutant_checks_only_the_property_it_must_violate() -> None:
@@ -297,9 +293,9 @@ def test_a_liveness_mutant_checks_only_the_property_it_must_violate() -> None:
 def test_a_liveness_proof_checks_at_the_end_and_a_liveness_mutant_every_two_seconds() -> None:
     proof = next(j for j in jobs("live") if j.expect is None)
     mutant = next(j for j in jobs("live") if j.expect is not None)
-    assert check_models.tlc_options(proof) == (("-lncheck", "final"), None)
-    assert check_models.tlc_options(mutant) == ((), {"tlc2.TLC.progressInterval": "2"})
-    assert check_models.tlc_options(jobs("model")[0]) == ((), None)
+    assert tlc_options(proof) == (("-lncheck", "final"), None)
+    assert tlc_options(mutant) == ((), {"tlc2.TLC.progressInterval": "2"})
+    assert tlc_options(jobs("model")[0]) == ((), None)
     command = tlc_command(
         "java",
         Path("tla2tools.jar"),
@@ -320,40 +316,38 @@ def test_a_liveness_proof_checks_at_the_end_and_a_liveness_mutant_every_two_seco
 
 
 def test_a_constraint_joins_the_cfgs_own() -> None:
-    job = Job("reach", "x", "m", "c.cfg", 1.0, invariants=("NeverX",), constraint="GuideY")
+    job = TlcJob("reach", "x", "m", "c.cfg", 1.0, invariants=("NeverX",), constraint="GuideY")
     cfg = "INIT Init\nNEXT Next\nCONSTRAINT Own\nINVARIANT TypeOK\n"
-    assert ("CONSTRAINTS", ["Own", "GuideY"]) in check_models.parse_cfg(
-        check_models.job_cfg(job, cfg)
-    )
+    assert ("CONSTRAINTS", ["Own", "GuideY"]) in parse_cfg(job_cfg(job, cfg))
 
 
 # ---------------------------------------------------------------- judging a run
 
-MODEL = Job("model", "toy", "toy", "toy.cfg", 60.0, pin_states=5, pin_depth=5)
+MODEL = TlcJob("model", "toy", "toy", "toy.cfg", 60.0, pin_states=5, pin_depth=5)
 
 
 def test_an_exhaustive_run_that_holds_with_its_pins_passes() -> None:
-    assert check_models.judge(MODEL, fixture("toy_ok.txt")) == (True, "exhaustive, holds")
+    assert judge(MODEL, fixture("toy_ok.txt")) == (True, "exhaustive, holds")
 
 
 def test_a_run_stopped_by_the_time_limit_fails_although_no_error_was_found() -> None:
-    ok, verdict = check_models.judge(MODEL, fixture("c_stopped_by_time_limit.txt"))
+    ok, verdict = judge(MODEL, fixture("c_stopped_by_time_limit.txt"))
     assert not ok and verdict.startswith("stopped by the time limit (60 s)")
     assert "4,616 states left on queue" in verdict
 
 
 def test_a_changed_state_space_fails_against_its_pin() -> None:
-    ok, verdict = check_models.judge(replace(MODEL, pin_states=4539), fixture("toy_ok.txt"))
+    ok, verdict = judge(replace(MODEL, pin_states=4539), fixture("toy_ok.txt"))
     assert (ok, verdict) == (False, "state space changed: pinned 4,539, now 5 distinct states")
-    ok, verdict = check_models.judge(replace(MODEL, pin_depth=30), fixture("toy_ok.txt"))
+    ok, verdict = judge(replace(MODEL, pin_depth=30), fixture("toy_ok.txt"))
     assert (ok, verdict) == (False, "state space changed: pinned depth 30, now 5")
     unpinned = replace(MODEL, pin_states=None, pin_depth=None)
-    assert check_models.judge(unpinned, fixture("toy_ok.txt"))[0]
+    assert judge(unpinned, fixture("toy_ok.txt"))[0]
 
 
 @pytest.mark.parametrize("name", ["toy_inv.txt", "toy_act.txt", "toy_temp.txt"])
 def test_a_model_with_a_violation_fails(name: str) -> None:
-    ok, verdict = check_models.judge(MODEL, fixture(name))
+    ok, verdict = judge(MODEL, fixture(name))
     assert not ok and verdict.startswith("violates ")
 
 
@@ -362,29 +356,31 @@ def test_a_model_with_a_violation_fails(name: str) -> None:
     [("toy_inv.txt", "Small"), ("toy_act.txt", "Monotone"), ("toy_temp.txt", "ReachesFour")],
 )
 def test_a_mutant_must_violate_exactly_the_property_it_names(name: str, prop: str) -> None:
-    mutant = Job("mutant", "m", "toy", "toy.cfg", 60.0, expect=prop)
-    assert check_models.judge(mutant, fixture(name))[0]
+    mutant = TlcJob("mutant", "m", "toy", "toy.cfg", 60.0, expect=prop)
+    assert judge(mutant, fixture(name))[0]
     other = replace(mutant, expect="TypeOK")
-    assert check_models.judge(other, fixture(name)) == (
+    assert judge(other, fixture(name)) == (
         False,
         f"violates {prop}, expected a violation of TypeOK",
     )
 
 
 def test_a_mutant_that_survives_or_times_out_fails() -> None:
-    mutant = Job("mutant", "m", "toy", "toy.cfg", 60.0, expect="Small")
-    assert check_models.judge(mutant, fixture("toy_ok.txt")) == (
+    mutant = TlcJob("mutant", "m", "toy", "toy.cfg", 60.0, expect="Small")
+    assert judge(mutant, fixture("toy_ok.txt")) == (
         False,
         "survived: exhaustive, and Small holds",
     )
-    ok, verdict = check_models.judge(mutant, fixture("c_stopped_by_time_limit.txt"))
+    ok, verdict = judge(mutant, fixture("c_stopped_by_time_limit.txt"))
     assert not ok and "before a violation" in verdict
 
 
 def test_a_reachability_witness_must_be_violated() -> None:
-    reach = Job("reach", "toy:Small", "toy", "toy.cfg", 60.0, invariants=("Small",), expect="Small")
-    assert check_models.judge(reach, fixture("toy_inv.txt"))[0]
-    assert check_models.judge(reach, fixture("toy_ok.txt")) == (
+    reach = TlcJob(
+        "reach", "toy:Small", "toy", "toy.cfg", 60.0, invariants=("Small",), expect="Small"
+    )
+    assert judge(reach, fixture("toy_inv.txt"))[0]
+    assert judge(reach, fixture("toy_ok.txt")) == (
         False,
         "Small holds on every state: the goal is unreachable",
     )
@@ -394,10 +390,10 @@ def test_an_unnamed_temporal_violation_is_named_by_the_one_property_checked() ->
     text = "Error: Temporal properties were violated.\n"
     text += "9 states generated, 7 distinct states found, 0 states left on queue.\n"
     res = parse_output(text, 1.0, False)
-    live = Job("live", "l", "toy", "toy.cfg", 60.0, properties=("P",), expect="P")
-    assert check_models.judge(live, res) == (True, "violates P, as expected")
-    both = Job("live", "l", "toy", "toy.cfg", 60.0, properties=("P", "Q"))
-    assert check_models.judge(both, res) == (False, "violates P or Q")
+    live = TlcJob("live", "l", "toy", "toy.cfg", 60.0, properties=("P",), expect="P")
+    assert judge(live, res) == (True, "violates P, as expected")
+    both = TlcJob("live", "l", "toy", "toy.cfg", 60.0, properties=("P", "Q"))
+    assert judge(both, res) == (False, "violates P or Q")
 
 
 def test_update_pins_rewrites_the_pins_of_exhaustive_runs(tmp_path: Path) -> None:
@@ -405,7 +401,7 @@ def test_update_pins_rewrites_the_pins_of_exhaustive_runs(tmp_path: Path) -> Non
     m["liveness"] = [{"name": "l", "model": "toy", "properties": ["P"], "description": "x"}]
     path = tmp_path / "manifest.json"
     results = {("model", "toy"): fixture("toy_ok.txt"), ("live", "l"): fixture("toy_ok.txt")}
-    assert check_models.update_pins(path, m, results) == 2
+    assert update_pins(path, m, results) == 2
     written = json.loads(path.read_text())
     assert written["models"][0] == {
         "name": "toy",
@@ -415,14 +411,14 @@ def test_update_pins_rewrites_the_pins_of_exhaustive_runs(tmp_path: Path) -> Non
     }
     assert written["liveness"][0]["distinct_states"] == 5
     stopped = {("model", "toy"): fixture("c_stopped_by_time_limit.txt")}
-    assert check_models.update_pins(path, written, stopped) == 0
+    assert update_pins(path, written, stopped) == 0
 
 
 # ---------------------------------------------------------------- coverage
 
 
 def test_coverage_fails_on_what_is_unreached_and_not_excused() -> None:
-    cov = Coverage(actions={"A", "B", "C"}, table={"s/e/g", "s/f/g"})
+    cov = ModelCoverage(actions={"A", "B", "C"}, table={"s/e/g", "s/f/g"})
     res = parse_output('"DEMIRCF_ACTION A"\n"DEMIRCF_ROW s/e/g"\n', 1.0, False)
     cov.add(res)
     assert cov.summary().startswith("row coverage: 1/2 rows of TaskTransitions taken (50.0%)")
@@ -455,7 +451,7 @@ def test_instrumenting_marks_each_action_and_the_row_choice(tmp_path: Path) -> N
 
 
 def test_a_counterexample_is_shown_by_its_error_and_last_two_states() -> None:
-    details = check_models.failure_details(fixture("toy_inv.txt"))
+    details = failure_details(fixture("toy_inv.txt"))
     assert details[:2] == [
         "Error: Invariant Small is violated.",
         "... the trace has 4 states; the last:",
@@ -465,12 +461,12 @@ def test_a_counterexample_is_shown_by_its_error_and_last_two_states() -> None:
 
 
 def test_deep_jobs_run_only_with_deep_or_by_exact_name() -> None:
-    jobs = check_models.load_jobs(manifest())
+    jobs = load_jobs(manifest())
     deep = {j.name for j in jobs if j.deep}
     assert deep, "the manifest marks some jobs deep"
-    kinds = set(check_models.KINDS)
-    default = {j.name for j in check_models.select_jobs(jobs, kinds, [], [], False)}
+    kinds = set(KINDS)
+    default = {j.name for j in select_jobs(jobs, kinds, [], [], False)}
     assert default and not default & deep
-    assert {j.name for j in check_models.select_jobs(jobs, kinds, [], [], True)} >= deep
+    assert {j.name for j in select_jobs(jobs, kinds, [], [], True)} >= deep
     one = sorted(deep)[0]
-    assert [j.name for j in check_models.select_jobs(jobs, kinds, [], [one], False)] == [one]
+    assert [j.name for j in select_jobs(jobs, kinds, [], [one], False)] == [one]

@@ -5,24 +5,17 @@ between those two classes the same way from every state of a class."""
 
 from __future__ import annotations
 
-import importlib.util
 import re
-import sys
 from pathlib import Path
 
 import pytest
 
+from demircf.verify.model_cfg import cfg_entries, parse_cfg
+from demircf.verify.subsumption import tla_code
 from generated import robot_fsm
 
 ROOT = Path(__file__).resolve().parents[1]
 SPEC = ROOT / "spec"
-_loader = importlib.util.spec_from_file_location(
-    "check_models", ROOT / "scripts" / "check_models.py"
-)
-assert _loader and _loader.loader
-check_models = importlib.util.module_from_spec(_loader)
-sys.modules["check_models"] = check_models  # the dataclasses of the script need it
-_loader.loader.exec_module(check_models)
 FAILED = robot_fsm.RobotState("failed")
 
 # A read of rstate that sees only failed-or-not, or an update through RobotStep.
@@ -34,7 +27,7 @@ UPDATE = re.compile(rf"rstate' = \[rstate EXCEPT !{INDEX}{INDEX} = RobotStep\(@,
 def uses_of_rstate(text: str) -> list[tuple[int, str]]:
     """Each line that mentions rstate outside a comment, with its number."""
     found = []
-    for number, code in enumerate(check_models.tla_code(text).splitlines(), 1):
+    for number, code in enumerate(tla_code(text).splitlines(), 1):
         if "rstate" in code:
             found.append((number, code))
     return found
@@ -47,7 +40,7 @@ def reads_only_failed_or_not(code: str) -> bool:
     return not re.search(r"rstate'?\s*\[", rest)
 
 
-@pytest.mark.parametrize("module", ["Demircf.tla", "MCDemircf.tla"])
+@pytest.mark.parametrize("module", ["Demircf.tla", "DemircfProperties.tla", "MCDemircf.tla"])
 def test_the_protocol_reads_a_robot_model_only_as_failed_or_not(module: str) -> None:
     bad = [
         f"spec/{module}:{n}: {code.strip()}"
@@ -93,7 +86,7 @@ Definitions = dict[str, tuple[list[str], str]]
 def definitions(text: str) -> Definitions:
     """Each definition before `Next ==` (the actions and their helpers): its parameters
     and its body, comments stripped."""
-    code = check_models.tla_code(text)
+    code = tla_code(text)
     code = code[: code.index("\nNext ==")]
     found = list(DEFINITION.finditer(code))
     ends = [m.start() for m in found[1:]] + [len(code)]
@@ -197,11 +190,9 @@ FREEZE_SAFE = {
 
 def cfg_checks(text: str) -> tuple[str | None, set[str]]:
     """The VIEW of a cfg and the names under its INVARIANTS and PROPERTIES."""
-    sections = check_models.parse_cfg(text)
-    view = check_models.cfg_entries(sections, "VIEW")
-    names = check_models.cfg_entries(sections, "INVARIANTS") | check_models.cfg_entries(
-        sections, "PROPERTIES"
-    )
+    sections = parse_cfg(text)
+    view = cfg_entries(sections, "VIEW")
+    names = cfg_entries(sections, "INVARIANTS") | cfg_entries(sections, "PROPERTIES")
     return (min(view) if view else None), names
 
 

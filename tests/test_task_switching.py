@@ -2,7 +2,7 @@
 single-robot task that a costlier robot executes, and the holder yields to its EXECUTING
 (Table 4.4, RivalCheaper).
 
-The runs are real agents in the fuzzing sandbox (`demircf.schedule`); the one where the
+The runs are real agents in the fuzzing sandbox (`demircf.harness.sandbox`); the one where the
 cheaper robot's bid is lost, so that the costlier one wins and executes, is checked
 against the spec by TLC, and so is a mutant that takes tasks over from cheaper holders.
 """
@@ -15,12 +15,12 @@ from pathlib import Path
 
 import pytest
 
-from demircf.agent import RobotAgent
-from demircf.mission import MissionError
-from demircf.schedule import Sandbox, Scenario, TaskDef
-from demircf.trace import TraceRecorder, header, write_trace
-from demircf.tracecheck import check_trace
-from generated.messages import MsgType
+from demircf.harness.sandbox import Sandbox, SandboxSetup, TaskDef
+from demircf.mission.model import MissionError
+from demircf.runtime.agent import RobotAgent
+from demircf.runtime.trace import TraceRecorder, header, write_trace
+from demircf.verify.tracecheck import check_trace
+from generated.message_types import MsgType
 from generated.task_fsm import LocalTaskEvent, TaskState
 
 S = TaskState
@@ -29,9 +29,9 @@ needs_tlc = pytest.mark.skipif(
 )
 
 
-def scenario(switching: float | None, r2_cost: int = 1) -> Scenario:
+def scenario(switching: float | None, r2_cost: int = 1) -> SandboxSetup:
     """Model d of the spec: two robots, one task, R2 the cheaper unless told."""
-    return Scenario(
+    return SandboxSetup(
         robots={"R1": ("A",), "R2": ("A",)},
         tasks=(TaskDef(0, ("A",)),),
         costs={"R1": {0: 4}, "R2": {0: r2_cost}},

@@ -1,4 +1,4 @@
-"""The headless team runner (demircf.team): missions end, and runs are deterministic."""
+"""The headless team runner (demircf.harness.team): missions end, and runs are deterministic."""
 
 from __future__ import annotations
 
@@ -6,14 +6,13 @@ from pathlib import Path
 
 import pytest
 
-from demircf.agent import RobotAgent
-from demircf.mission import Mission, RelInfo, Robot, Task
-from demircf.mission_io import load_mission
-from demircf.network import LinkModel
-from demircf.priority import RULES, Rule
-from demircf.rough import BidRule
-from demircf.standin import StandIn
-from demircf.team import run_team
+from demircf.harness.network import LinkModel
+from demircf.harness.standin import StandIn
+from demircf.harness.team import run_team
+from demircf.mission.files import load_mission
+from demircf.mission.model import BidRule, Mission, RelInfo, Robot, Task
+from demircf.runtime.agent import RobotAgent
+from demircf.runtime.priority import RULES, Rule
 from generated.task_fsm import TaskState
 
 MISSIONS = Path(__file__).parent.parent / "examples" / "missions"

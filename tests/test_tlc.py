@@ -1,4 +1,4 @@
-"""Reading TLC's and SANY's reports (demircf/tlc.py), on outputs TLC printed.
+"""Reading TLC's and SANY's reports (demircf/verify/tlc.py), on outputs TLC printed.
 
 The fixtures in fixtures/tlc/ are real TLC 1.8.0 outputs (from "Starting..." on): a toy
 spec whose invariant, action property and temporal property fail or hold; model c
@@ -7,17 +7,17 @@ stopped by its time limit; model d with ``-coverage``.
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import shutil
-import sys
 from pathlib import Path
 
 import pytest
 
-from demircf.tlc import parse_coverage, parse_output, run_sany, run_tlc
-from demircf.tlc_coverage import list_actions
-from demircf.tracecheck import copy_spec
+from demircf.verify.jobs import prepare
+from demircf.verify.manifest import load_jobs
+from demircf.verify.spec_coverage import list_actions
+from demircf.verify.tlc import parse_coverage, parse_output, run_sany, run_tlc
+from demircf.verify.tracecheck import copy_spec
 from generated import task_fsm
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -99,7 +99,7 @@ def test_coverage_marks_are_read() -> None:
 
 @pytest.mark.parametrize("module", sorted(p.name for p in (ROOT / "spec").glob("*.tla")))
 def test_sany_parses_every_module_of_the_spec(tlc: Path, module: str, tmp_path: Path) -> None:
-    copy_spec(tmp_path, ROOT / "spec")  # with TraceDemircf's derived core module
+    copy_spec(tmp_path, ROOT / "spec")
     assert run_sany(tmp_path / module) == []
 
 
@@ -161,22 +161,17 @@ def test_the_coverage_marks_agree_with_tlc_coverage_on_the_smallest_model(
 ) -> None:
     """The actions the instrumented copy records as taken are exactly those TLC's own
     ``-coverage`` counts as enabled, and every recorded row is a row of the table."""
-    spec = importlib.util.spec_from_file_location("cm", ROOT / "scripts" / "check_models.py")
-    assert spec and spec.loader
-    cm = importlib.util.module_from_spec(spec)
-    sys.modules["cm"] = cm
-    spec.loader.exec_module(cm)
     manifest = json.loads((ROOT / "spec" / "manifest.json").read_text())
     pinned = [m for m in manifest["models"] if "distinct_states" in m]
     model = min(pinned, key=lambda m: m["distinct_states"])
-    job = next(j for j in cm.load_jobs(manifest) if j.kind == "model" and j.name == model["name"])
+    job = next(j for j in load_jobs(manifest) if j.kind == "model" and j.name == model["name"])
     actions = list_actions(ROOT / "spec", job.root, (ROOT / "spec" / job.cfg).read_text())
     assert {"RobotReceive", "RobotSelectTask", "RobotCrash"} <= actions
     marked_dir, plain_dir = tmp_path / "marked", tmp_path / "plain"
     marked_dir.mkdir()
     plain_dir.mkdir()
-    marked = run_tlc(marked_dir / job.root, cm.prepare(job, marked_dir, actions=actions))
-    plain = run_tlc(plain_dir / job.root, cm.prepare(job, plain_dir), coverage=True)
+    marked = run_tlc(marked_dir / job.root, prepare(job, marked_dir, actions=actions))
+    plain = run_tlc(plain_dir / job.root, prepare(job, plain_dir), coverage=True)
     assert marked.exhaustive and plain.exhaustive and marked.distinct == plain.distinct
     assert set(plain.coverage) == actions
     assert marked.actions == {a for a, n in plain.coverage.items() if n > 0}

@@ -14,15 +14,16 @@ from pathlib import Path
 
 import pytest
 
-from demircf import tracecheck
-from demircf.agent import RobotAgent
-from demircf.cli import main
-from demircf.messages import Message
-from demircf.schedule import Sandbox, Scenario, Schedule, TaskDef, run
-from demircf.tlc import TlcResult
-from demircf.trace import TraceRecorder, header, read_trace, write_trace
-from demircf.tracecheck import CheckResult, check_trace, derive_core
-from generated.messages import MsgType
+from demircf.cli.main import main
+from demircf.harness.sandbox import Sandbox, SandboxSetup, Schedule, TaskDef, run
+from demircf.runtime import operators
+from demircf.runtime.agent import RobotAgent
+from demircf.runtime.messages import Message
+from demircf.runtime.trace import TraceRecorder, header, read_trace, write_trace
+from demircf.verify import tracecheck
+from demircf.verify.tlc import TlcResult
+from demircf.verify.tracecheck import CheckResult, cfg_text, check_trace, constants
+from generated.message_types import MsgType
 from generated.task_fsm import LocalTaskEvent, TaskState
 
 CORPUS = Path(__file__).parent / "corpus"
@@ -36,11 +37,14 @@ def _tlc_available() -> bool:
 needs_tlc = pytest.mark.skipif(not _tlc_available(), reason="TLC: set TLA2TOOLS_JAR")
 
 
-def test_the_core_turns_cost_into_a_variable() -> None:
-    core = derive_core((SPEC / "Demircf.tla").read_text())
-    assert "MODULE TraceDemircfCore" in core and "\nVARIABLE Cost\n" in core
-    assert "CostAssumption" not in core and "    Cost," not in core
-    assert "Cost[x][t] <= Cost[y][t]" in core
+def test_the_trace_spec_passes_on_every_constant_of_demircf_but_cost() -> None:
+    """TraceDemircf instantiates Demircf with Cost the line's table (Core); the cfg sets
+    every other constant, which TraceDemircf passes on by name."""
+    passed = constants((SPEC / "TraceDemircf.tla").read_text())
+    assert set(passed) == set(constants((SPEC / "Demircf.tla").read_text())) - {"Cost"}
+    cfg = cfg_text(passed)
+    assert all(f"\n    {name} " in cfg for name in passed) and "Cost" not in cfg
+    assert "Core(c) == INSTANCE Demircf WITH Cost <- c" in (SPEC / "TraceDemircf.tla").read_text()
 
 
 # ---- mutants: each is the real agent with one defect ----
@@ -53,13 +57,6 @@ class SkipsWarningWhenAchieved(RobotAgent):
         if msg.type is MsgType.WARNING and self.tasks[msg.task].state is TaskState.ACHIEVED:
             return
         super()._emit(msg)
-
-
-class AwardsSuspectedBidder(RobotAgent):
-    """Closes its auction over every bid, also those of robots it believes failed."""
-
-    def _live_bids(self) -> frozenset[str]:
-        return self.book.bids
 
 
 class StartsBeforeSync(RobotAgent):
@@ -76,7 +73,7 @@ class StartsBeforeSync(RobotAgent):
 def _achieved_then_announced(agent: type[RobotAgent], path: Path) -> None:
     """R1 achieves t0 while every copy it sends is lost; then R2, which never heard,
     announces t0 and R1 receives the AUCTION (Table 4.4: it must answer WARNING)."""
-    scenario = Scenario(
+    scenario = SandboxSetup(
         robots={"R1": ("A",), "R2": ("A",)},
         tasks=(TaskDef(0, ("A",)),),
         costs={"R1": {0: 1}, "R2": {0: 2}},
@@ -147,9 +144,13 @@ def test_closing_over_live_bids_only_is_a_behaviour_of_the_spec(tmp_path: Path) 
 
 
 @needs_tlc
-def test_awarding_a_suspected_bidder_is_rejected(tmp_path: Path) -> None:
+def test_awarding_a_suspected_bidder_is_rejected(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # The seeded bug: LiveBids over every recorded bid, those of robots believed failed too.
+    monkeypatch.setattr(operators, "live_bids", lambda r: frozenset(r.bids))
     path = tmp_path / "trace.jsonl"
-    _suspected_bidder(AwardsSuspectedBidder, path)
+    _suspected_bidder(RobotAgent, path)
     record = _rejected_at(check_trace(path), path)
     assert record["action"] == "RobotCloseAuction"
 
@@ -217,7 +218,7 @@ def test_check_trace_names_a_bad_file(tmp_path: Path, capsys: pytest.CaptureFixt
 def _stale_bid_run(path: Path) -> RobotAgent:
     """R1 auctions t0 and R2's BID is held back; the auction fails, R1 announces t0
     again, and the old BID arrives in the new auction."""
-    scenario = Scenario(
+    scenario = SandboxSetup(
         robots={"R1": ("A",), "R2": ("A",)},
         tasks=(TaskDef(0, ("A",), reqno=2),),
         costs={"R1": {0: 1}, "R2": {0: 2}},

@@ -9,8 +9,8 @@ from pathlib import Path
 
 import pytest
 
-from bench.trace_validation import CI_SCENARIOS, SCENARIOS
-from demircf.tracecheck import CheckResult, check_trace
+from demircf.verify.tracecheck import CheckResult, check_trace
+from sim.catalogue import SCENARIO_FOLDER, TRACE_SCENARIOS
 from sim.outputs import Overrides, prepare, run_to
 
 pytestmark = pytest.mark.skipif(
@@ -36,9 +36,9 @@ def assert_one_behaviour(result: CheckResult) -> None:
     )
 
 
-@pytest.mark.parametrize("name", CI_SCENARIOS)
+@pytest.mark.parametrize("name", TRACE_SCENARIOS)
 def test_ci_scenario_trace_is_a_behaviour_of_the_spec(name: str, tmp_path: Path) -> None:
-    run_to(prepare(SCENARIOS / f"{name}.yaml", Overrides()), 1, tmp_path, render=False)
+    run_to(prepare(SCENARIO_FOLDER / f"{name}.yaml", Overrides()), 1, tmp_path, render=False)
     result = check_trace(tmp_path / "trace.jsonl")
     assert result.ok, result.describe()
     assert_one_behaviour(result)
@@ -50,7 +50,7 @@ def test_ci_scenario_trace_is_a_behaviour_of_the_spec(name: str, tmp_path: Path)
 def test_fault_injected_trace_is_a_behaviour_of_the_spec(
     name: str, seed: int, overrides: Overrides, tmp_path: Path
 ) -> None:
-    run_to(prepare(SCENARIOS / f"{name}.yaml", overrides), seed, tmp_path, render=False)
+    run_to(prepare(SCENARIO_FOLDER / f"{name}.yaml", overrides), seed, tmp_path, render=False)
     result = check_trace(tmp_path / "trace.jsonl")
     assert result.ok, result.describe()
     assert_one_behaviour(result)
@@ -60,7 +60,7 @@ def test_fault_injected_trace_is_a_behaviour_of_the_spec(
 def test_a_run_with_task_switching_is_a_behaviour_of_the_spec(name: str, tmp_path: Path) -> None:
     """Task switching (§4.4) in the simulator: at seed 1 a robot takes a task over on
     each of these, and the holder yields to it, as `RobotTakeOverTask` says."""
-    scenario = prepare(SCENARIOS / f"{name}.yaml", Overrides(task_switching=0.2))
+    scenario = prepare(SCENARIO_FOLDER / f"{name}.yaml", Overrides(task_switching=0.2))
     result = run_to(scenario, 1, tmp_path, render=False)
     assert result.summary["completed"]
     assert any(line["action"] == "RobotTakeOverTask" for line in result.lines)

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from demircf.tsplib import TsplibError, load_tsplib, parse_tsplib
+from demircf.planning.tsplib import TsplibError, load_tsplib, parse_tsplib
 
 TSPLIB_DIR = Path(__file__).resolve().parents[2] / "shared" / "data" / "tsplib"
 

@@ -1,0 +1,324 @@
+"""``trace.jsonl``: a run as the spec actions its agents took (docs/trace-format.md).
+
+`TraceRecorder` listens to the transition hook of every agent (`demircf.runtime.hooks`) and
+keeps one line per spec action: the action and its robot, the copy it handled, its
+task-model and robot-model steps, the copies it sent, the order of the robots' costs
+it read, and the robot's own sets after it. The harness adds the crashes. `write`
+puts a header first (the team, the mission and the constants `spec/TraceDemircf.tla`
+instantiates `Demircf` with) and annotates the copies: which ones were never
+delivered (``lost``) and which deliveries leave a copy in flight for a second one
+(``dup``), so that the trace spec need not search for them. Everything is keyed with
+the spec's names: a task ``7`` is ``"t7"``, no robot is ``"none"``.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from demircf.mission.model import DepKind, Robot, Task
+from demircf.runtime.hooks import (
+    ActionBegun,
+    ActionEnded,
+    CopySent,
+    CostsRead,
+    Hook,
+    RobotStepped,
+    TaskStepped,
+    Transition,
+)
+from demircf.runtime.messages import Message, is_geometry
+from generated.robot_fsm import INITIAL_ROBOT_STATE, ROBOT_TABLE, RobotEvent, RobotState
+from generated.task_fsm import INITIAL_TASK_STATE, TASK_TRANSITIONS
+
+FORMAT_VERSION = 1
+NO_ROBOT = "none"
+NO_ROW = "ignore"
+"""The guard of a step no row applied to (spec `TaskDefault`)."""
+
+Line = dict[str, Any]
+
+
+def task_name(task: int) -> str:
+    """The spec's name of runtime task `task`."""
+    return f"t{task}"
+
+
+def copy_record(msg: Message) -> dict[str, Any]:
+    """The spec's record of a copy (`Msg`): [type, src, dst, task, arg]."""
+    return {
+        "type": str(msg.type),
+        "src": msg.src,
+        "dst": msg.dst,
+        "task": task_name(msg.task),
+        "arg": sorted(msg.arg),
+    }
+
+
+def _key(copy: Mapping[str, Any]) -> str:
+    return json.dumps(copy, sort_keys=True)
+
+
+def cost_order(costs: Mapping[str, float]) -> dict[str, int]:
+    """Ranks 1, 2, ... of the robots by (cost, id): distinct naturals that decide every
+    comparison the guards make as the runtime does (`demircf.runtime.guards.cheaper`)."""
+    ranked = sorted(costs, key=lambda robot: (costs[robot], robot))
+    return {robot: rank for rank, robot in enumerate(ranked, 1)}
+
+
+@dataclass
+class _Open:
+    """A line being built: the action is still running."""
+
+    line: Line
+    costs: dict[str, dict[str, int]] = field(default_factory=dict)
+
+
+class TraceRecorder:
+    """Collects the lines of one run from the hooks of its agents."""
+
+    def __init__(self) -> None:
+        self.lines: list[Line] = []
+        self._open: dict[str, list[_Open]] = {}
+
+    def hook(self, robot: str) -> Hook:
+        """The hook to give `RobotAgent.add_hook` for the agent of `robot`."""
+        stack = self._open.setdefault(robot, [])
+
+        def on(transition: Transition) -> None:
+            self._on(robot, stack, transition)
+
+        return on
+
+    def crash(self, robot: str, now: float) -> None:
+        """`robot` crashed at `now` (spec `RobotCrash`)."""
+        self.lines.append(
+            {
+                "t": round(now, 6),
+                "robot": robot,
+                "action": "RobotCrash",
+                "steps": [],
+                "sent": [],
+                "costs": {},
+            }
+        )
+
+    def _on(self, robot: str, stack: list[_Open], transition: Transition) -> None:
+        match transition:
+            case ActionBegun(name=name, now=now, task=task, other=other, msg=msg):
+                line: Line = {"t": round(now, 6), "robot": robot, "action": name}
+                if task is not None:
+                    line["task"] = task_name(task)
+                if other is not None:
+                    line["other"] = other
+                if msg is not None:
+                    line["msg"] = copy_record(msg)
+                line.update(steps=[], heard=[], sent=[])
+                stack.append(_Open(line))
+            case ActionEnded(bids=bids, coal=coal, synced=synced):
+                done = stack.pop()
+                done.line["costs"] = done.costs
+                done.line["own"] = {
+                    "bids": sorted(bids),
+                    "coal": sorted(coal),
+                    "synced": sorted(synced),
+                }
+                self.lines.extend(_finish(done.line))
+            case TaskStepped() if stack:
+                top = stack[-1]
+                top.line["steps"].append(
+                    {
+                        "task": task_name(transition.task),
+                        "on": str(transition.event),
+                        "from": str(transition.before),
+                        "guard": transition.guard or NO_ROW,
+                        "to": str(transition.after),
+                        "owner": transition.owner or NO_ROBOT,
+                    }
+                )
+                top.costs[task_name(transition.task)] = cost_order(transition.costs)
+            case RobotStepped() if stack:
+                stack[-1].line["heard"].append(
+                    {
+                        "about": transition.about,
+                        "on": str(transition.event),
+                        "from": str(transition.before),
+                        "to": str(transition.after),
+                    }
+                )
+            case CostsRead(task=task, costs=costs) if stack:
+                stack[-1].costs[task_name(task)] = cost_order(costs)
+            case CopySent(msg=msg) if stack and not is_geometry(msg):
+                stack[-1].line["sent"].append(copy_record(msg))
+            case _:
+                pass
+
+
+_KEYED = frozenset((str(r.from_), str(r.on)) for r in TASK_TRANSITIONS)
+"""The (state, event) pairs the task table has rows for."""
+
+
+def _no_op(line: Line) -> bool:
+    """A receive that did nothing whatever the guards: its (state, event) pair has no
+    row at all, the sender's robot model did not change and nothing was sent."""
+    return (
+        all((s["from"], s["on"]) not in _KEYED for s in line["steps"])
+        and all(h["from"] == h["to"] for h in line["heard"])
+        and not line["sent"]
+    )
+
+
+def _finish(line: Line) -> list[Line]:
+    """The trace lines of a finished action.
+
+    A receive that stepped no task model (a geometry copy, a copy of a task it cannot
+    learn) only refreshed the robot model of its sender: a `Hear` line, kept only when
+    that model changed. A receive that is a no-op whatever the guards (`_no_op`, most
+    of them re-broadcasts of achieved tasks) is not written: its copy counts as lost.
+    """
+    if line["action"] == "RobotReceive":
+        if _no_op(line):
+            return []
+        if not line["steps"]:
+            line["action"] = "Hear"
+    return [line]
+
+
+def header(
+    robots: Iterable[Robot],
+    tasks: Iterable[Task],
+    capabilities: Iterable[str],
+    late: Iterable[str] = (),
+) -> Line:
+    """The constants of the run: the team, the tasks and what `Demircf` needs of them;
+    `late` robots join after the start (the others learn of them when they hear them)."""
+    team = sorted(robots, key=lambda r: r.id)
+    work = sorted(tasks, key=lambda t: t.id)
+    return {
+        "format": "demircf-trace",
+        "version": FORMAT_VERSION,
+        "robots": [r.id for r in team],
+        "tasks": [task_name(t.id) for t in work],
+        "capabilities": sorted(set(capabilities)),
+        "robot_caps": {r.id: sorted(r.capabilities) for r in team},
+        "reqcap": {task_name(t.id): sorted(t.reqcap) for t in work},
+        "reqno": {task_name(t.id): t.reqno for t in work},
+        "hard": {task_name(t.id): _names(t.predecessors(DepKind.HARD)) for t in work},
+        "soft": {task_name(t.id): _names(t.predecessors(DepKind.SOFT)) for t in work},
+        "late": sorted(late),
+    }
+
+
+def _names(tasks: Iterable[int]) -> list[str]:
+    return sorted(task_name(t) for t in tasks)
+
+
+def annotate(lines: list[Line]) -> list[Line]:
+    """Mark, on each line that sends copies, those never delivered after it and before
+    the same copy is sent again (``lost``), and on each delivery whether the same copy is
+    delivered again before it is sent again (``dup``). The spec's network is a set of
+    copies, so equal copies in flight at once are one."""
+    events: dict[str, list[tuple[str, int]]] = {}
+    for index, line in enumerate(lines):
+        for copy in line.get("sent", ()):
+            events.setdefault(_key(copy), []).append(("send", index))
+        if line["action"] == "RobotReceive":
+            events.setdefault(_key(line["msg"]), []).append(("recv", index))
+    lost: dict[int, list[Any]] = {}
+    dup: set[int] = set()
+    for key, seq in events.items():
+        for position, (kind, index) in enumerate(seq):
+            following = seq[position + 1][0] if position + 1 < len(seq) else None
+            if kind == "send" and following != "recv":
+                lost.setdefault(index, []).append(json.loads(key))
+            elif kind == "recv" and following == "recv":
+                dup.add(index)
+    out = []
+    for index, line in enumerate(lines):
+        copy = dict(line)
+        if "sent" in copy:
+            copy["lost"] = sorted(lost.get(index, []), key=_key)
+        if copy["action"] == "RobotReceive":
+            copy["dup"] = index in dup
+        out.append(copy)
+    return out
+
+
+def write_trace(path: Path, head: Line, lines: list[Line]) -> None:
+    """Write the header and the annotated lines, one JSON object a line, keys sorted.
+    The header's ``untraversable`` are the tasks some robot found unachievable."""
+    found = {line["task"] for line in lines if line["action"] == "RobotFindUnachievable"}
+    head = {**head, "untraversable": sorted(found)}
+    with open(path, "w", encoding="utf-8") as out:
+        for record in [head, *annotate(lines)]:
+            out.write(json.dumps(record, sort_keys=True, separators=(",", ":")) + "\n")
+
+
+class TraceError(ValueError):
+    """A trace file that is not a trace of this format."""
+
+
+def read_trace(path: Path) -> tuple[Line, list[Line]]:
+    """The header and the lines of a trace file, or a TraceError naming what is wrong."""
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as error:
+        raise TraceError(f"{path}: cannot read: {error.strerror}") from None
+    records: list[Line] = []
+    for number, raw in enumerate(text.splitlines(), 1):
+        try:
+            record = json.loads(raw)
+        except json.JSONDecodeError as error:
+            raise TraceError(f"{path}:{number}: not JSON: {error.msg}") from None
+        if not isinstance(record, dict):
+            raise TraceError(f"{path}:{number}: not a JSON object")
+        records.append(record)
+    if not records or records[0].get("format") != "demircf-trace":
+        raise TraceError(f"{path}:1: no demircf-trace header (written by an older version?)")
+    if records[0].get("version") != FORMAT_VERSION:
+        raise TraceError(
+            f"{path}:1: trace format version {records[0].get('version')!r}, "
+            f"this version reads {FORMAT_VERSION}"
+        )
+    for number, record in enumerate(records[1:], 2):
+        for name in ("robot", "action"):
+            if not isinstance(record.get(name), str):
+                raise TraceError(f"{path}:{number}: field {name!r} missing or not a string")
+    return records[0], records[1:]
+
+
+def table_problems(lines: Iterable[Line]) -> list[str]:
+    """Why the FSM steps of trace lines are not runs of the generated tables (empty:
+    they are): each taken step a row, each ignored step no row's guard, and each
+    belief's steps chained from its initial state."""
+    rows = {(str(r.from_), str(r.on), str(r.guard), str(r.to)) for r in TASK_TRANSITIONS}
+    task_state: dict[tuple[str, str], str] = {}
+    robot_state: dict[tuple[str, str], str] = {}
+    problems: list[str] = []
+    for number, line in enumerate(lines, 2):
+        for s in line.get("steps", ()):
+            key = (line["robot"], s["task"])
+            if s["guard"] != NO_ROW and (s["from"], s["on"], s["guard"], s["to"]) not in rows:
+                problems.append(f"line {number}: {s['from']} -{s['on']}-> {s['to']} is no row")
+            if s["guard"] == NO_ROW and s["from"] != s["to"]:
+                problems.append(f"line {number}: an ignored {s['on']} changed {s['from']}")
+            previous = task_state.get(key, str(INITIAL_TASK_STATE))
+            if s["from"] != previous:
+                problems.append(f"line {number}: {key} was {previous}, not {s['from']}")
+            task_state[key] = s["to"]
+        for h in line.get("heard", ()):
+            pair = (line["robot"], h["about"])
+            row = ROBOT_TABLE.get((RobotState(h["from"]), RobotEvent(h["on"])))
+            expected = h["from"] if row is None else str(row.to)
+            if h["to"] != expected:
+                problems.append(
+                    f"line {number}: {h['from']} -{h['on']}-> {h['to']} is no robot row"
+                )
+            previous = robot_state.get(pair, str(INITIAL_ROBOT_STATE))
+            if h["from"] != previous:
+                problems.append(f"line {number}: {pair} was {previous}, not {h['from']}")
+            robot_state[pair] = h["to"]
+    return problems

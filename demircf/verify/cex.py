@@ -1,0 +1,230 @@
+"""TLC counterexamples replayed on real agents (the other direction of trace validation).
+
+`model_counterexample` model-checks a mutant of spec/manifest.json with TLC and keeps
+its counterexample (``-dumpTrace json``: every step's action name and parameters) and
+the model's constants (written by an ASSUME of a small wrapper module). `replay` maps
+each step to the fault-schedule operation of `demircf.harness.sandbox` that makes the real
+agents take it: a `RobotReceive` of copy m delivers (or duplicates) the in-flight copy
+equal to m, `NetworkDropMessage` drops it, `RobotCrash` crashes the robot,
+`RobotSuspectRobot` suspects, `RobotAbandonTask` stalls the robot (it gives its task
+up), `RobotCloseAuction` and `RobotTimeoutTask` fire the robot's timer,
+`RobotSelectTask` and `RobotDirectExecute` are a tick whose selection picks the task,
+and every other robot action is a tick of that robot (its own decision).
+The schedule runs on `Sandbox` agents with the spec's safety invariants checked after
+each step; it is saved as JSON for `demircf replay` and the fuzz corpus, and its crashes
+as a simulator fault list. A step the real agents cannot take (a copy they never sent)
+is reported, not forced.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import shutil
+import tempfile
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from demircf.harness.sandbox import AgentFactory, Sandbox, SandboxSetup, Schedule, TaskDef
+from demircf.runtime.agent import RobotAgent
+from demircf.runtime.messages import Message
+from demircf.verify.tlc import run_tlc
+from demircf.verify.tracecheck import SPEC_DIR
+
+WRAPPER = "CexDemircf"
+_TIMED = {"RobotCloseAuction", "RobotTimeoutTask"}
+_SELECTS = {"RobotSelectTask", "RobotDirectExecute"}
+
+
+class CexError(ValueError):
+    """A counterexample file that cannot be replayed (names the file and what is wrong)."""
+
+
+def _wrapper(constants: Path) -> str:
+    return f"""---- MODULE {WRAPPER} ----
+EXTENDS MCDemircf, Json
+\\* Written by demircf.verify.cex: the model's constants, for replaying its counterexample.
+ASSUME JsonSerialize("{constants}", [robots |-> Robots, tasks |-> Tasks,
+    robot_caps |-> RobotCaps, reqcap |-> ReqCap, reqno |-> ReqNo, hard |-> HardDeps,
+    cost |-> Cost, untraversable |-> Untraversable])
+====
+"""
+
+
+def model_counterexample(mutant: str, out: Path, timeout: float = 300.0) -> Path:
+    """Model-check the manifest's mutant `mutant`; write ``out`` (TLC's JSON
+    counterexample) and ``out`` with suffix ``.constants.json``; return `out`."""
+    manifest = json.loads((SPEC_DIR / "manifest.json").read_text(encoding="utf-8"))
+    found = [m for m in manifest["mutants"] if m["name"] == mutant]
+    if not found:
+        names = ", ".join(m["name"] for m in manifest["mutants"])
+        raise CexError(f"spec/manifest.json: no mutant {mutant!r} (mutants: {names})")
+    job = found[0]
+    cfg_path = next(m["cfg"] for m in manifest["models"] if m["name"] == job["model"])
+    constants = out.with_suffix(".constants.json").resolve()
+    with tempfile.TemporaryDirectory(prefix="demircf-cex-") as scratch:
+        work = Path(scratch)
+        for module in SPEC_DIR.glob("*.tla"):
+            shutil.copy(module, work / module.name)
+        for edit in job["edits"]:
+            target = work / edit["file"]
+            target.write_text(target.read_text().replace(edit["find"], edit["replace"], 1))
+        cfg = (SPEC_DIR / cfg_path).read_text(encoding="utf-8")
+        cfg = re.sub(r"PROPERTY \w+\n", "", cfg)
+        cfg = re.sub(r"INVARIANTS\n(?:    \w+\n)+", f"INVARIANTS\n    {job['violates']}\n", cfg)
+        if job.get("constraint"):
+            cfg = cfg.replace("INVARIANTS\n", f"CONSTRAINT {job['constraint']}\nINVARIANTS\n")
+        (work / f"{WRAPPER}.cfg").write_text(cfg, encoding="utf-8")
+        (work / f"{WRAPPER}.tla").write_text(_wrapper(constants), encoding="utf-8")
+        res = run_tlc(
+            work / f"{WRAPPER}.tla",
+            work / f"{WRAPPER}.cfg",
+            timeout=timeout,
+            extra=("-nowarning", "-dumpTrace", "json", str(out.resolve())),
+        )
+    if res.status != "violation" or not out.is_file():
+        raise CexError(f"mutant {mutant}: TLC found no counterexample ({res.status})")
+    return out
+
+
+def _task_id(name: str) -> int:
+    digits = re.sub(r"\D", "", name)
+    if not digits:
+        raise CexError(f"task {name!r} has no number to use as a runtime task id")
+    return int(digits)
+
+
+def scenario_of(constants: Mapping[str, Any]) -> SandboxSetup:
+    """The schedule scenario of a model's constants (tasks "t1" become task 1)."""
+    tasks = tuple(
+        TaskDef(
+            _task_id(t),
+            tuple(sorted(constants["reqcap"][t])),
+            int(constants["reqno"][t]),
+            tuple(sorted(_task_id(h) for h in constants["hard"][t])),
+        )
+        for t in sorted(constants["tasks"], key=_task_id)
+    )
+    costs = {
+        r: {_task_id(t): int(c) for t, c in row.items()} for r, row in constants["cost"].items()
+    }
+    robots = {r: tuple(sorted(constants["robot_caps"][r])) for r in sorted(constants["robots"])}
+    untraversable = frozenset(_task_id(t) for t in constants["untraversable"])
+    return SandboxSetup(robots, tasks, costs, untraversable, work=1)
+
+
+@dataclass
+class Replay:
+    """What replaying a counterexample did.
+
+    Attributes:
+        schedule: the steps taken, as a schedule (`demircf replay`, the fuzz corpus).
+        violations: the safety invariants the real agents violated, first time.
+        at_step: the counterexample step after which they were violated.
+        unmatched: counterexample steps the real agents could not take.
+        faults: the crashes as simulator faults (``crash:R@t``).
+    """
+
+    schedule: Schedule
+    violations: list[str] = field(default_factory=list)
+    at_step: int | None = None
+    unmatched: list[str] = field(default_factory=list)
+    faults: list[str] = field(default_factory=list)
+
+
+def _same(msg: Message, m: Mapping[str, Any]) -> bool:
+    return (
+        str(msg.type) == m["type"]
+        and msg.src == m["src"]
+        and msg.dst == m["dst"]
+        and msg.task == _task_id(m["task"])
+        and sorted(msg.arg) == sorted(m["arg"])
+    )
+
+
+def _infer(before: Mapping[str, Any], after: Mapping[str, Any]) -> tuple[str, dict[str, Any]]:
+    """The network step between two states TLC names only ``Next`` (the quantified
+    disjuncts of Next): the copy that left the network was lost or delivered, or the
+    copy whose receiver changed was delivered and kept (a duplicate)."""
+    gone = [m for m in before["msgs"] if m not in after["msgs"]]
+    if gone and after["faults"]["losses"] > before["faults"]["losses"]:
+        return "NetworkDropMessage", {"m": gone[0]}
+    if gone:
+        return "RobotReceive", {"m": gone[0]}
+    for m in before["msgs"]:
+        r = m["dst"]
+        if any(before[v][r] != after[v][r] for v in ("tstate", "owner", "rstate", "bids", "coal")):
+            return "RobotReceive", {"m": m}
+    return "Next", {}
+
+
+def _steps(doc: Mapping[str, Any], path: Path) -> list[tuple[str, dict[str, Any], dict[str, Any]]]:
+    try:
+        steps = []
+        for a in doc["counterexample"]["action"]:
+            name, context = a[1]["name"], a[1].get("context", {})
+            if not context:
+                name, context = _infer(a[0][1], a[2][1])
+            steps.append((name, context, a[2][1]))
+        return steps
+    except (KeyError, IndexError, TypeError):
+        raise CexError(f"{path}: not a TLC counterexample (-dumpTrace json)") from None
+
+
+def replay(path: Path, agent: AgentFactory = RobotAgent) -> Replay:
+    """Replay the counterexample `path` (its constants beside it) on real agents."""
+    constants_path = path.with_suffix(".constants.json")
+    try:
+        doc = json.loads(path.read_text(encoding="utf-8"))
+        constants = json.loads(constants_path.read_text(encoding="utf-8"))
+    except OSError as error:
+        raise CexError(f"{error.filename}: cannot read: {error.strerror}") from None
+    except json.JSONDecodeError as error:
+        raise CexError(f"{path}: not JSON: {error.msg} (line {error.lineno})") from None
+    try:
+        scenario = scenario_of(constants)
+    except (KeyError, TypeError, AttributeError) as error:
+        raise CexError(f"{constants_path}: missing or malformed field {error}") from None
+    box = Sandbox(scenario, agent=agent)
+    result = Replay(Schedule(scenario))
+
+    def take(step: list[Any]) -> list[str]:
+        result.schedule.steps.append(step)
+        return box.apply(step)
+
+    for number, (name, context, after) in enumerate(_steps(doc, path), 1):
+        robot: str = context.get("r", "")
+        found: list[str] = []
+        if name in {"RobotReceive", "NetworkDropMessage"}:
+            m = context["m"]
+            index = next((i for i, msg in enumerate(box.inflight) if _same(msg, m)), None)
+            if index is None:
+                result.unmatched.append(f"step {number}: {name} of {m}: never sent")
+                continue
+            kept = m in after["msgs"]
+            op = "drop" if name == "NetworkDropMessage" else "dup" if kept else "deliver"
+            found = take([op, index])
+        elif name == "RobotCrash":
+            found = take(["crash", box.names.index(robot)])
+            result.faults.append(f"crash:{robot}@{box.now:g}")
+        elif name == "RobotSuspectRobot":
+            found = take(["suspect", box.names.index(robot), box.names.index(context["q"])])
+        elif name == "RobotAbandonTask":
+            found = take(["abandon", box.names.index(robot)])
+        elif name in _TIMED:
+            armed = sorted(t for t, b in box.agents[robot].tasks.items() if b.timer is not None)
+            task = _task_id(context["t"])
+            if task not in armed:
+                result.unmatched.append(f"step {number}: {name}({robot}, t{task}): no timer")
+                continue
+            found = take(["fire", box.names.index(robot), armed.index(task)])
+        elif name in _SELECTS:
+            index = box.names.index(robot)
+            found = take(["advance", 1]) + take(["select", index, _task_id(context["t"])])
+        elif robot:
+            found = take(["advance", 1]) + take(["tick", box.names.index(robot)])
+        if found and not result.violations:
+            result.violations, result.at_step = found, number
+    return result

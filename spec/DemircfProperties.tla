@@ -1,0 +1,161 @@
+------------------------- MODULE DemircfProperties -------------------------
+(***************************************************************************)
+(* What is claimed of Demircf (spec/README.md, "Properties"): the safety   *)
+(* invariants (INV), the action properties (PROPERTY) and the liveness     *)
+(* properties (LIVENESS), which hold under Fairness (LivenessSpec).  The   *)
+(* models (MCDemircf, models/*.cfg) name which of them each model checks.  *)
+(***************************************************************************)
+EXTENDS Demircf
+
+\* The tasks each invariant is about, named once (constants, which TLC evaluates once):
+\* the invariants then skip the tasks they say nothing of (model b without faults, on one
+\* core: 20.7 -> 19.3 s, the same states; g, the largest model of make check: 178 -> 171 s).
+DependentTasks == {t \in Tasks : HardDeps[t] # {}}
+IncapableTasks == [r \in Robots |-> {t \in Tasks : ~Capable(r, t)}]
+MultiRobotTasks == {t \in Tasks : ReqNo[t] > 1}
+TaskMsgTypes == [t \in Tasks |-> TypesAbout(t)]
+
+-----------------------------------------------------------------------------
+(* Safety invariants *)
+
+\* INV: a robot believes a task achieved only if it really is.
+BelievedAchievedIsDone == \A t \in Tasks : done[t] \/ \A r \in Robots : tstate[r][t] # "achieved"
+
+\* INV: at most one of auctioneer / coalition leader / coalition member per robot (§4.6.3).
+OneExclusiveRole ==
+    \A r \in Robots : Cardinality({t \in Tasks : tstate[r][t] \in ExclusiveTaskStates}) <= 1
+
+\* INV: nobody starts a task before its hard predecessors are really achieved.
+HardDepsBeforeExecution ==
+    \A t \in DependentTasks : (\E h \in HardDeps[t] : ~done[h]) =>
+        \A r \in Robots : tstate[r][t] \notin {"self_inexec_wait_sync", "self_inexec"}
+
+\* INV: a robot only works on a task it has the capabilities for.
+ExecutorsCapable == \A r \in Robots : \A t \in IncapableTasks[r] : tstate[r][t] \notin ExecutionTaskStates
+
+\* INV: a multi-robot task is achieved only while reqno robots execute it together.
+JointAchievement == \A t \in Tasks : done[t] => Cardinality(achievers[t]) >= ReqNo[t]
+
+\* INV: a coalition robot executes only after hearing its partners' synchronization.
+SyncBeforeJointExecution ==
+    \A r \in Robots, t \in MultiRobotTasks :
+        tstate[r][t] = "self_inexec" =>
+            IF owner[r][t] = r THEN Partners(r) \subseteq synced[r] ELSE owner[r][t] \in coal[r]
+
+\* INV: copies about a single-robot task are of no coalition type (TypesAbout).
+CopiesOfTheirTaskTypes == \A m \in msgs : m.type \in TaskMsgTypes[m.task]
+
+\* INV: no copy in flight is to a crashed robot (Carried, RobotCrash).
+CopiesToLiveRobots == \A m \in msgs : alive[m.dst]
+
+\* INV: CopyWaiting is exactly the enabledness of a delivery (FairDelivery): ENABLED
+\* <<RobotReceiveCopy(r, s, t, ty)>>_vars <=> CopyWaiting(r, s, t, ty) for every slot, put
+\* copy by copy (ENABLED of an \E over msgs is the \E of the ENABLEDs), which TLC
+\* evaluates once per copy in flight rather than once per slot.
+DeliveryEnabledExact ==
+    /\ \A m \in msgs :
+         (ENABLED <<RobotReceive(m.dst, m)>>_vars) <=> CopyWaiting(m.dst, m.src, m.task, m.type)
+    /\ \A r \in Robots : \A s \in Others(r), t \in Tasks, ty \in ModelledMsgTypes :
+         CopyWaiting(r, s, t, ty) => \E m \in msgs : m.dst = r /\ m.src = s /\ m.task = t /\ m.type = ty
+
+\* PROPERTY: every delivery step is a CopyLeaves step (FairDelivery), copy by copy.
+DeliveryStepsLeave ==
+    [][\A m \in msgs : RobotReceive(m.dst, m) => CopyLeaves(m.dst, m.src, m.task, m.type)]_vars
+
+Safety ==
+    /\ TypeOK /\ BelievedAchievedIsDone /\ OneExclusiveRole /\ HardDepsBeforeExecution
+    /\ ExecutorsCapable /\ JointAchievement /\ SyncBeforeJointExecution
+
+-----------------------------------------------------------------------------
+(* Action properties *)
+
+\* PROPERTY: achieved is absorbing, in the world and in every belief.
+AchievedIsAbsorbing ==
+    [][\A t \in Tasks : /\ done[t] => done'[t]
+                        /\ \A r \in Robots : tstate[r][t] = "achieved" => tstate'[r][t] = "achieved"]_vars
+
+\* PROPERTY: Table 4.4 row 4 at the step it applies: a robot executing a single-robot
+\* task that is delivered an EXECUTING from a cheaper robot outside its coalition stops
+\* executing it in that step.  (A copy leaves msgs by delivery, by a loss, which spends
+\* the budget, or by its receiver's crash; a duplicated delivery keeps the copy and is
+\* not judged here.)
+CostlierExecutorYields ==
+    [][\A m \in msgs :
+         (/\ m.type = "EXECUTING" /\ m \notin msgs' /\ faults'.losses = faults.losses
+          /\ alive'[m.dst] /\ ReqNo[m.task] = 1 /\ tstate[m.dst][m.task] = "self_inexec"
+          /\ Cost[m.src][m.task] < Cost[m.dst][m.task] /\ m.src \notin coal[m.dst])
+         => tstate'[m.dst][m.task] # "self_inexec"]_vars
+
+\* PROPERTY: coalition maintenance (§4.7): a robot working on a multi-robot task that is
+\* delivered an EXECUTING sent on behalf of its own leader (the holder the copy names)
+\* does not leave for others_inexec in that step.  A member does not know its fellow
+\* members, and without this a coalition of three broke itself up (finding 3).
+TeammatesAreNotRivals ==
+    [][\A m \in msgs :
+         (/\ m.type = "EXECUTING" /\ m \notin msgs' /\ faults'.losses = faults.losses
+          /\ alive'[m.dst] /\ ReqNo[m.task] > 1 /\ m.arg # {}
+          /\ tstate[m.dst][m.task] \in ExecutionTaskStates
+          /\ owner[m.dst][m.task] \in Robots /\ Holder(m) = owner[m.dst][m.task])
+         => tstate'[m.dst][m.task] # "others_inexec"]_vars
+
+\* PROPERTY: task switching goes to a cheaper robot (§4.4): a robot that believed another
+\* robot executes a task starts executing it itself only when it is cheaper than that one.
+TakeoversGoCheaper ==
+    [][\A r \in Robots, t \in Tasks :
+         (tstate[r][t] = "others_inexec" /\ tstate'[r][t] = "self_inexec")
+            => owner[r][t] \in Robots /\ Cost[r][t] < Cost[owner[r][t]][t]]_vars
+
+-----------------------------------------------------------------------------
+(* Liveness *)
+
+\* A task can still be achieved: it is traversable, enough live robots can do it,
+\* and so can all its hard predecessors.
+RECURSIVE HardPreds(_)
+HardPreds(t) == HardDeps[t] \cup UNION {HardPreds(h) : h \in HardDeps[t]}
+Doable(t) == t \notin Untraversable /\ Cardinality({r \in Robots : alive[r] /\ Capable(r, t)}) >= ReqNo[t]
+Achievable(t) == Doable(t) /\ \A h \in HardPreds(t) : Doable(h)
+
+\* Two live robots execute the same single-robot task.
+ParallelExecution(t) ==
+    ReqNo[t] = 1 /\ Cardinality({r \in Robots : alive[r] /\ tstate[r][t] = "self_inexec"}) > 1
+
+AgreeOnAchieved ==
+    \A r, q \in Robots : (alive[r] /\ alive[q]) =>
+        \A t \in Tasks : (tstate[r][t] = "achieved") <=> (tstate[q][t] = "achieved")
+
+\* LIVENESS: every achievable task is eventually achieved.
+AchievableTasksAchieved == \A t \in Tasks : <>(done[t] \/ ~Achievable(t))
+
+\* LIVENESS: parallel executions of a single-robot task are transient (Table 4.4 row 4).
+ParallelExecutionTransient == \A t \in Tasks : ParallelExecution(t) ~> ~ParallelExecution(t)
+
+\* LIVENESS: all live robots eventually agree, for good, on the achieved tasks.
+LiveRobotsAgree == <>[]AgreeOnAchieved
+
+\* The team has settled: the live robots agree on the achieved tasks, every task that
+\* can still be achieved is, no live robot holds a role in one that can (auctioneer,
+\* awarded, leader, member), and none is committed to one that can no longer be achieved.
+Settled ==
+    /\ AgreeOnAchieved
+    /\ \A t \in Tasks : done[t] \/ ~Achievable(t)
+    /\ \A r \in Robots, t \in Tasks :
+         alive[r] => tstate[r][t] \notin IF Achievable(t) THEN ExclusiveTaskStates ELSE ExecutionTaskStates
+
+\* LIVENESS: the team settles for good.  Settles implies AchievableTasksAchieved,
+\* LiveRobotsAgree, ParallelExecutionTransient and CommitmentsEnd, and AuctionsClose
+\* for every task that stays achievable (spec/README.md, "Properties"); TLC checks it as
+\* one branch, where those five take one branch per robot and task each.
+Settles == <>[]Settled
+
+\* LIVENESS: every auction of a live auctioneer closes (§4.6.1).
+AuctionsClose ==
+    \A r \in Robots, t \in Tasks :
+        tstate[r][t] = "self_auctioned" ~> (~alive[r] \/ tstate[r][t] # "self_auctioned")
+
+\* LIVENESS: no live robot stays committed to a task for ever: it achieves it, finds it
+\* unachievable, yields it or leaves its coalition.
+CommitmentsEnd ==
+    \A r \in Robots, t \in Tasks :
+        tstate[r][t] \in ExecutionTaskStates ~> (~alive[r] \/ tstate[r][t] \notin ExecutionTaskStates)
+
+=============================================================================
