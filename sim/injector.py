@@ -2,7 +2,9 @@
 
 At each tick the faults of `sim.faults` that fall due are applied to the run's state: a
 robot crashes (fail-stop), is trapped, or arrives late, and the operator adds or releases
-a task. A robot may also crash right after its k-th achieved task. The schedule's fault
+a task. A robot may also crash right after its k-th achieved task: at the next tick,
+once the radio has delivered the copies due by then (the ACHIEVED of that task among
+them), since a crash drops the copies still in flight from the robot. The schedule's fault
 windows need no applying: the radio holds them (`sim.radio`). A hostile diver with a
 weapon range damages the robots that come within it; each then needs a REPAIR task and
 leaves the coalition it works in.
@@ -31,6 +33,7 @@ class FaultInjector:
         self.state = state
         self._join = join
         self.achieved_by: Counter[str] = Counter()
+        self._finishing: list[str] = []
         self.damaged: set[str] = set()
         self.shots: Counter[str] = Counter()
 
@@ -107,11 +110,21 @@ class FaultInjector:
         state.send(robot, agent.abandon_task(state.now, task))
 
     def count_achieved(self, robot: str) -> None:
-        """`robot` achieved one more task: it crashes if the schedule says so after it."""
+        """`robot` achieved one more task: it crashes at the next tick if the schedule says
+        so after it (`crash_finished`)."""
         self.achieved_by[robot] += 1
         for fault in self.state.scenario.faults.of(Crash):
             if fault.robot == robot and fault.after_tasks == self.achieved_by[robot]:
+                self._finishing.append(robot)
+
+    def crash_finished(self) -> None:
+        """Crash the robots whose scheduled last task was achieved at the previous tick; the
+        radio has delivered the copies due since (spec `RobotCrash` empties the links of a
+        crashed robot, so an ACHIEVED still in flight would be lost)."""
+        for robot in self._finishing:
+            if robot in self.state.alive:
                 self.crash(robot, f"after task {self.achieved_by[robot]}")
+        self._finishing = []
 
     def crash(self, robot: str, why: str) -> None:
         """`robot` fails (fail-stop): its body stops, its radio is off, its job is gone."""

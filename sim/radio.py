@@ -10,8 +10,12 @@ waiting is dropped. Each copy of a frame, independently:
 * is lost when its receiver is out of `range_m` of the sender at transmission time, when
   a partition or a blackout cuts the pair, or with probability `loss` (a loss window of
   the fault schedule may change it for an interval);
-* arrives `latency` seconds after the frame's air time ends;
-* is dropped when its receiver's buffer already holds `buffer_bytes` not yet read.
+* arrives `latency` seconds after the frame's air time ends, and never before the copy
+  sent before it from the same sender to the same receiver: each ordered pair of robots
+  is a FIFO link, as in the spec's network (spec `Demircf`);
+* is dropped when its receiver's buffer already holds `buffer_bytes` not yet read, or
+  when its sender or its receiver crashes before it arrives (`Radio.detach`; spec
+  `RobotCrash` empties the links into and out of the crashed robot).
 
 One uniform draw per copy from the seeded source, whatever the outcome, so the same
 seed and the same sends give the same run. `Radio.trace` records every copy's fate.
@@ -120,6 +124,7 @@ class Radio(Generic[M]):
         self._queue: dict[str, deque[float]] = {}
         self._busy: dict[str, float] = {}
         self._due: list[_Flight[M]] = []
+        self._last_due: dict[tuple[str, str], float] = {}
         self._seq = 0
         self.trace: list[RadioEvent] = []
 
@@ -140,9 +145,18 @@ class Radio(Generic[M]):
         return RadioEndpoint(self, robot)
 
     def detach(self, robot: str) -> None:
-        """A crashed robot neither sends nor hears any more."""
+        """A crashed robot neither sends nor hears any more: the copies in flight from it
+        or to it are dropped (spec `RobotCrash`)."""
         self._inboxes.pop(robot, None)
         self._held.pop(robot, None)
+        kept = []
+        for flight in self._due:
+            if robot in (flight.envelope.src, flight.dst):
+                self._log("drop", flight.envelope.src, flight.dst, flight.envelope.payload, "crash")
+            else:
+                kept.append(flight)
+        heapq.heapify(kept)
+        self._due = kept
 
     def loss_at(self, time: float) -> float:
         """The loss probability in force at `time`: the latest window covering it, or the base."""
@@ -172,7 +186,9 @@ class Radio(Generic[M]):
                 self._log("drop", src, dst, payload, reason)
                 continue
             envelope = Envelope(src, dst, payload, self._now)
-            heapq.heappush(self._due, _Flight(end + config.latency, self._seq, dst, envelope))
+            due = max(end + config.latency, self._last_due.get((src, dst), -math.inf))
+            self._last_due[(src, dst)] = due
+            heapq.heappush(self._due, _Flight(due, self._seq, dst, envelope))
             self._seq += 1
 
     def _cut(self, src: str, dst: str, draw: float, loss: float) -> str:
@@ -190,7 +206,8 @@ class Radio(Generic[M]):
         return ""
 
     def advance(self, now: float) -> None:
-        """Move the clock to `now`, delivering every copy due by then."""
+        """Move the clock to `now`, delivering every copy due by then (in due order, ties
+        in send order, so each link first in, first out)."""
         if now < self._now:
             raise ValueError(f"time runs forward: {now} < {self._now}")
         while self._due and self._due[0].due <= now:
@@ -202,9 +219,6 @@ class Radio(Generic[M]):
     def _arrive(self, flight: _Flight[M]) -> None:
         envelope = flight.envelope
         dst = flight.dst
-        if dst not in self._inboxes:
-            self._log("drop", envelope.src, dst, envelope.payload, "absent")
-            return
         size = self.config.frame_bytes
         if self._held[dst] + size > self.config.buffer_bytes:
             self._log("drop", envelope.src, dst, envelope.payload, "receive-buffer")

@@ -2,7 +2,8 @@
 
 Time moves in agent ticks of `scenario.tick` seconds, each made of physics steps of
 `scenario.dt`, over the run's state (`sim.run_state`). At a tick: the faults due are
-applied (`sim.injector`), the radio delivers the copies due, and every live robot
+applied (`sim.injector`), the radio delivers the copies due, a robot that achieved its
+last scheduled task at the tick before crashes, and every live robot
 handles its copies and ticks with what its controller came to since the last tick
 (achieved, or unachievable when its goal cannot be reached). Its output goes on the air
 as frames: copies that differ only by addressee are one broadcast frame. With `discover`
@@ -164,6 +165,7 @@ class Run(RunState):
             self.injector.apply_due()
             self.injector.threats()
             self.radio.advance(self.now)
+            self.injector.crash_finished()
             self._agents()
             if self.observer is not None:
                 self.observer(self)

@@ -1,5 +1,5 @@
-"""The in-memory network: determinism under a seed, loss, duplication, delay, reordering,
-partitions, scripted faults and manual control."""
+"""The in-memory network: determinism under a seed, loss, duplication, delay, FIFO links,
+partitions, crashes, scripted faults and manual control."""
 
 from __future__ import annotations
 
@@ -107,19 +107,41 @@ def payloads_str(network: Network[str], robot: str) -> list[str]:
     return [envelope.payload for envelope in network.endpoint(robot).receive()]
 
 
-def test_jitter_reorders_copies_and_no_jitter_keeps_fifo() -> None:
-    def arrivals(link: LinkModel) -> list[int]:
-        network: Network[int] = Network(ROBOTS, random.Random(5), link)
-        for value in range(20):
-            network.endpoint("R1").send("R2", value)
-            network.advance(network.now + 0.01)
-        network.advance(10.0)
-        return payloads(network, "R2")
+def test_jitter_spreads_arrivals_but_never_reorders_a_link() -> None:
+    network: Network[int] = Network(ROBOTS, random.Random(5), LinkModel(delay=0.5, jitter=1.0))
+    for value in range(20):
+        network.endpoint("R1").send("R2", value)
+        network.advance(network.now + 0.01)
+    network.advance(10.0)
+    assert payloads(network, "R2") == list(range(20))
+    times = [e.time for e in network.trace if e.kind == "deliver"]
+    assert times == sorted(times) and len(set(times)) > 1
 
-    assert arrivals(LinkModel(delay=0.5)) == list(range(20))
-    shuffled = arrivals(LinkModel(delay=0.5, jitter=1.0))
-    assert sorted(shuffled) == list(range(20))
-    assert shuffled != list(range(20))
+
+def link_orders(network: Network[int]) -> dict[tuple[str, str], list[int]]:
+    """Per link, the copy numbers in the order they were delivered, repeats merged."""
+    orders: dict[tuple[str, str], list[int]] = {}
+    for event in network.trace:
+        if event.kind == "deliver":
+            order = orders.setdefault((event.src, event.dst), [])
+            if not order or order[-1] != event.copy:
+                order.append(event.copy)
+    return orders
+
+
+@given(
+    st.integers(0, 2**32 - 1),
+    st.floats(0, 1),
+    st.dictionaries(st.integers(0, 89), st.floats(0, 30), max_size=10),
+)
+def test_no_link_is_reordered_under_jitter_duplicates_and_delays(
+    seed: int, duplication: float, delays: dict[int, float]
+) -> None:
+    link = LinkModel(duplication=duplication, delay=0.1, jitter=3.0)
+    faults = tuple(DelayCopy(copy, delay) for copy, delay in delays.items())
+    network = run(random.Random(seed), link, faults)
+    for order in link_orders(network).values():
+        assert order == sorted(order)
 
 
 def test_time_runs_forward_only() -> None:
@@ -175,24 +197,55 @@ def test_drop_copy_loses_exactly_that_copy() -> None:
     assert TraceEvent(0.0, "drop", 1, -1, "R1", "R3", "scripted") in network.trace
 
 
-def test_duplicate_copy_delivers_that_copy_twice() -> None:
+def test_duplicate_copy_delivers_that_copy_twice_before_the_next() -> None:
     network: Network[str] = Network(ROBOTS, random.Random(0), faults=[DuplicateCopy(0, after=1.0)])
     network.endpoint("R1").send("R2", "x")
     network.endpoint("R1").send("R2", "y")
     network.advance(0.5)
-    assert payloads_str(network, "R2") == ["x", "y"]
-    network.advance(1.0)
     assert payloads_str(network, "R2") == ["x"]
+    network.advance(1.0)
+    assert payloads_str(network, "R2") == ["x", "y"]
 
 
-def test_delay_copy_makes_a_later_copy_overtake() -> None:
+def test_a_delayed_copy_holds_back_the_copies_behind_it() -> None:
     network: Network[str] = Network(
         ROBOTS, random.Random(0), LinkModel(delay=1.0), faults=[DelayCopy(0, 3.0)]
     )
     network.endpoint("R1").send("R2", "first")
     network.endpoint("R1").send("R2", "second")
+    network.endpoint("R1").send("R3", "elsewhere")
+    network.advance(2.9)
+    assert payloads_str(network, "R2") == []
+    assert payloads_str(network, "R3") == ["elsewhere"]
+    network.advance(3.0)
+    assert payloads_str(network, "R2") == ["first", "second"]
+
+
+def test_a_delay_that_would_overtake_is_clamped() -> None:
+    network: Network[str] = Network(
+        ROBOTS, random.Random(0), LinkModel(delay=2.0), faults=[DelayCopy(1, 0.5)]
+    )
+    network.endpoint("R1").send("R2", "first")
+    network.endpoint("R1").send("R2", "second")
+    network.advance(1.9)
+    assert payloads_str(network, "R2") == []
+    network.advance(2.0)
+    assert payloads_str(network, "R2") == ["first", "second"]
+
+
+def test_a_crash_empties_the_links_into_and_out_of_the_robot() -> None:
+    network: Network[str] = Network(ROBOTS, random.Random(0), LinkModel(delay=1.0))
+    for name in ROBOTS:
+        network.endpoint(name).broadcast(f"from {name}")
+    network.crash("R2")
+    network.endpoint("R1").send("R2", "too late")
     network.advance(5.0)
-    assert payloads_str(network, "R2") == ["second", "first"]
+    assert payloads_str(network, "R1") == ["from R3"]
+    assert payloads_str(network, "R3") == ["from R1"]
+    assert payloads_str(network, "R2") == []
+    crashed = {(e.src, e.dst) for e in network.trace if e.reason == "crash"}
+    assert crashed == {("R1", "R2"), ("R3", "R2"), ("R2", "R1"), ("R2", "R3")}
+    assert network.in_flight() == ()
 
 
 def test_a_partition_cuts_only_across_groups_and_only_in_its_window() -> None:
@@ -257,6 +310,17 @@ def test_held_copies_wait_for_manual_delivery() -> None:
     assert network.trace[-1].reason == "manual"
     with pytest.raises(KeyError, match="no copy 0 in flight"):
         network.deliver(0)
+
+
+def test_manual_delivery_takes_only_the_first_copy_of_a_link() -> None:
+    network: Network[str] = Network(ROBOTS, random.Random(0), LinkModel(delay=math.inf))
+    network.endpoint("R1").send("R2", "a")
+    network.endpoint("R1").send("R2", "b")
+    with pytest.raises(ValueError, match="behind copy 0 on link R1->R2"):
+        network.deliver(1)
+    network.drop(0)
+    network.deliver(1)
+    assert payloads_str(network, "R2") == ["b"]
 
 
 @given(st.integers(0, 2**32 - 1), st.floats(0, 1), st.floats(0, 1))

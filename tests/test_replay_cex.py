@@ -45,7 +45,19 @@ class LeaderStartsWithoutSync(RobotAgent):
 @pytest.mark.parametrize(
     ("mutant", "twin", "invariant"),
     [
-        ("auction_while_busy", AnnouncesWhileBusy, "OneExclusiveRole"),
+        pytest.param(
+            "auction_while_busy",
+            AnnouncesWhileBusy,
+            "OneExclusiveRole",
+            marks=pytest.mark.xfail(
+                raises=AssertionError,
+                strict=True,
+                reason="the set network of spec/Demircf.tla lets this counterexample receive "
+                "r2's AUCTION of t3 before its EXECUTING and ACHIEVED of t1: it reorders the "
+                "FIFO link r2->r1, and the replay reports that (issue 26, until the spec's "
+                "links are FIFO)",
+            ),
+        ),
         ("leader_starts_without_sync", LeaderStartsWithoutSync, "SyncBeforeJointExecution"),
     ],
 )
@@ -82,3 +94,43 @@ def test_replay_cex_command(tmp_path: Path, capsys: pytest.CaptureFixture[str]) 
         (tmp_path / "bad.json").write_text("{}")
         (tmp_path / "bad.constants.json").write_text("{}")
         replay(tmp_path / "bad.json")
+
+
+def _record(kind: str, arg: list[str]) -> dict[str, object]:
+    return {"type": kind, "src": "R1", "dst": "R2", "task": "t1", "arg": arg}
+
+
+def test_a_counterexample_that_reorders_a_link_is_reported(tmp_path: Path) -> None:
+    # R1 announces t1, closes its auction alone and starts: AUCTION, then EXECUTING, on
+    # the link R1->R2. Receiving the EXECUTING first reorders the link (a set network's
+    # behaviour); the replay names it and stops there.
+    auction, executing = _record("AUCTION", []), _record("EXECUTING", ["R1"])
+    state = {"msgs": [auction]}
+
+    def action(name: str, context: dict[str, object]) -> list[object]:
+        return [[0, state], {"name": name, "context": context}, [1, state]]
+
+    steps = [
+        action("RobotSelectTask", {"r": "R1", "t": "t1"}),
+        action("RobotCloseAuction", {"r": "R1", "t": "t1"}),
+        action("RobotReceive", {"r": "R2", "m": executing}),
+        action("RobotReceive", {"r": "R2", "m": auction}),
+    ]
+    cex = tmp_path / "cex.json"
+    cex.write_text(json.dumps({"counterexample": {"action": steps}}))
+    constants = {
+        "robots": ["R1", "R2"],
+        "tasks": ["t1"],
+        "robot_caps": {"R1": ["A"], "R2": ["A"]},
+        "reqcap": {"t1": ["A"]},
+        "reqno": {"t1": 1},
+        "hard": {"t1": []},
+        "cost": {"R1": {"t1": 1}, "R2": {"t1": 2}},
+        "untraversable": [],
+    }
+    (tmp_path / "cex.constants.json").write_text(json.dumps(constants))
+    outcome = replay(cex)
+    assert len(outcome.unmatched) == 1
+    assert "step 3" in outcome.unmatched[0]
+    assert "reorders the link R1->R2" in outcome.unmatched[0]
+    assert outcome.schedule.steps[-1] == ["fire", 0, 0]

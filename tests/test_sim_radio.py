@@ -102,3 +102,39 @@ def test_bad_configs_are_refused() -> None:
         RadioConfig(loss=1.5)
     with pytest.raises(ValueError):
         RadioConfig(frame_bytes=2048)
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_random_latencies_never_reorder_a_link(seed: int) -> None:
+    rng = random.Random(seed)
+    air = radio(RadioConfig(buffer_bytes=10**9), seed)
+    for index in range(300):
+        air.config = RadioConfig(latency=rng.uniform(0.0, 2.0), buffer_bytes=10**9)
+        sender = rng.choice("ABC")
+        if rng.random() < 0.5:
+            air.attach(sender).broadcast(str(index))
+        else:
+            air.attach(sender).send(rng.choice([r for r in SPOTS if r != sender]), str(index))
+        air.advance(air.now + rng.uniform(0.0, 0.05))
+    air.advance(air.now + 10.0)
+    links: dict[tuple[str, str], list[tuple[float, int]]] = {}
+    for event in air.trace:
+        assert event.kind == "deliver"
+        links.setdefault((event.src, event.dst), []).append((event.time, int(str(event.payload))))
+    assert len(links) == 6
+    for arrivals in links.values():
+        times, order = zip(*arrivals, strict=True)
+        assert list(times) == sorted(times) and list(order) == sorted(order)
+
+
+def test_a_crash_drops_the_copies_in_flight_to_and_from_the_robot() -> None:
+    air = radio(RadioConfig(latency=1.0))
+    air.attach("A").broadcast("from A")
+    air.attach("B").broadcast("from B")
+    air.advance(0.5)
+    air.detach("A")
+    air.advance(2.0)
+    assert delivered(air, "B") == []
+    assert delivered(air, "C") == ["from B"]
+    crashed = {(e.src, e.dst) for e in air.trace if e.reason == "crash"}
+    assert crashed == {("A", "B"), ("A", "C"), ("B", "A")}

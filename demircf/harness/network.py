@@ -6,29 +6,39 @@ numbered 0, 1, 2, ... in the order they are created; that number is how a script
 fault names a copy. Each copy, independently:
 
 * is lost with probability `LinkModel.loss`, or when a partition separates its sender
-  and receiver at the time it is sent;
+  and receiver at the time it is sent, or when either has crashed (`Network.crash`);
 * is duplicated with probability `LinkModel.duplication` (the duplicate travels on
   its own delay);
-* arrives after `LinkModel.delay` plus a uniform share of `LinkModel.jitter`, so
-  copies overtake each other when the jitter is larger than the gap between sends.
+* arrives after `LinkModel.delay` plus a uniform share of `LinkModel.jitter`.
+
+Each ordered pair of robots is a lossy FIFO *link*, as the spec's network is (spec
+`Demircf`: receiving takes a link's head, a duplication delivers the head without
+removing it, a crash empties the links into and out of the crashed robot): a copy is
+never due before the copy sent before it on its link, nor delivered while an earlier
+copy (or a duplicate of one) is still in flight on that link. Jitter therefore spreads
+arrivals but never reorders a link. A `DelayCopy` delay is a lower bound: a copy whose
+scripted delay would make it overtake an earlier copy of its link is clamped to that
+copy's due time, and the copies sent after it on its link are held back until it has
+arrived (a lost copy still holds them back until its due time).
 
 All chance comes from the random source passed in (`random.Random` or
 `numpy.random.Generator`), four draws per copy whatever the faults, so the same seed and
-the same sends give the same trace, and a scripted fault changes only the copy it names.
+the same sends give the same trace, and a scripted fault changes only the copy it names
+(and the due times of the copies behind it on its link).
 A fault schedule (`DropCopy`, `DuplicateCopy`, `DelayCopy` and the fault window
 `demircf.harness.windows.Partition`) scripts events exactly; with ``loss=duplication=0``
 the schedule is the only source of faults.
 
 Time moves only when `Network.advance` is called; copies due by then are put in their
 receivers' inboxes, which `Endpoint.receive` empties. A fuzzer can instead hold every
-copy (``delay=math.inf``) and pick, step by step, which in-flight copy to `deliver`,
-`drop` or `duplicate`.
+copy (``delay=math.inf``) and pick, step by step, which in-flight copy to `deliver`
+(the first copy of its link), `drop` or `duplicate`.
 """
 
 from __future__ import annotations
 
-import heapq
 import math
+from collections import deque
 from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Generic, Literal, Protocol, TypeVar
@@ -56,7 +66,7 @@ class LinkModel:
         duplication: probability that a copy is delivered twice.
         delay: the least latency of a copy, in seconds (math.inf holds copies until a
             manual `Network.deliver`).
-        jitter: extra latency drawn uniformly from [0, jitter); reorders copies.
+        jitter: extra latency drawn uniformly from [0, jitter); never reorders a link.
     """
 
     loss: float = 0.0
@@ -93,7 +103,8 @@ class DuplicateCopy:
 
 @dataclass(frozen=True)
 class DelayCopy:
-    """Scripted fault: copy number `copy` takes exactly `delay` seconds (no jitter)."""
+    """Scripted fault: copy number `copy` takes `delay` seconds (no jitter), or as long as
+    the copy before it on its link when that is longer (links are FIFO)."""
 
     copy: int
     delay: float
@@ -117,7 +128,7 @@ class TraceEvent:
             lost at send time, which never flies.
         src: sender.
         dst: receiver.
-        reason: for drops, ``loss``, ``partition``, ``scripted`` or ``manual``.
+        reason: for drops, ``loss``, ``partition``, ``scripted``, ``crash`` or ``manual``.
     """
 
     time: float
@@ -138,6 +149,10 @@ class InFlight(Generic[M]):
     receiver: str
     due: float
     envelope: Envelope[M]
+
+
+Link = tuple[str, str]
+"""An ordered pair (sender, receiver): one FIFO link of the spec's network."""
 
 
 class Network(Generic[M]):
@@ -162,7 +177,10 @@ class Network(Generic[M]):
         self._now = 0.0
         self._inboxes: dict[str, list[Envelope[M]]] = {}
         self._flights: dict[int, InFlight[M]] = {}
-        self._due: list[tuple[float, int]] = []
+        self._links: dict[Link, deque[int]] = {}
+        self._copies: dict[int, list[int]] = {}
+        self._last_due: dict[Link, float] = {}
+        self._crashed: set[str] = set()
         self._next_copy = 0
         self._next_flight = 0
         self._drops: set[int] = set()
@@ -212,6 +230,14 @@ class Network(Generic[M]):
         for receiver in receivers:
             self._send_copy(envelope, receiver)
 
+    def crash(self, robot: str) -> None:
+        """`robot` fails (fail-stop): the copies in flight into and out of it are lost, and
+        so are those sent to it later (spec `RobotCrash`, `Carried`)."""
+        self._crashed.add(robot)
+        for lost in self.in_flight():
+            if robot in (lost.envelope.src, lost.receiver):
+                self._lose(lost.flight, "crash")
+
     def _send_copy(self, envelope: Envelope[M], receiver: str) -> None:
         copy = self._next_copy
         self._next_copy += 1
@@ -221,6 +247,8 @@ class Network(Generic[M]):
         reason = ""
         if copy in self._drops:
             reason = "scripted"
+        elif {src, receiver} & self._crashed:
+            reason = "crash"
         elif any(cut.separates(src, receiver, self._now) for cut in self._partitions):
             reason = "partition"
         elif lost < link.loss:
@@ -233,19 +261,24 @@ class Network(Generic[M]):
             due = self._now + self._delays[copy]
         else:
             due = self._now + link.delay + jitter * link.jitter
+        pair = (src, receiver)
+        floor = self._last_due.get(pair, -math.inf)
+        self._links.setdefault(pair, deque()).append(copy)
+        due = max(due, floor)
         flight = self._fly(copy, receiver, due, envelope)
         self.trace.append(TraceEvent(self._now, "send", copy, flight, src, receiver))
         if copy in self._duplicates:
             self._fly_duplicate(copy, receiver, due + self._duplicates[copy], envelope)
         elif doubled < link.duplication:
             again = self._now + link.delay + jitter_again * link.jitter
-            self._fly_duplicate(copy, receiver, again, envelope)
+            self._fly_duplicate(copy, receiver, max(again, floor), envelope)
+        self._last_due[pair] = max(self._flights[f].due for f in self._copies[copy])
 
     def _fly(self, copy: int, receiver: str, due: float, envelope: Envelope[M]) -> int:
         flight = self._next_flight
         self._next_flight += 1
         self._flights[flight] = InFlight(flight, copy, receiver, due, envelope)
-        heapq.heappush(self._due, (due, flight))
+        self._copies.setdefault(copy, []).append(flight)
         return flight
 
     def _fly_duplicate(self, copy: int, receiver: str, due: float, envelope: Envelope[M]) -> int:
@@ -257,36 +290,41 @@ class Network(Generic[M]):
         """The copies on their way, in the order they were sent."""
         return tuple(self._flights[key] for key in sorted(self._flights))
 
+    def _heads(self) -> list[InFlight[M]]:
+        """The flights of every link's first copy (spec: the links' heads)."""
+        return [self._flights[f] for queue in self._links.values() for f in self._copies[queue[0]]]
+
     def next_due(self) -> float | None:
         """When the next in-flight copy arrives by itself, or None when none will."""
-        for due, key in sorted(self._due):
-            if key in self._flights and math.isfinite(due):
-                return due
-        return None
+        return min((f.due for f in self._heads() if math.isfinite(f.due)), default=None)
 
     def advance(self, now: float) -> None:
         """Move the clock to `now`, delivering every copy due by then in due order
-        (copies due at the same time in the order they were sent)."""
+        (copies due at the same time in the order they were sent), each link first in,
+        first out."""
         if now < self._now:
             raise ValueError(f"time runs forward: {now} < {self._now}")
-        while self._due and self._due[0][0] <= now:
-            due, key = heapq.heappop(self._due)
-            if key in self._flights:
-                self._now = max(self._now, due)
-                self._arrive(key)
+        while ready := [(f.due, f.flight) for f in self._heads() if f.due <= now]:
+            due, flight = min(ready)
+            self._now = max(self._now, due)
+            self._arrive(flight)
         self._now = now
 
     def deliver(self, flight: int) -> None:
-        """Deliver in-flight copy `flight` now, whatever its due time."""
-        self._arrive(self._take(flight).flight)
+        """Deliver in-flight copy `flight` now, whatever its due time; it must be the first
+        copy in flight on its link (ValueError otherwise)."""
+        taken = self._take(flight)
+        first = self._links[(taken.envelope.src, taken.receiver)][0]
+        if taken.copy != first:
+            raise ValueError(
+                f"copy {taken.copy} is behind copy {first} on link "
+                f"{taken.envelope.src}->{taken.receiver}: links are FIFO"
+            )
+        self._arrive(flight)
 
     def drop(self, flight: int) -> None:
         """Lose in-flight copy `flight`."""
-        lost = self._flights.pop(self._take(flight).flight)
-        src = lost.envelope.src
-        self.trace.append(
-            TraceEvent(self._now, "drop", lost.copy, flight, src, lost.receiver, "manual")
-        )
+        self._lose(self._take(flight).flight, "manual")
 
     def duplicate(self, flight: int) -> int:
         """Add a second copy of in-flight copy `flight`, due at the same time; its id."""
@@ -301,8 +339,28 @@ class Network(Generic[M]):
         except KeyError:
             raise KeyError(f"no copy {flight} in flight") from None
 
+    def _land(self, flight: int) -> InFlight[M]:
+        """Take `flight` out of the air; its copy leaves its link with its last flight."""
+        landed = self._flights.pop(flight)
+        flights = self._copies[landed.copy]
+        flights.remove(flight)
+        if not flights:
+            del self._copies[landed.copy]
+            pair = (landed.envelope.src, landed.receiver)
+            self._links[pair].remove(landed.copy)
+            if not self._links[pair]:
+                del self._links[pair]
+        return landed
+
+    def _lose(self, flight: int, reason: str) -> None:
+        lost = self._land(flight)
+        src = lost.envelope.src
+        self.trace.append(
+            TraceEvent(self._now, "drop", lost.copy, flight, src, lost.receiver, reason)
+        )
+
     def _arrive(self, flight: int) -> None:
-        arriving = self._flights.pop(flight)
+        arriving = self._land(flight)
         self._inboxes[arriving.receiver].append(arriving.envelope)
         self.trace.append(
             TraceEvent(

@@ -3,12 +3,23 @@
 A `Schedule` is a scenario (robots, tasks, a cost table, untraversable tasks) and a list
 of steps. Each step delivers, drops or duplicates one in-flight copy, crashes a robot,
 ticks one robot, advances the clock, makes a timer fire early (an early timeout, a
-false suspicion), or stalls a robot so that it gives its task up. `Sandbox` runs the
-steps on real `RobotAgent`s and checks the spec's safety invariants after every one;
-`heal` then runs with reliable delivery and timers and checks the liveness claims (spec
-`AchievableTasksAchieved`, `LiveRobotsAgree`, and `ParallelExecutionTransient` within a
-bound). Schedules are JSON, so that a failing one can be saved and replayed (`demircf
-replay FILE`).
+false suspicion), or stalls a robot so that it gives its task up.
+
+The copies in flight form one lossy FIFO link per ordered pair of robots (spec
+`Demircf`'s network): ``deliver i`` and ``dup i`` take the i-th link head (modulo their
+number; heads in the order they were sent), ``drop i`` the i-th copy of all in flight,
+and a crash empties the links into and out of the crashed robot (no copy is carried to
+a crashed robot afterwards, spec `Carried`). A link's head is its oldest copy: the spec
+lets the copies one step sends on one link arrive in any order among themselves, but
+such copies are few, and a tick's copies may come from several spec steps the sandbox
+cannot tell apart, so taking them in send order is one of the spec's orders whatever
+the steps were.
+
+`Sandbox` runs the steps on real `RobotAgent`s and checks the spec's safety invariants
+after every one; `heal` then runs with reliable delivery and timers and checks the
+liveness claims (spec `AchievableTasksAchieved`, `LiveRobotsAgree`, and
+`ParallelExecutionTransient` within a bound). Schedules are JSON, so that a failing one
+can be saved and replayed (`demircf replay FILE`).
 """
 
 from __future__ import annotations
@@ -201,21 +212,35 @@ class Sandbox:
         return self.monitor.check()
 
     def _send(self, out: list[Message]) -> None:
-        self.inflight.extend(out)
+        self.inflight.extend(msg for msg in out if msg.dst in self.alive)
 
     def _robot(self, index: int) -> str:
         return self.names[index % len(self.names)]
 
+    def heads(self) -> list[int]:
+        """The positions in `inflight` of every link's first copy, in send order (spec:
+        the copies a receive or a duplication may take)."""
+        seen: set[tuple[str, str]] = set()
+        found = []
+        for position, msg in enumerate(self.inflight):
+            if (msg.src, msg.dst) not in seen:
+                seen.add((msg.src, msg.dst))
+                found.append(position)
+        return found
+
     def _pick(self, index: int) -> int | None:
         return index % len(self.inflight) if self.inflight else None
 
+    def _pick_head(self, index: int) -> int | None:
+        heads = self.heads()
+        return heads[index % len(heads)] if heads else None
+
     def _deliver(self, msg: Message) -> None:
-        if msg.dst in self.alive:
-            self.delivered += 1
-            self._send(self.agents[msg.dst].receive(self.now, msg))
+        self.delivered += 1
+        self._send(self.agents[msg.dst].receive(self.now, msg))
 
     def _op_deliver(self, index: int = 0) -> None:
-        pick = self._pick(index)
+        pick = self._pick_head(index)
         if pick is not None:
             self._deliver(self.inflight.pop(pick))
 
@@ -225,7 +250,7 @@ class Sandbox:
             self.inflight.pop(pick)
 
     def _op_dup(self, index: int = 0) -> None:
-        pick = self._pick(index)
+        pick = self._pick_head(index)
         if pick is not None:
             self._deliver(self.inflight[pick])
 
@@ -233,6 +258,7 @@ class Sandbox:
         name = self._robot(robot)
         if len(self.alive) > 1 and name in self.alive:
             self.alive.discard(name)
+            self.inflight = [m for m in self.inflight if name not in (m.src, m.dst)]
             if self.recorder is not None:
                 self.recorder.crash(name, self.now)
 

@@ -1,15 +1,17 @@
 """A headless team run: N agents over the in-memory network, with the kinematic stand-in.
 
 `run_team` gives every robot of a mission a `RobotAgent`, connects them through a seeded
-`demircf.harness.network.Network` and steps time in ticks: copies due by then are delivered, then
-every live robot ticks with what the stand-in lets it perceive. A robot needs, for a task
-it starts, the distance from where it stands then to the task over its speed, in ticks
-(at least one); the stand-in moves it there and counts its path. Each robot's costs,
-rough schedule and selection come from a `demircf.runtime.rough.RoughPlanner` under the bid rule
-and objective of the run, reading robots' latest positions (and, for the time objective,
-the lengths they have driven) from the stand-in; after its tick a robot's planner works
-on its plan for a bounded slice (`RoughPlanner.think`). Same
-mission, seed and faults → same run. The Box2D simulator replaces the stand-in later.
+`demircf.harness.network.Network` and steps time in ticks: copies due by then are
+delivered (a robot that crashed since the last tick crashes on the network at its time,
+which drops its links' copies), then every live robot ticks with what the stand-in lets
+it perceive. A robot needs, for a task it starts, the distance from where it stands then
+to the task over its speed, in ticks (at least one); the stand-in moves it there and
+counts its path. Each robot's costs, rough schedule and selection come from a
+`demircf.runtime.rough.RoughPlanner` under the bid rule and objective of the run,
+reading robots' latest positions (and, for the time objective, the lengths they have
+driven) from the stand-in; after its tick a robot's planner works on its plan for a
+bounded slice (`RoughPlanner.think`). Same mission, seed and faults → same run. The
+Box2D simulator replaces the stand-in later.
 """
 
 from __future__ import annotations
@@ -130,6 +132,10 @@ def run_team(
     alive = set(robots)
     now = 0.0
     while now <= max_time:
+        for name in sorted(alive, key=lambda r: (crashes.get(r, math.inf), r)):
+            if crashes.get(name, math.inf) <= now:
+                network.advance(max(crashes[name], network.now))
+                network.crash(name)
         network.advance(now)
         alive = {name for name in robots if crashes.get(name, math.inf) > now}
         for name in sorted(alive):

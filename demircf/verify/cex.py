@@ -4,8 +4,9 @@
 its counterexample (``-dumpTrace json``: every step's action name and parameters) and
 the model's constants (written by an ASSUME of a small wrapper module). `replay` maps
 each step to the fault-schedule operation of `demircf.harness.sandbox` that makes the real
-agents take it: a `RobotReceive` of copy m delivers (or duplicates) the in-flight copy
-equal to m, `NetworkDropMessage` drops it, `RobotCrash` crashes the robot,
+agents take it: a `RobotReceive` of copy m delivers (or duplicates) the link head equal
+to m (the sandbox's links are FIFO, as the spec's network), `NetworkDropMessage` drops
+the in-flight copy equal to m, `RobotCrash` crashes the robot,
 `RobotSuspectRobot` suspects, `RobotAbandonTask` stalls the robot (it gives its task
 up), `RobotCloseAuction` and `RobotTimeoutTask` fire the robot's timer,
 `RobotSelectTask` and `RobotDirectExecute` are a tick whose selection picks the task,
@@ -13,7 +14,8 @@ and every other robot action is a tick of that robot (its own decision).
 The schedule runs on `Sandbox` agents with the spec's safety invariants checked after
 each step; it is saved as JSON for `demircf replay` and the fuzz corpus, and its crashes
 as a simulator fault list. A step the real agents cannot take (a copy they never sent)
-is reported, not forced.
+is reported, not forced; a receive of a copy sent after another still in flight on its
+link (a reordering, which only a set network allows) is reported and ends the replay.
 """
 
 from __future__ import annotations
@@ -203,9 +205,18 @@ def replay(path: Path, agent: AgentFactory = RobotAgent) -> Replay:
             if index is None:
                 result.unmatched.append(f"step {number}: {name} of {m}: never sent")
                 continue
-            kept = m in after["msgs"]
-            op = "drop" if name == "NetworkDropMessage" else "dup" if kept else "deliver"
-            found = take([op, index])
+            if name == "NetworkDropMessage":
+                found = take(["drop", index])
+            else:
+                heads = [box.inflight[i] for i in box.heads()]
+                head = next((k for k, msg in enumerate(heads) if _same(msg, m)), None)
+                if head is None:
+                    result.unmatched.append(
+                        f"step {number}: {name} of {m}: reorders the link {m['src']}->"
+                        f"{m['dst']} (an earlier copy on it is still in flight); replay stopped"
+                    )
+                    break
+                found = take(["dup" if m in after["msgs"] else "deliver", head])
         elif name == "RobotCrash":
             found = take(["crash", box.names.index(robot)])
             result.faults.append(f"crash:{robot}@{box.now:g}")
