@@ -9,8 +9,9 @@
 (* Modelled: the task-model FSM (DemircfTaskFSM) and robot-model FSM       *)
 (* (DemircfRobotFSM) of every robot, stepped only through their tables;    *)
 (* roles (DemircfRoles); the belief-changing messages of Table 4.3         *)
-(* (DemircfMessages); a network that delivers each broadcast copy on its   *)
-(* own, in any order, and may drop or duplicate it; crash failures;        *)
+(* (DemircfMessages); a network of lossy FIFO links, one per ordered pair  *)
+(* of robots, that may drop any copy or deliver a link's head twice;       *)
+(* crash failures;                                                         *)
 (* timeouts that may fire early (false suspicions); the precautions of     *)
 (* Tables 4.4-4.6 and the periodic re-broadcast of achieved tasks.         *)
 (*                                                                         *)
@@ -21,9 +22,12 @@
 (*  - an auction deadline shorter than a message round trip: a robot       *)
 (*    closes its auction only once no copy of its AUCTION, and no BID to   *)
 (*    it, is still in flight (lost copies are gone).                       *)
-(*  - copies to a crashed robot.  A crashed robot receives nothing, so the *)
-(*    network drops a copy to it when it is sent (Carried) and those in    *)
-(*    flight to it when it crashes (RobotCrash).                           *)
+(*  - copies to or from a crashed robot.  A crashed robot receives        *)
+(*    nothing, so the network drops a copy to it when it is sent (Carried) *)
+(*    and empties its links both ways when it crashes (RobotCrash).        *)
+(*  - the order of the copies one step sends on one link: they form one    *)
+(*    bundle, taken in any order, behind every earlier copy on the link    *)
+(*    and ahead of every later one (spec/README.md, "FIFO links").         *)
 (*  - periodic messages that change nobody's belief: re-broadcasts of      *)
 (*    ACHIEVED and EXECUTING heartbeats are sent to robots whose belief    *)
 (*    they would change.  The others are stutter steps for task beliefs.   *)
@@ -153,15 +157,16 @@ VARIABLES
     bids,        \* [Robots -> SUBSET Robots], bidders of the robot's open auction
     coal,        \* [Robots -> SUBSET Robots], the robot's coalition (itself included)
     synced,      \* [Robots -> SUBSET Robots], partners it heard SYNCHRONIZATION from
-    \* the network
-    msgs,        \* SUBSET Messages, copies in flight
+    \* the network: a lossy FIFO link per ordered pair of robots
+    net,         \* [Robots -> [Robots -> Seq(SUBSET Messages)]]: net[s][d], the copies in
+                 \* flight from s to d as one bundle per sending step, oldest first
     \* the fault budgets spent in the run
     faults       \* [crashes, losses, dups, suspicions, early, abandons, takeovers]
 
 worldVars == <<alive, done, achievers>>
 beliefVars == <<tstate, owner, rstate>>
 ownVars == <<bids, coal, synced>>
-vars == <<alive, done, achievers, tstate, owner, rstate, bids, coal, synced, msgs, faults>>
+vars == <<alive, done, achievers, tstate, owner, rstate, bids, coal, synced, net, faults>>
 
 TypeOK ==
     /\ alive \in [Robots -> BOOLEAN]
@@ -173,7 +178,7 @@ TypeOK ==
     /\ bids \in [Robots -> SUBSET Robots]
     /\ coal \in [Robots -> SUBSET Robots]
     /\ synced \in [Robots -> SUBSET Robots]
-    /\ msgs \subseteq Messages
+    /\ net \in [Robots -> [Robots -> Seq(SUBSET Messages \ {{}})]]
     /\ faults \in [crashes : 0..MaxCrashes, losses : 0..MaxLosses, dups : 0..MaxDuplicates,
                    suspicions : 0..MaxFalseSuspicions, early : 0..MaxEarlyTimeouts,
                    abandons : 0..MaxAbandons, takeovers : 0..MaxTakeovers]
@@ -188,7 +193,7 @@ Init ==
     /\ bids = [r \in Robots |-> {}]
     /\ coal = [r \in Robots |-> {}]
     /\ synced = [r \in Robots |-> {}]
-    /\ msgs = {}
+    /\ net = [s \in Robots |-> [d \in Robots |-> <<>>]]
     /\ faults = [crashes |-> 0, losses |-> 0, dups |-> 0, suspicions |-> 0, early |-> 0, abandons |-> 0,
                 takeovers |-> 0]
 
@@ -323,6 +328,35 @@ MatchingRows(r, t, e, s, m) ==
 \* never receive it (spec/README.md, "Modelling abstractions").
 Carried(out) == {m \in out : alive[m.dst]}
 
+(* The network: net[s][d] is the link from s to d, a sequence of bundles. *)
+
+\* Every copy in flight, on any link.
+InFlight == UNION {UNION {net[s][d][i] : i \in DOMAIN net[s][d]} : s, d \in Robots}
+
+\* The copies d may receive now: those of the head bundle of each link into d.
+Heads(d) == UNION {net[s][d][1] : s \in {x \in Robots : net[x][d] # <<>>}}
+
+\* A link with the bundle B of one step's copies behind the copies already on it.
+Enqueue(link, B) == Append(link, B)
+
+\* The network after a step sends out (a set of copies, Carried): each link gets the
+\* bundle of the copies it carries, if any.
+Post(n, out) ==
+    IF out = {} THEN n
+    ELSE [s \in Robots |-> [d \in Robots |->
+            LET B == {m \in out : m.src = s /\ m.dst = d} IN
+            IF B = {} THEN n[s][d] ELSE Enqueue(n[s][d], B)]]
+
+\* The link without the copy m of its i-th bundle (an empty bundle goes).
+Without(link, i, m) ==
+    IF link[i] = {m} THEN SubSeq(link, 1, i - 1) \o SubSeq(link, i + 1, Len(link))
+    ELSE [link EXCEPT ![i] = @ \ {m}]
+
+\* The copies on the link from s to d, counted (a copy sent twice counts twice).
+LinkSize(n, s, d) == LET l == n[s][d] IN
+    IF l = <<>> THEN 0 ELSE LET Sum[i \in DOMAIN l] == Cardinality(l[i]) + IF i = 1 THEN 0 ELSE Sum[i - 1]
+                             IN Sum[Len(l)]
+
 \* The copies of type ty that r sends about t to the robots ds.
 SendTo(ty, r, t, ds, a) == {Msg(ty, r, d, t, a) : d \in ds}
 
@@ -367,12 +401,13 @@ MsgEvent(m) ==
 \* Any message refreshes r's model of its sender (Table 4.6 row 1).  A copy may be
 \* kept in flight to be delivered again (duplication) while the budget lasts.
 RobotReceive(r, m) ==
-    /\ m \in msgs /\ m.dst = r /\ alive[r]
+    /\ m.dst = r /\ alive[r] /\ net[m.src][r] # <<>> /\ m \in net[m.src][r][1]
     /\ \E res \in {TaskStep(r, m.task, MsgEvent(m), m.src, m)} :
        /\ ApplyTaskStep(r, m.task, res)
        /\ rstate' = [rstate EXCEPT ![r][m.src] = RobotStep(@, MsgRobotEvent[m.type])]
        /\ \E keep \in IF faults.dups < MaxDuplicates THEN BOOLEAN ELSE {FALSE} :
-             /\ msgs' = (IF keep THEN msgs ELSE msgs \ {m}) \cup Carried(res.out)
+             /\ net' = Post(IF keep THEN net ELSE [net EXCEPT ![m.src][r] = Without(@, 1, m)],
+                            Carried(res.out))
              /\ faults' = IF keep THEN [faults EXCEPT !.dups = @ + 1] ELSE faults
     /\ UNCHANGED worldVars
 
@@ -387,7 +422,7 @@ RobotLocalStep(r, t, e) ==
     \E res \in {TaskStep(r, t, e, r, NoMsg(r, t))} :
     /\ res.changed
     /\ ApplyTaskStep(r, t, res)
-    /\ msgs' = msgs \cup Carried(res.out)
+    /\ net' = Post(net, Carried(res.out))
 
 \* ACTION: DPTSS decision "auction" (Alg. 2): a free, capable robot announces a task
 \* whose hard predecessors it believes achieved.
@@ -406,10 +441,11 @@ RobotDirectExecute(r, t) ==
     /\ RobotLocalStep(r, t, "DirectExecute")
     /\ UNCHANGED <<worldVars, rstate, faults>>
 
-\* The auction deadline has passed: no announcement or bid of this auction in flight.
+\* The auction deadline has passed: no announcement of this auction, and no answer to
+\* it (a bid, or the WARNING of a robot that keeps the task), is in flight.
 AuctionDeadlinePassed(r, t) ==
-    ~\E m \in msgs : m.task = t /\ \/ m.type = "AUCTION" /\ m.src = r
-                                   \/ m.type = "BID" /\ m.dst = r
+    ~\E m \in InFlight : m.task = t /\ \/ m.type = "AUCTION" /\ m.src = r
+                                       \/ m.type \in {"BID", "WARNING"} /\ m.dst = r
 
 AuctionOutcome(r, t) ==
     IF Cardinality(LiveBids(r)) < ReqNo[t] THEN "AuctionFailed"
@@ -436,7 +472,7 @@ RobotCloseAuction(r, t) ==
 \* comparison across tasks the spec leaves open, so within the budget MaxAbandons.
 RobotYieldAuction(r, t) ==
     /\ alive[r] /\ tstate[r][t] = "self_auctioned"
-    /\ \E m \in msgs :
+    /\ \E m \in InFlight :
          /\ m.dst = r /\ m.type = "AUCTION" /\ m.task # t /\ Capable(r, m.task)
          /\ \/ ReqNo[m.task] > ReqNo[t] /\ UNCHANGED faults
             \/ ~(ReqNo[m.task] > ReqNo[t]) /\ faults.abandons < MaxAbandons
@@ -512,13 +548,13 @@ LeaderGone(r, t) ==
     LET o == owner[r][t] IN
     IF o \in {r, NoRobot} THEN FALSE
     ELSE /\ ~alive[o] \/ owner[o][t] # o \/ tstate[o][t] \notin ExecutionTaskStates \/ r \notin coal[o]
-         /\ ~\E m \in msgs : m.dst = o /\ m.task = t /\ m.type = "AWARD_COAL_LEADER"
+         /\ ~\E m \in InFlight : m.dst = o /\ m.task = t /\ m.type = "AWARD_COAL_LEADER"
 
 \* Partner q of leader r will not work on t for r: it does not, and no award or join
 \* acceptance for t is on its way to it.
 MemberStuck(r, q, t) ==
     /\ ~(alive[q] /\ owner[q][t] = r /\ tstate[q][t] \in ExecutionTaskStates)
-    /\ ~\E m \in msgs : m.dst = q /\ m.task = t /\ m.type \in {"AWARD_COAL_MEMBER", "JOIN_ACCEPT"}
+    /\ ~\E m \in InFlight : m.dst = q /\ m.task = t /\ m.type \in {"AWARD_COAL_MEMBER", "JOIN_ACCEPT"}
 
 \* r's coalition for t cannot go on: for the leader a partner is stuck, for a member the
 \* leader is gone.
@@ -575,7 +611,7 @@ RobotSuspectRobot(r, q) ==
                   /\ coal' = [coal EXCEPT ![r] = res[t].coal]
                   /\ synced' = [synced EXCEPT ![r] = res[t].synced]
              ELSE UNCHANGED ownVars
-          /\ msgs' = msgs \cup Carried(UNION {res[t].out : t \in Tasks})
+          /\ net' = Post(net, Carried(UNION {res[t].out : t \in Tasks}))
     /\ rstate' = [rstate EXCEPT ![r][q] = RobotStep(@, "Silence")]
     /\ UNCHANGED worldVars
 
@@ -585,8 +621,8 @@ RobotRebroadcastAchieved(r, t) ==
     /\ alive[r] /\ tstate[r][t] = "achieved"
     /\ \E q \in Others(r) :
          /\ alive[q] /\ tstate[q][t] # "achieved"
-         /\ Msg("ACHIEVED", r, q, t, {r}) \notin msgs
-         /\ msgs' = msgs \cup {Msg("ACHIEVED", r, q, t, {r})}
+         /\ Msg("ACHIEVED", r, q, t, {r}) \notin InFlight
+         /\ net' = Post(net, {Msg("ACHIEVED", r, q, t, {r})})
     /\ UNCHANGED <<worldVars, beliefVars, ownVars, faults>>
 
 \* ACTION: periodic EXECUTING (§4.8.2) to a robot that believes the task free or still in
@@ -597,8 +633,8 @@ RobotBroadcastExecuting(r, t) ==
     /\ \E q \in Others(r) :
          /\ alive[q]
          /\ tstate[q][t] \in {"available", "uncertain", "others_auctioned"} \/ rstate[q][r] = "failed"
-         /\ Msg("EXECUTING", r, q, t, {owner[r][t]}) \notin msgs
-         /\ msgs' = msgs \cup {Msg("EXECUTING", r, q, t, {owner[r][t]})}
+         /\ Msg("EXECUTING", r, q, t, {owner[r][t]}) \notin InFlight
+         /\ net' = Post(net, {Msg("EXECUTING", r, q, t, {owner[r][t]})})
     /\ UNCHANGED <<worldVars, beliefVars, ownVars, faults>>
 
 \* ACTION: the coalition leader's periodic LEADER_INFO (§4.7: the leader announces the
@@ -612,36 +648,36 @@ RobotBroadcastLeaderInfo(r, t) ==
          /\ \/ tstate[q][t] \in {"available", "uncertain"}
             \/ tstate[q][t] = "others_inexec" /\ Free(q) /\ Capable(q, t)
                /\ Cost[q][t] < Cost[Costliest(Partners(r), t)][t]
-         /\ Msg("LEADER_INFO", r, q, t, {Costliest(Partners(r), t)}) \notin msgs
-         /\ msgs' = msgs \cup {Msg("LEADER_INFO", r, q, t, {Costliest(Partners(r), t)})}
+         /\ Msg("LEADER_INFO", r, q, t, {Costliest(Partners(r), t)}) \notin InFlight
+         /\ net' = Post(net, {Msg("LEADER_INFO", r, q, t, {Costliest(Partners(r), t)})})
     /\ UNCHANGED <<worldVars, beliefVars, ownVars, faults>>
 
 \* ACTION: a waiting coalition member asks its leader (QUERY_LEADER, Table 4.3);
 \* the leader counts it as the member's synchronization and answers once started.
 RobotQueryLeader(r, t) ==
     /\ alive[r] /\ tstate[r][t] = "self_inexec_wait_sync" /\ owner[r][t] \notin {r, NoRobot}
-    /\ Msg("QUERY_LEADER", r, owner[r][t], t, {}) \notin msgs
-    /\ Msg("SYNCHRONIZATION", owner[r][t], r, t, {}) \notin msgs
-    /\ msgs' = msgs \cup Carried({Msg("QUERY_LEADER", r, owner[r][t], t, {})})
+    /\ Msg("QUERY_LEADER", r, owner[r][t], t, {}) \notin InFlight
+    /\ Msg("SYNCHRONIZATION", owner[r][t], r, t, {}) \notin InFlight
+    /\ net' = Post(net, Carried({Msg("QUERY_LEADER", r, owner[r][t], t, {})}))
     /\ UNCHANGED <<worldVars, beliefVars, ownVars, faults>>
 
 -----------------------------------------------------------------------------
 (* Environment actions: faults *)
 
-\* ACTION: the radio loses one copy.
-NetworkDropMessage(m) ==
-    /\ m \in msgs /\ faults.losses < MaxLosses
-    /\ msgs' = msgs \ {m}
+\* ACTION: the radio loses one copy, anywhere on its link: copy m of the link's i-th bundle.
+NetworkDropMessage(m, i) ==
+    /\ faults.losses < MaxLosses
+    /\ net' = [net EXCEPT ![m.src][m.dst] = Without(@, i, m)]
     /\ faults' = [faults EXCEPT !.losses = @ + 1]
     /\ UNCHANGED <<worldVars, beliefVars, ownVars>>
 
-\* ACTION: a robot crashes (fail-stop); its beliefs freeze, and the copies in flight
-\* to it are gone (Carried).
+\* ACTION: a robot crashes (fail-stop); its beliefs freeze, and its links are emptied
+\* both ways: the copies in flight to it are never received, those from it never sent.
 RobotCrash(r) ==
     /\ alive[r] /\ faults.crashes < MaxCrashes
     /\ alive' = [alive EXCEPT ![r] = FALSE]
     /\ faults' = [faults EXCEPT !.crashes = @ + 1]
-    /\ msgs' = {m \in msgs : m.dst # r}
+    /\ net' = [s \in Robots |-> [d \in Robots |-> IF r \in {s, d} THEN <<>> ELSE net[s][d]]]
     /\ UNCHANGED <<done, achievers, beliefVars, ownVars>>
 
 -----------------------------------------------------------------------------
@@ -667,46 +703,46 @@ RobotTaskAction(r, t) ==
     \/ RobotRebroadcastAchieved(r, t)
 
 Next ==
-    \/ \E m \in msgs : RobotReceive(m.dst, m)
+    \/ \E r \in Robots : \E m \in Heads(r) : RobotReceive(r, m)
     \/ \E r \in Robots, t \in Tasks : RobotTaskAction(r, t)
     \/ \E r \in Robots, q \in Robots : RobotSuspectRobot(r, q)
-    \/ \E m \in msgs : NetworkDropMessage(m)
+    \/ \E x, d \in Robots : \E i \in DOMAIN net[x][d] : \E m \in net[x][d][i] :
+         NetworkDropMessage(m, i)
     \/ \E r \in Robots : RobotCrash(r)
 
 -----------------------------------------------------------------------------
 (* Fairness, and the specifications *)
 
 \* Fair-lossy, bounded-fault environment: every robot action that stays enabled is
-\* eventually taken, every copy of type ty from s to r about t is eventually delivered
-\* (drops are bounded), and a crash is eventually suspected.  Faults are never forced.
+\* eventually taken, the head of every link is eventually delivered (drops are bounded),
+\* and a crash is eventually suspected.  Faults are never forced.
 \* RobotYieldAuction (GRR), RobotTakeOverTask (task switching) and RobotBroadcastLeaderInfo
 \* (joins) only improve a schedule; progress does not rest on them, so they get no
 \* fairness: liveness holds without it.
-\* Fairness per (receiver, sender, task, type): with one condition per (r, s, t) only,
-\* a fair run could deliver r a stream of AUCTIONs while an AWARD to r starved.
-RobotReceiveCopy(r, s, t, ty) ==
-    \E m \in msgs : m.src = s /\ m.task = t /\ m.type = ty /\ RobotReceive(r, m)
+\* Fairness per link suffices: a link delivers in order, so a copy waits only behind the
+\* finitely many copies sent before it on its link.
+RobotReceiveFrom(r, s) ==
+    net[s][r] # <<>> /\ \E m \in net[s][r][1] : RobotReceive(r, m)
 
-\* WF_vars(RobotReceiveCopy(r, s, t, ty)), written out with a state predicate for its
-\* ENABLED and a cheaper action for its steps; TLC evaluates both for every state and
-\* step of every branch of a liveness check, and ENABLED of an \E over msgs made
-\* delivery fairness most of the cost.  The two are equivalent:
-\*  - CopyWaiting is ENABLED <<RobotReceiveCopy(r, s, t, ty)>>_vars: every copy in flight
-\*    is to a live robot (CopiesToLiveRobots), RobotReceive is enabled for each, and a
-\*    delivery that does not keep its copy removes it (DeliveryEnabledExact checks this
-\*    in every reachable state);
-\*  - every delivery step is a CopyLeaves step (DeliveryStepsLeave), and a CopyLeaves step
-\*    that is not a delivery of such a copy spends a loss, a duplicate or a crash, so it
-\*    happens finitely often and []<> sees only deliveries.
-CopyWaiting(r, s, t, ty) ==
-    \E m \in msgs : m.dst = r /\ m.src = s /\ m.task = t /\ m.type = ty
-CopyLeaves(r, s, t, ty) ==
-    \E m \in msgs : /\ m.dst = r /\ m.src = s /\ m.task = t /\ m.type = ty
-                    /\ (m \notin msgs' \/ faults'.dups > faults.dups)
-FairDelivery(r, s, t, ty) == []<>~CopyWaiting(r, s, t, ty) \/ []<><<CopyLeaves(r, s, t, ty)>>_vars
+\* WF_vars(RobotReceiveFrom(r, s)), written out with a state predicate for its ENABLED
+\* and a cheaper action for its steps; TLC evaluates both for every state and step of
+\* every branch of a liveness check.  The two are equivalent:
+\*  - LinkWaiting is ENABLED <<RobotReceiveFrom(r, s)>>_vars: every copy in flight is
+\*    between live robots (CopiesBetweenLiveRobots), RobotReceive is enabled for each
+\*    copy of a head bundle, and a delivery that does not keep its copy removes it
+\*    (DeliveryEnabledExact checks this in every reachable state);
+\*  - every delivery step is a LinkLeaves step (DeliveryStepsLeave), and a LinkLeaves
+\*    step that is not a delivery spends a loss, a duplicate or a crash, so it happens
+\*    finitely often and []<> sees only deliveries.
+LinkWaiting(r, s) == net[s][r] # <<>>
+LinkLeaves(r, s) == LinkSize(net', s, r) < LinkSize(net, s, r) \/ faults'.dups > faults.dups
+FairLink(r, s) == []<>~LinkWaiting(r, s) \/ []<><<LinkLeaves(r, s)>>_vars
 
 RobotTimeoutStaleTask(r, t) == TimerStale(r, t) /\ RobotTimeoutTask(r, t)
 RobotSuspectCrashed(r, q) == ~alive[q] /\ RobotSuspectRobot(r, q)
+
+\* Every link's head is eventually delivered (a cfg of the set network overrides this).
+DeliveryFairness == \A r \in Robots : \A s \in Others(r) : FairLink(r, s)
 
 Fairness ==
     /\ \A r \in Robots, t \in Tasks :
@@ -716,8 +752,7 @@ Fairness ==
          /\ WF_vars(RobotFindUnachievable(r, t)) /\ WF_vars(RobotTimeoutStaleTask(r, t))
          /\ WF_vars(RobotRebroadcastAchieved(r, t)) /\ WF_vars(RobotBroadcastExecuting(r, t))
          /\ WF_vars(RobotQueryLeader(r, t))
-    /\ \A r \in Robots : \A s \in Others(r), t \in Tasks : \A ty \in TypesAbout(t) :
-         FairDelivery(r, s, t, ty)
+    /\ DeliveryFairness
     /\ \A r, q \in Robots : WF_vars(RobotSuspectCrashed(r, q))
 
 Spec == Init /\ [][Next]_vars

@@ -43,24 +43,34 @@ SyncBeforeJointExecution ==
             IF owner[r][t] = r THEN Partners(r) \subseteq synced[r] ELSE owner[r][t] \in coal[r]
 
 \* INV: copies about a single-robot task are of no coalition type (TypesAbout).
-CopiesOfTheirTaskTypes == \A m \in msgs : m.type \in TaskMsgTypes[m.task]
+CopiesOfTheirTaskTypes == \A m \in InFlight : m.type \in TaskMsgTypes[m.task]
 
-\* INV: no copy in flight is to a crashed robot (Carried, RobotCrash).
-CopiesToLiveRobots == \A m \in msgs : alive[m.dst]
+\* INV: no copy in flight is to or from a crashed robot (Carried, RobotCrash).
+CopiesBetweenLiveRobots == \A m \in InFlight : alive[m.src] /\ alive[m.dst]
 
-\* INV: CopyWaiting is exactly the enabledness of a delivery (FairDelivery): ENABLED
-\* <<RobotReceiveCopy(r, s, t, ty)>>_vars <=> CopyWaiting(r, s, t, ty) for every slot, put
-\* copy by copy (ENABLED of an \E over msgs is the \E of the ENABLEDs), which TLC
-\* evaluates once per copy in flight rather than once per slot.
+\* INV: LinkWaiting is exactly the enabledness of a delivery from the link (FairLink):
+\* ENABLED <<RobotReceiveFrom(r, s)>>_vars <=> LinkWaiting(r, s) for every link, put copy
+\* by copy of the head bundle (ENABLED of an \E is the \E of the ENABLEDs).
 DeliveryEnabledExact ==
-    /\ \A m \in msgs :
-         (ENABLED <<RobotReceive(m.dst, m)>>_vars) <=> CopyWaiting(m.dst, m.src, m.task, m.type)
-    /\ \A r \in Robots : \A s \in Others(r), t \in Tasks, ty \in ModelledMsgTypes :
-         CopyWaiting(r, s, t, ty) => \E m \in msgs : m.dst = r /\ m.src = s /\ m.task = t /\ m.type = ty
+    \A r \in Robots : \A s \in Others(r) :
+        LinkWaiting(r, s) <=> /\ net[s][r] # <<>>
+                              /\ \A m \in net[s][r][1] : ENABLED <<RobotReceive(r, m)>>_vars
 
-\* PROPERTY: every delivery step is a CopyLeaves step (FairDelivery), copy by copy.
+\* PROPERTY: every delivery step is a LinkLeaves step (FairLink), copy by copy.
 DeliveryStepsLeave ==
-    [][\A m \in msgs : RobotReceive(m.dst, m) => CopyLeaves(m.dst, m.src, m.task, m.type)]_vars
+    [][\A r \in Robots : \A m \in Heads(r) : RobotReceive(r, m) => LinkLeaves(r, m.src)]_vars
+
+\* The copy m leaves the head bundle of its link in this step (by delivery, by a loss or
+\* by a crash at either end); only a duplicated delivery keeps it there.
+HeadLeaves(m) ==
+    LET l == net[m.src][m.dst]
+        l2 == net'[m.src][m.dst]
+    IN /\ l # <<>> /\ m \in l[1]
+       /\ IF l[1] = {m} THEN l2 = Tail(l)
+          ELSE l2 # <<>> /\ l2[1] = l[1] \ {m} /\ Tail(l2) = Tail(l)
+
+\* The copies at the heads of all links.
+AllHeads == UNION {Heads(d) : d \in Robots}
 
 Safety ==
     /\ TypeOK /\ BelievedAchievedIsDone /\ OneExclusiveRole /\ HardDepsBeforeExecution
@@ -76,13 +86,13 @@ AchievedIsAbsorbing ==
 
 \* PROPERTY: Table 4.4 row 4 at the step it applies: a robot executing a single-robot
 \* task that is delivered an EXECUTING from a cheaper robot outside its coalition stops
-\* executing it in that step.  (A copy leaves msgs by delivery, by a loss, which spends
-\* the budget, or by its receiver's crash; a duplicated delivery keeps the copy and is
-\* not judged here.)
+\* executing it in that step.  (A copy leaves the head of its link by delivery, by a loss,
+\* which spends the budget, or by a crash at either end; a duplicated delivery keeps the
+\* copy and is not judged here.)
 CostlierExecutorYields ==
-    [][\A m \in msgs :
-         (/\ m.type = "EXECUTING" /\ m \notin msgs' /\ faults'.losses = faults.losses
-          /\ alive'[m.dst] /\ ReqNo[m.task] = 1 /\ tstate[m.dst][m.task] = "self_inexec"
+    [][\A m \in AllHeads :
+         (/\ m.type = "EXECUTING" /\ HeadLeaves(m) /\ faults'.losses = faults.losses
+          /\ alive'[m.src] /\ alive'[m.dst] /\ ReqNo[m.task] = 1 /\ tstate[m.dst][m.task] = "self_inexec"
           /\ Cost[m.src][m.task] < Cost[m.dst][m.task] /\ m.src \notin coal[m.dst])
          => tstate'[m.dst][m.task] # "self_inexec"]_vars
 
@@ -91,9 +101,9 @@ CostlierExecutorYields ==
 \* does not leave for others_inexec in that step.  A member does not know its fellow
 \* members, and without this a coalition of three broke itself up (finding 3).
 TeammatesAreNotRivals ==
-    [][\A m \in msgs :
-         (/\ m.type = "EXECUTING" /\ m \notin msgs' /\ faults'.losses = faults.losses
-          /\ alive'[m.dst] /\ ReqNo[m.task] > 1 /\ m.arg # {}
+    [][\A m \in AllHeads :
+         (/\ m.type = "EXECUTING" /\ HeadLeaves(m) /\ faults'.losses = faults.losses
+          /\ alive'[m.src] /\ alive'[m.dst] /\ ReqNo[m.task] > 1 /\ m.arg # {}
           /\ tstate[m.dst][m.task] \in ExecutionTaskStates
           /\ owner[m.dst][m.task] \in Robots /\ Holder(m) = owner[m.dst][m.task])
          => tstate'[m.dst][m.task] # "others_inexec"]_vars

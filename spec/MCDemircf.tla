@@ -16,7 +16,7 @@ NeverAchievedAfterCrash ==
 NeverFalseFailureRepaired ==
     ~(faults.suspicions > 0 /\ \A r, q \in Robots : alive[r] /\ alive[q] => rstate[r][q] # "failed")
 NeverParallelExecution == ~\E t \in Tasks : ParallelExecution(t)
-NeverMemberJoins == ~\E m \in msgs : m.type = "JOIN_ACCEPT"
+NeverMemberJoins == ~\E m \in InFlight : m.type = "JOIN_ACCEPT"
 NeverUnachievableFound == ~\E r \in Robots, t \in Tasks : tstate[r][t] = "unachievable"
 NeverDirectExecution ==
     ~\E r \in Robots, t \in Tasks : tstate[r][t] = "self_inexec" /\ ReqNo[t] = 1 /\ bids[r] = {}
@@ -38,7 +38,7 @@ NeverLeaderStartsAlone ==
 ModelView ==
     <<alive, done, achievers, tstate, owner,
       [r \in Robots |-> [q \in Robots |-> rstate[r][q] = "failed"]],
-      bids, coal, synced, msgs, faults>>
+      bids, coal, synced, net, faults>>
 
 \* VIEW of the models with a crash among three robots: ModelView with the own variables
 \* of a crashed robot erased.  A crashed robot takes no step and its variables freeze
@@ -50,7 +50,7 @@ CrashView ==
     LET Live(f) == [r \in Robots |-> IF alive[r] THEN f[r] ELSE "crashed"]
     IN <<alive, done, achievers, Live(tstate), Live(owner),
          Live([r \in Robots |-> [q \in Robots |-> rstate[r][q] = "failed"]]),
-         Live(bids), Live(coal), Live(synced), msgs, faults>>
+         Live(bids), Live(coal), Live(synced), net, faults>>
 
 \* PROPERTY of the models under CrashView: a crashed robot's own variables never change
 \* (its models of the others as failed-or-not, all the views keep of them).
@@ -71,8 +71,10 @@ Renamed(P) ==
       [r \in Robots |-> {P[x] : x \in bids[P[r]]}],
       [r \in Robots |-> {P[x] : x \in coal[P[r]]}],
       [r \in Robots |-> {P[x] : x \in synced[P[r]]}],
-      {[type |-> m.type, src |-> P[m.src], dst |-> P[m.dst], task |-> P[m.task],
-        arg |-> {P[x] : x \in m.arg}] : m \in msgs},
+      [s \in Robots |-> [d \in Robots |->
+         LET l == net[P[s]][P[d]] IN
+         [i \in DOMAIN l |-> {[type |-> m.type, src |-> P[m.src], dst |-> P[m.dst], task |-> P[m.task],
+                               arg |-> {P[x] : x \in m.arg}] : m \in l[i]}]]],
       faults>>
 
 \* VIEW of model a2 (spec/README.md, "Symmetry of model a2"): swapping r1 with r2 and t1
@@ -89,8 +91,33 @@ RenamedIsModelView == Renamed([x \in A2Ids |-> x]) = ModelView
 
 \* Bounds on the copies in flight, for the models too large to explore without one (see
 \* spec/README.md, "Bounded models"): a state with more copies in flight is not explored.
-InFlight3 == Cardinality(msgs) <= 3
-InFlight4 == Cardinality(msgs) <= 4
+CopiesInFlight == LET Links == Robots \X Robots
+                      Sum[S \in SUBSET Links] ==
+                        IF S = {} THEN 0
+                        ELSE LET x == CHOOSE y \in S : TRUE IN LinkSize(net, x[1], x[2]) + Sum[S \ {x}]
+                  IN Sum[Links]
+InFlight3 == CopiesInFlight <= 3
+InFlight4 == CopiesInFlight <= 4
+
+(***************************************************************************)
+(* The set network, the deep-tier variant that witnesses what FIFO links  *)
+(* rule out (spec/README.md, "FIFO links"): a cfg that overrides Enqueue   *)
+(* with MergeEnqueue keeps one bundle per link, so any copy in flight may  *)
+(* be delivered next, as when the network was a set; and with             *)
+(* DeliveryFairness <- CopyFairness every copy is eventually delivered,  *)
+(* so a liveness violation there is due to reordering, not starvation.    *)
+(***************************************************************************)
+MergeEnqueue(link, B) == IF link = <<>> THEN <<B>> ELSE <<link[1] \cup B>>
+
+CopyWaiting(r, s, t, ty) == \E m \in InFlight : m.dst = r /\ m.src = s /\ m.task = t /\ m.type = ty
+CopyLeaves(r, s, t, ty) ==
+    \E m \in InFlight : /\ m.dst = r /\ m.src = s /\ m.task = t /\ m.type = ty
+                        /\ (m \notin InFlight' \/ faults'.dups > faults.dups)
+FairDelivery(r, s, t, ty) == []<>~CopyWaiting(r, s, t, ty) \/ []<><<CopyLeaves(r, s, t, ty)>>_vars
+
+CopyFairness ==
+    \A r \in Robots : \A s \in Others(r), t \in Tasks : \A ty \in TypesAbout(t) :
+        FairDelivery(r, s, t, ty)
 
 (***************************************************************************)
 (* Guides: state constraints that steer a breadth-first search towards a   *)

@@ -47,7 +47,7 @@ CONSTANTS
     MaxAbandons, MaxTakeovers
 
 \* Demircf's variables, passed on by name.
-VARIABLES alive, done, achievers, tstate, owner, rstate, bids, coal, synced, msgs, faults
+VARIABLES alive, done, achievers, tstate, owner, rstate, bids, coal, synced, net, faults
 
 VARIABLES
     Cost,       \* [Robots -> [Tasks -> Nat]]: the cost orders the line being matched read
@@ -104,6 +104,10 @@ PeriodicNames ==
     {"RobotBroadcastExecuting", "RobotRebroadcastAchieved", "RobotQueryLeader",
      "RobotBroadcastLeaderInfo"}
 
+\* Demircf's network operators, which read no cost: the links, their heads, sending.
+Links == INSTANCE Demircf WITH Cost <- DefaultCost
+InFlight == Links!InFlight
+
 CopyOf(c) == [type |-> c.type, src |-> c.src, dst |-> c.dst, task |-> c.task, arg |-> ToSet(c.arg)]
 Copies(s) == {CopyOf(s[i]) : i \in DOMAIN s}
 
@@ -131,8 +135,8 @@ OwnMatch(e) ==
 \* before it hears it).
 SentMatch(e) ==
     LET S == Copies(e.sent) IN
-    /\ e.action \notin PeriodicNames => {c \in S : alive'[c.dst]} \subseteq msgs'
-    /\ \A c \in msgs' \ msgs : c \in S \/ c.dst \in Late
+    /\ e.action \notin PeriodicNames => {c \in S : alive'[c.dst]} \subseteq InFlight'
+    /\ \A c \in InFlight' \ InFlight : c \in S \/ c.dst \in Late
 
 Matches(e) ==
     /\ StepsMatch(e)
@@ -151,21 +155,24 @@ ExtraCopy(c, r, m) ==
     /\ LET res == Core(c)!TaskStep(r, m.task, Core(c)!MsgEvent(m), m.src, m) IN
        /\ res.to = tstate[r][m.task] /\ res.owner = owner[r][m.task]
        /\ res.bids = bids[r] /\ res.coal = coal[r] /\ res.synced = synced[r]
-       /\ res.out \subseteq msgs
+       /\ res.out \subseteq InFlight
     /\ rstate' = [rstate EXCEPT ![r][m.src] = Core(c)!RobotStep(@, Core(c)!MsgRobotEvent[m.type])]
-    /\ UNCHANGED <<alive, done, achievers, tstate, owner, bids, coal, synced, msgs, faults>>
+    /\ UNCHANGED <<alive, done, achievers, tstate, owner, bids, coal, synced, net, faults>>
 
+\* A copy the spec has in flight is delivered from the head of its link: FIFO.  A
+\* duplicated delivery leaves the link as it was.
 ReceiveLine(c, e) ==
     LET m == CopyOf(e.msg) IN
-    \/ /\ m \in msgs /\ Core(c)!RobotReceive(e.robot, m)
-       /\ IF e.dup THEN m \in msgs' ELSE m \notin msgs'
-    \/ m \notin msgs /\ ExtraCopy(c, e.robot, m)
+    \/ /\ m \in Links!Heads(e.robot) /\ Core(c)!RobotReceive(e.robot, m)
+       /\ IF e.dup THEN net'[m.src][e.robot] = net[m.src][e.robot]
+                   ELSE net'[m.src][e.robot] # net[m.src][e.robot]
+    \/ m \notin InFlight /\ ExtraCopy(c, e.robot, m)
 
 \* A geometry copy (or one about a task the robot cannot learn): the robot model only.
 HearLine(c, e) ==
     /\ alive[e.robot]
     /\ rstate' = [rstate EXCEPT ![e.robot][e.msg.src] = Core(c)!RobotStep(@, e.heard[1].on)]
-    /\ UNCHANGED <<alive, done, achievers, tstate, owner, bids, coal, synced, msgs, faults>>
+    /\ UNCHANGED <<alive, done, achievers, tstate, owner, bids, coal, synced, net, faults>>
 
 \* The sender-side condition of each periodic action: the runtime sends copy x in that
 \* state.
@@ -196,7 +203,7 @@ PeriodicAction(c, e) ==
     \/ e.action = "RobotBroadcastLeaderInfo" /\ Core(c)!RobotBroadcastLeaderInfo(r, t)
 
 \* The spec's periodic action of line e sends copy x now.
-SpecSends(c, e, x) == ENABLED (PeriodicAction(c, e) /\ msgs' = msgs \cup {x})
+SpecSends(c, e, x) == ENABLED (PeriodicAction(c, e) /\ net' = Links!Post(net, {x}))
 
 \* One periodic broadcast: its copies, each a step of the spec's periodic action when
 \* that action sends it now (the steps commute: each only adds its copy).  A copy the
@@ -208,7 +215,8 @@ CONSTANT StrictPeriodic
 PeriodicLine(c, e) ==
     LET C == Copies(e.sent) IN
     /\ \A x \in C : Sends(c, e, x)
-    /\ msgs' = msgs \cup IF StrictPeriodic THEN {x \in C : SpecSends(c, e, x)} ELSE Core(c)!Carried(C)
+    /\ net' = Links!Post(net, IF StrictPeriodic THEN {x \in C : SpecSends(c, e, x)}
+                             ELSE Core(c)!Carried(C))
     /\ UNCHANGED <<alive, done, achievers, tstate, owner, rstate, bids, coal, synced, faults>>
 
 -----------------------------------------------------------------------------
@@ -237,7 +245,7 @@ LineAction(c, e) ==
 \* those the spec sends to a late robot that the runtime, not knowing it yet, did not.
 Undelivered(e) ==
     (IF "lost" \in DOMAIN e THEN Copies(e.lost) ELSE {})
-        \cup {x \in msgs' \ msgs : x.dst \in Late /\ x \notin Copies(e.sent)}
+        \cup {x \in InFlight' \ InFlight : x.dst \in Late /\ x \notin Copies(e.sent)}
 
 \* Match line l under its cost table; the copies it sent that are never delivered are
 \* dropped next.
@@ -249,12 +257,21 @@ MatchLine ==
     /\ pending' = Undelivered(Trace(l))
     /\ Cost' = LineCost(l + 1, Cost)
 
+\* The links without the copies P of their newest bundles (an empty bundle goes).
+WithoutNewest(n, P) ==
+    [s \in Robots |-> [d \in Robots |->
+        LET k == n[s][d] IN
+        IF k = <<>> THEN k
+        ELSE IF k[Len(k)] \subseteq P THEN SubSeq(k, 1, Len(k) - 1)
+        ELSE [k EXCEPT ![Len(k)] = @ \ P]]]
+
 \* The copies the trace says were never delivered leave the network: one
-\* NetworkDropMessage step for each of them still in flight, taken together.
+\* NetworkDropMessage step for each of them still in flight, taken together.  The line
+\* before sent them, so each is in the newest bundle of its link.
 DropLost ==
     /\ pending # {}
-    /\ msgs' = msgs \ pending
-    /\ faults' = [faults EXCEPT !.losses = @ + Cardinality(pending \cap msgs)]
+    /\ net' = WithoutNewest(net, pending)
+    /\ faults' = [faults EXCEPT !.losses = @ + Cardinality(pending \cap InFlight)]
     /\ pending' = {}
     /\ UNCHANGED <<alive, done, achievers, tstate, owner, rstate, bids, coal, synced, l, Cost>>
 
@@ -297,7 +314,7 @@ TaskActionEnabled(c, n, r, t) ==
       [] n = "RobotRebroadcastAchieved" -> ENABLED Core(c)!RobotRebroadcastAchieved(r, t)
 
 EnabledFor(c, r) ==
-    {<<"RobotReceive", m.type, m.src, m.task>> : m \in {x \in msgs : ENABLED Core(c)!RobotReceive(r, x)}}
+    {<<"RobotReceive", m.type, m.src, m.task>> : m \in {x \in Links!Heads(r) : ENABLED Core(c)!RobotReceive(r, x)}}
     \cup {p \in TaskActionNames \X Tasks : TaskActionEnabled(c, p[1], r, p[2])}
     \cup {<<"RobotSuspectRobot", q>> : q \in {x \in Robots : ENABLED Core(c)!RobotSuspectRobot(r, x)}}
 
@@ -318,6 +335,6 @@ Progress ==
             /\ \E c \in {Cost} : PrintT(<<"TRACE-ENABLED", l, EnabledFor(c, r)>>)
             /\ PrintT(<<"TRACE-STATE", [tstate |-> tstate[r], owner |-> owner[r],
                         bids |-> bids[r], coal |-> coal[r], synced |-> synced[r],
-                        inbox |-> {m \in msgs : m.dst = r}]>>)
+                        inbox |-> [s \in Robots |-> net[s][r]]]>>)
        ELSE TRUE
 =============================================================================

@@ -215,9 +215,9 @@ def test_a_budget_read_otherwise_is_seen_with_its_line(tmp_path: Path, read: str
     for f in SPEC.glob("*.tla"):
         shutil.copy(f, tmp_path / f.name)
     spec_text = (tmp_path / "Demircf.tla").read_text()
-    find = "    /\\ msgs' = msgs \\ {m}\n"
+    find = "    /\\ net' = [net EXCEPT ![m.src][m.dst] = Without(@, i, m)]\n"
     assert spec_text.count(find) == 1
-    (tmp_path / "Demircf.tla").write_text(spec_text.replace(find, f"    /\\ msgs' = {read}\n"))
+    (tmp_path / "Demircf.tla").write_text(spec_text.replace(find, f"    /\\ net' = {read}\n"))
     found = budget_misreads("MaxLosses", tmp_path)
     assert len(found) == 1 and found[0].startswith("spec/Demircf.tla:") and read in found[0]
     assert budget_misreads("MaxCrashes", tmp_path) == []

@@ -148,15 +148,22 @@ def _num(text: str) -> int:
 
 def _action_at(workdir: Path | None, module: str, line: int, col: int) -> str | None:
     """The operator a disjunct of Next applies, for a disjunct TLC names by its place
-    (it does so for ``\\E m \\in msgs : RobotReceive(m.dst, m)``: the bound set is a
-    variable).  None when the source is not at hand."""
+    (it does so for ``\\E r \\in Robots : \\E m \\in Heads(r) : RobotReceive(r, m)``: a
+    bound set reads a variable).  The disjunct runs from its place to the next line that
+    opens another disjunct; the action is the last operator it applies (the ones before
+    it name bound sets).  None when the source is not at hand."""
     if workdir is None or not (workdir / f"{module}.tla").is_file():
         return None
     lines = (workdir / f"{module}.tla").read_text().splitlines()
     if not 0 < line <= len(lines):
         return None
-    match = _APPLIED.search(lines[line - 1][col - 1 :])
-    return match.group(1) if match else None
+    text = [lines[line - 1][col - 1 :]]
+    for more in lines[line:]:
+        if not more.strip() or more.lstrip().startswith(("\\/", "/\\")):
+            break
+        text.append(more)
+    applied = _APPLIED.findall(" ".join(text))
+    return applied[-1] if applied else None
 
 
 def parse_coverage(text: str, workdir: Path | None = None) -> dict[str, int]:
