@@ -33,7 +33,8 @@ class FaultInjector:
         self.state = state
         self._join = join
         self.achieved_by: Counter[str] = Counter()
-        self._finishing: list[str] = []
+        self._finishing: dict[str, float | None] = {}
+        """Robots due to crash after their last task: when their copies will have arrived."""
         self.damaged: set[str] = set()
         self.shots: Counter[str] = Counter()
 
@@ -110,21 +111,26 @@ class FaultInjector:
         state.send(robot, agent.abandon_task(state.now, task))
 
     def count_achieved(self, robot: str) -> None:
-        """`robot` achieved one more task: it crashes at the next tick if the schedule says
-        so after it (`crash_finished`)."""
+        """`robot` achieved one more task: it crashes once its copies have arrived if the
+        schedule says so after it (`crash_finished`)."""
         self.achieved_by[robot] += 1
         for fault in self.state.scenario.faults.of(Crash):
             if fault.robot == robot and fault.after_tasks == self.achieved_by[robot]:
-                self._finishing.append(robot)
+                self._finishing[robot] = None
 
     def crash_finished(self) -> None:
-        """Crash the robots whose scheduled last task was achieved at the previous tick; the
-        radio has delivered the copies due since (spec `RobotCrash` empties the links of a
-        crashed robot, so an ACHIEVED still in flight would be lost)."""
-        for robot in self._finishing:
-            if robot in self.state.alive:
-                self.crash(robot, f"after task {self.achieved_by[robot]}")
-        self._finishing = []
+        """Crash the robots whose scheduled last task is achieved, once the copies they had
+        sent by then have arrived and been handled (spec `RobotCrash` empties the links of
+        a crashed robot, so an ACHIEVED still in flight would be lost). Called at the end
+        of a tick, after the agents handled what the radio delivered."""
+        state = self.state
+        for robot, until in list(self._finishing.items()):
+            if until is None:
+                until = self._finishing[robot] = state.radio.in_flight_until(robot) or state.now
+            if state.now >= until:
+                del self._finishing[robot]
+                if robot in state.alive:
+                    self.crash(robot, f"after task {self.achieved_by[robot]}")
 
     def crash(self, robot: str, why: str) -> None:
         """`robot` fails (fail-stop): its body stops, its radio is off, its job is gone."""

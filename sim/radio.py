@@ -158,6 +158,11 @@ class Radio(Generic[M]):
         heapq.heapify(kept)
         self._due = kept
 
+    def in_flight_until(self, robot: str) -> float | None:
+        """When the last copy now in flight from `robot` arrives; None when none is."""
+        dues = [flight.due for flight in self._due if flight.envelope.src == robot]
+        return max(dues, default=None)
+
     def loss_at(self, time: float) -> float:
         """The loss probability in force at `time`: the latest window covering it, or the base."""
         return loss_at(self.losses, time, self.config.loss)

@@ -165,8 +165,8 @@ class Run(RunState):
             self.injector.apply_due()
             self.injector.threats()
             self.radio.advance(self.now)
-            self.injector.crash_finished()
             self._agents()
+            self.injector.crash_finished()
             if self.observer is not None:
                 self.observer(self)
             if self._complete():

@@ -442,10 +442,12 @@ RobotDirectExecute(r, t) ==
     /\ UNCHANGED <<worldVars, rstate, faults>>
 
 \* The auction deadline has passed: no announcement of this auction, and no answer to
-\* it (a bid, or the WARNING of a robot that keeps the task), is in flight.
+\* it (the types the task table answers RecvAuction with: a bid, the WARNING of a robot
+\* that keeps the task, the UNACHIEVABLE of one that found it so), is in flight.
+AuctionAnswers == {"BID", "WARNING", "UNACHIEVABLE"}
 AuctionDeadlinePassed(r, t) ==
     ~\E m \in InFlight : m.task = t /\ \/ m.type = "AUCTION" /\ m.src = r
-                                       \/ m.type \in {"BID", "WARNING"} /\ m.dst = r
+                                       \/ m.type \in AuctionAnswers /\ m.dst = r
 
 AuctionOutcome(r, t) ==
     IF Cardinality(LiveBids(r)) < ReqNo[t] THEN "AuctionFailed"

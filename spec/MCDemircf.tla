@@ -98,26 +98,8 @@ CopiesInFlight == LET Links == Robots \X Robots
                   IN Sum[Links]
 InFlight3 == CopiesInFlight <= 3
 InFlight4 == CopiesInFlight <= 4
-
-(***************************************************************************)
-(* The set network, the deep-tier variant that witnesses what FIFO links  *)
-(* rule out (spec/README.md, "FIFO links"): a cfg that overrides Enqueue   *)
-(* with MergeEnqueue keeps one bundle per link, so any copy in flight may  *)
-(* be delivered next, as when the network was a set; and with             *)
-(* DeliveryFairness <- CopyFairness every copy is eventually delivered,  *)
-(* so a liveness violation there is due to reordering, not starvation.    *)
-(***************************************************************************)
-MergeEnqueue(link, B) == IF link = <<>> THEN <<B>> ELSE <<link[1] \cup B>>
-
-CopyWaiting(r, s, t, ty) == \E m \in InFlight : m.dst = r /\ m.src = s /\ m.task = t /\ m.type = ty
-CopyLeaves(r, s, t, ty) ==
-    \E m \in InFlight : /\ m.dst = r /\ m.src = s /\ m.task = t /\ m.type = ty
-                        /\ (m \notin InFlight' \/ faults'.dups > faults.dups)
-FairDelivery(r, s, t, ty) == []<>~CopyWaiting(r, s, t, ty) \/ []<><<CopyLeaves(r, s, t, ty)>>_vars
-
-CopyFairness ==
-    \A r \in Robots : \A s \in Others(r), t \in Tasks : \A ty \in TypesAbout(t) :
-        FairDelivery(r, s, t, ty)
+InFlight5 == CopiesInFlight <= 5
+InFlight6 == CopiesInFlight <= 6
 
 (***************************************************************************)
 (* Guides: state constraints that steer a breadth-first search towards a   *)

@@ -45,19 +45,7 @@ class LeaderStartsWithoutSync(RobotAgent):
 @pytest.mark.parametrize(
     ("mutant", "twin", "invariant"),
     [
-        pytest.param(
-            "auction_while_busy",
-            AnnouncesWhileBusy,
-            "OneExclusiveRole",
-            marks=pytest.mark.xfail(
-                raises=AssertionError,
-                strict=True,
-                reason="the set network of spec/Demircf.tla lets this counterexample receive "
-                "r2's AUCTION of t3 before its EXECUTING and ACHIEVED of t1: it reorders the "
-                "FIFO link r2->r1, and the replay reports that (issue 26, until the spec's "
-                "links are FIFO)",
-            ),
-        ),
+        ("auction_while_busy", AnnouncesWhileBusy, "OneExclusiveRole"),
         ("leader_starts_without_sync", LeaderStartsWithoutSync, "SyncBeforeJointExecution"),
     ],
 )
@@ -105,7 +93,7 @@ def test_a_counterexample_that_reorders_a_link_is_reported(tmp_path: Path) -> No
     # the link R1->R2. Receiving the EXECUTING first reorders the link (a set network's
     # behaviour); the replay names it and stops there.
     auction, executing = _record("AUCTION", []), _record("EXECUTING", ["R1"])
-    state = {"msgs": [auction]}
+    state = {"net": {"R1": {"R1": [], "R2": [[auction]]}, "R2": {"R1": [], "R2": []}}}
 
     def action(name: str, context: dict[str, object]) -> list[object]:
         return [[0, state], {"name": name, "context": context}, [1, state]]

@@ -142,7 +142,6 @@ SUBSUMED = {
     "d_one_task_exhaustive": "d_takeover",
     "d_loss": "d_takeover",
     "e_pair": "e_pair_crash",
-    "f_three_reqno2": "f_loss",
 }
 
 
@@ -166,7 +165,7 @@ def test_a_subsumed_model_is_deep_and_its_larger_model_runs_in_make_check() -> N
     [
         ("e_pair", "nope", "unknown model 'nope'"),
         ("e_pair", "c_heterogeneous", "Capabilities is '<- MC_a_Caps' here"),
-        ("e_pair", "e_pair_loss", "another constraint or module"),
+        ("f_three_reqno2", "f_loss", "another constraint or module"),
         ("d_takeover", "d_loss", "leaves out an invariant or property"),
         ("e_pair_crash", "d_crash", "ReqNo is"),
         ("d_crash", "d_suspicion", "MaxCrashes is '= 1' here and '= 0'"),

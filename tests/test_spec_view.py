@@ -183,7 +183,7 @@ def test_an_untested_read_of_another_robot_would_be_seen() -> None:
 FREEZE_SAFE = {
     "TypeOK", "BelievedAchievedIsDone", "OneExclusiveRole", "HardDepsBeforeExecution",
     "ExecutorsCapable", "JointAchievement", "SyncBeforeJointExecution",
-    "CopiesOfTheirTaskTypes", "CopiesToLiveRobots", "AchievedIsAbsorbing",
+    "CopiesOfTheirTaskTypes", "CopiesBetweenLiveRobots", "AchievedIsAbsorbing",
     "CostlierExecutorYields", "TeammatesAreNotRivals", "CrashedRobotsFrozen",
 }  # fmt: skip
 

@@ -83,8 +83,8 @@ def test_coverage_lists_the_actions_only() -> None:
 def test_coverage_names_a_disjunct_by_the_operator_it_applies(tmp_path: Path) -> None:
     lines = [""] * 545
     lines[538] = "    \\/ \\E r \\in Robots : \\E m \\in Heads(r) : RobotReceive(r, m)"
-    lines[541] = "    \\/ \\E x, d \\in Robots : \\E i \\in DOMAIN net[x][d] : \\E m \\in net[x][d][i] :"
-    lines[542] = "         NetworkDropMessage(m, i)"
+    lines[541] = "    \\/ \\E x, d \\in Robots : \\E i \\in DOMAIN net[x][d] :"
+    lines[542] = "         \\E m \\in net[x][d][i] : NetworkDropMessage(m, i)"
     (tmp_path / "Demircf.tla").write_text("\n".join(lines))
     cov = parse_coverage((FIXTURES / "d_coverage.txt").read_text(), tmp_path)
     assert cov["RobotReceive"] == 19543 and cov["NetworkDropMessage"] == 0

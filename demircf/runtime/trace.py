@@ -216,26 +216,58 @@ def _names(tasks: Iterable[int]) -> list[str]:
     return sorted(task_name(t) for t in tasks)
 
 
+@dataclass
+class _Link:
+    """One link (sender, receiver): the copies sent on it and not yet delivered or lost,
+    in send order, as (line index, key); the send the last delivery took, and that
+    delivery's line."""
+
+    waiting: list[tuple[int, str]] = field(default_factory=list)
+    last: tuple[int, str] | None = None
+    last_delivery: int | None = None
+
+    def deliver(self, index: int, key: str, lost: list[tuple[int, str]], dup: set[int]) -> None:
+        """The delivery at line `index` of a copy `key`: the oldest such copy waiting, the
+        copies of earlier lines ahead of it lost; or a second delivery of the last one."""
+        match = next((i for i, (_, k) in enumerate(self.waiting) if k == key), None)
+        again = self.last is not None and self.last[1] == key
+        if match is None or (match > 0 and again):
+            if again and self.last_delivery is not None:
+                dup.add(self.last_delivery)
+                self.last_delivery = index
+            return
+        sent_at = self.waiting[match][0]
+        ahead = self.waiting[:match]
+        lost.extend(w for w in ahead if w[0] < sent_at)
+        self.waiting = [w for w in ahead if w[0] == sent_at] + self.waiting[match + 1 :]
+        self.last, self.last_delivery = (sent_at, key), index
+
+
 def annotate(lines: list[Line]) -> list[Line]:
-    """Mark, on each line that sends copies, those never delivered after it and before
-    the same copy is sent again (``lost``), and on each delivery whether the same copy is
-    delivered again before it is sent again (``dup``). The spec's network is a set of
-    copies, so equal copies in flight at once are one."""
-    events: dict[str, list[tuple[str, int]]] = {}
-    for index, line in enumerate(lines):
-        for copy in line.get("sent", ()):
-            events.setdefault(_key(copy), []).append(("send", index))
-        if line["action"] == "RobotReceive":
-            events.setdefault(_key(line["msg"]), []).append(("recv", index))
-    lost: dict[int, list[Any]] = {}
+    """Mark, on each line that sends copies, those never delivered (``lost``), and on each
+    delivery whether the copy stayed in flight for a second one (``dup``).
+
+    The spec's links are FIFO (spec/README.md, "FIFO links"), so a delivery takes the
+    oldest copy of its kind still waiting on its link. The copies a line sends on one
+    link form one bundle, delivered in any order; a copy waiting behind a delivered one
+    of a later line was lost. A copy delivered again while none of its kind waits is a
+    duplicate of the last delivery.
+    """
+    links: dict[tuple[str, str], _Link] = {}
+    gone: list[tuple[int, str]] = []
     dup: set[int] = set()
-    for key, seq in events.items():
-        for position, (kind, index) in enumerate(seq):
-            following = seq[position + 1][0] if position + 1 < len(seq) else None
-            if kind == "send" and following != "recv":
-                lost.setdefault(index, []).append(json.loads(key))
-            elif kind == "recv" and following == "recv":
-                dup.add(index)
+    for index, line in enumerate(lines):
+        if line["action"] == "RobotReceive":
+            msg = line["msg"]
+            links.setdefault((msg["src"], msg["dst"]), _Link()).deliver(index, _key(msg), gone, dup)
+        for copy in line.get("sent", ()):
+            links.setdefault((copy["src"], copy["dst"]), _Link()).waiting.append(
+                (index, _key(copy))
+            )
+    gone.extend(w for link in links.values() for w in link.waiting)
+    lost: dict[int, list[Any]] = {}
+    for i, k in gone:
+        lost.setdefault(i, []).append(json.loads(k))
     out = []
     for index, line in enumerate(lines):
         copy = dict(line)

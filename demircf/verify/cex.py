@@ -146,30 +146,47 @@ def _same(msg: Message, m: Mapping[str, Any]) -> bool:
     )
 
 
+def _in_flight(state: Mapping[str, Any]) -> list[Any]:
+    """Every copy in flight in a TLC state, with its multiplicity (spec `InFlight`):
+    ``net[s][d]`` is the link from s to d, a list of bundles."""
+    return [
+        m for links in state["net"].values() for link in links.values() for b in link for m in b
+    ]
+
+
+def _count(copies: list[Any], m: Any) -> int:
+    return sum(1 for x in copies if x == m)
+
+
 def _infer(before: Mapping[str, Any], after: Mapping[str, Any]) -> tuple[str, dict[str, Any]]:
     """The network step between two states TLC names only ``Next`` (the quantified
     disjuncts of Next): the copy that left the network was lost or delivered, or the
     copy whose receiver changed was delivered and kept (a duplicate)."""
-    gone = [m for m in before["msgs"] if m not in after["msgs"]]
+    was, now = _in_flight(before), _in_flight(after)
+    gone = [m for m in was if _count(now, m) < _count(was, m)]
     if gone and after["faults"]["losses"] > before["faults"]["losses"]:
         return "NetworkDropMessage", {"m": gone[0]}
     if gone:
         return "RobotReceive", {"m": gone[0]}
-    for m in before["msgs"]:
+    for m in was:
         r = m["dst"]
         if any(before[v][r] != after[v][r] for v in ("tstate", "owner", "rstate", "bids", "coal")):
             return "RobotReceive", {"m": m}
     return "Next", {}
 
 
-def _steps(doc: Mapping[str, Any], path: Path) -> list[tuple[str, dict[str, Any], dict[str, Any]]]:
+Step = tuple[str, dict[str, Any], dict[str, Any], dict[str, Any]]
+
+
+def _steps(doc: Mapping[str, Any], path: Path) -> list[Step]:
+    """Each action of the counterexample: its name and context, the states around it."""
     try:
         steps = []
         for a in doc["counterexample"]["action"]:
             name, context = a[1]["name"], a[1].get("context", {})
             if not context:
                 name, context = _infer(a[0][1], a[2][1])
-            steps.append((name, context, a[2][1]))
+            steps.append((name, context, a[0][1], a[2][1]))
         return steps
     except (KeyError, IndexError, TypeError):
         raise CexError(f"{path}: not a TLC counterexample (-dumpTrace json)") from None
@@ -196,7 +213,7 @@ def replay(path: Path, agent: AgentFactory = RobotAgent) -> Replay:
         result.schedule.steps.append(step)
         return box.apply(step)
 
-    for number, (name, context, after) in enumerate(_steps(doc, path), 1):
+    for number, (name, context, before, after) in enumerate(_steps(doc, path), 1):
         robot: str = context.get("r", "")
         found: list[str] = []
         if name in {"RobotReceive", "NetworkDropMessage"}:
@@ -216,7 +233,8 @@ def replay(path: Path, agent: AgentFactory = RobotAgent) -> Replay:
                         f"{m['dst']} (an earlier copy on it is still in flight); replay stopped"
                     )
                     break
-                found = take(["dup" if m in after["msgs"] else "deliver", head])
+                kept = _count(_in_flight(after), m) == _count(_in_flight(before), m)
+                found = take(["dup" if kept else "deliver", head])
         elif name == "RobotCrash":
             found = take(["crash", box.names.index(robot)])
             result.faults.append(f"crash:{robot}@{box.now:g}")
