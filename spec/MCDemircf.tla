@@ -91,11 +91,10 @@ RenamedIsModelView == Renamed([x \in A2Ids |-> x]) = ModelView
 
 \* Bounds on the copies in flight, for the models too large to explore without one (see
 \* spec/README.md, "Bounded models"): a state with more copies in flight is not explored.
-CopiesInFlight == LET Links == Robots \X Robots
-                      Sum[S \in SUBSET Links] ==
-                        IF S = {} THEN 0
-                        ELSE LET x == CHOOSE y \in S : TRUE IN LinkSize(net, x[1], x[2]) + Sum[S \ {x}]
-                  IN Sum[Links]
+RECURSIVE CopiesOn(_)
+CopiesOn(L) == IF L = {} THEN 0
+               ELSE LET x == CHOOSE y \in L : TRUE IN LinkSize(net, x[1], x[2]) + CopiesOn(L \ {x})
+CopiesInFlight == CopiesOn(Robots \X Robots)
 InFlight3 == CopiesInFlight <= 3
 InFlight4 == CopiesInFlight <= 4
 InFlight5 == CopiesInFlight <= 5
