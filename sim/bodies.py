@@ -170,6 +170,18 @@ def convex(corners: Sequence[Point]) -> bool:
     return len(turns) == 1
 
 
+def inside_convex(point: Point, outline: Sequence[Point]) -> bool:
+    """Whether `point` lies strictly inside the convex polygon `outline`."""
+    sides = set()
+    for index, (ax, ay) in enumerate(outline):
+        bx, by = outline[(index + 1) % len(outline)]
+        cross = (bx - ax) * (point[1] - ay) - (by - ay) * (point[0] - ax)
+        if cross == 0.0:
+            return False
+        sides.add(cross > 0.0)
+    return len(sides) == 1
+
+
 def make_box(
     world: Box2D.b2World,
     ground: Box2D.b2Body,

@@ -108,8 +108,11 @@ def _settle(state: RunState, name: str, job: Job) -> None:
     if done and job.task not in state.truth:
         state.truth.add(job.task)
         state.achieved_at[job.task] = state.now
-        team = state.agents[name].coal | {name}
-        state.achievers[job.task] = sorted(team & set(state.jobs))
+        # Who achieved it is who was working on it (spec `RobotAchieveTask`: the live
+        # robots executing it), not the coalition as the finishing robot knows it: a
+        # member of a coalition of three may know only its leader.
+        working = {robot for robot, other in state.jobs.items() if other.task == job.task}
+        state.achievers[job.task] = sorted(working | {name})
         caught = state.specs[job.task].relinfo.object
         if state.sensing is not None and caught in state.world.divers:
             state.sensing.neutralize(caught)

@@ -92,6 +92,8 @@ class FaultCaseResult:
     tasks_total: int = 0
     tasks_achieved: int = 0
     findings: list[Finding] = field(default_factory=list)
+    outcome: dict[str, Any] = field(default_factory=dict)
+    """The summary's ``outcome`` (`sim.outcome`): how the run ended, and why."""
 
     @property
     def failed(self) -> bool:
@@ -123,7 +125,8 @@ class FaultCaseResult:
 
     def to_data(self) -> dict[str, Any]:
         """Everything, as plain data."""
-        return {**self.row(), "findings": [asdict(f) for f in self.findings]}
+        findings = [asdict(f) for f in self.findings]
+        return {**self.row(), "findings": findings, "outcome": self.outcome}
 
 
 # ---- feasibility by construction ----
@@ -304,14 +307,16 @@ class Drawer:
     def _release(self) -> None:
         mission = self.scenario.mission
         withheld = self.scenario.withheld() | {
-            int(spec.split(":")[1].split("@")[0]) for spec in self.faults if spec[:8] == "release:"
+            f.task
+            for f in map(parse_fault, self.faults)
+            if isinstance(f, OnlineTask) and f.task is not None
         }
         needed = {dep.task for task in mission.tasks for dep in task.deplist}
         sinks = [t.id for t in mission.tasks if t.id not in needed and t.id not in withheld]
         if not sinks:
             return
         for task in self.rng.sample(sinks, min(len(sinks), self.rng.randint(1, 2))):
-            self.faults.append(f"release:{task}@{max(1.0, self._time())}")
+            self.faults.append(f"task:{task}@{max(1.0, self._time())}")
 
     def _trap(self) -> None:
         for robot in self.rng.sample(self.robots, min(len(self.robots), self.rng.randint(1, 2))):
@@ -393,6 +398,7 @@ def execute(case: FaultCase) -> FaultCaseResult:
     outcome.wall_time_s = float(summary["wall_time_s"])
     outcome.tasks_total = int(summary["tasks_total"])
     outcome.tasks_achieved = int(summary["tasks_achieved"])
+    outcome.outcome = dict(summary.get("outcome", {}))
     outcome.findings = judge(case.feasibility, summary, result.lines, watch)
     if case.repeat:
         again = Run(prepare(case.scenario, case.overrides()), case.seed).run()

@@ -12,9 +12,13 @@ schedules compose with ``+``. Command-line specs read ``KIND:ARGS``:
 ``partition:R1,R2|R3@10-50``           R3 cannot talk to R1 and R2 from 10 s to 50 s
 ``blackout:R1@10-20``                  R1's radio is dead from 10 s to 20 s (``*``: all)
 ``arrive:R4@60``                       R4 of the scenario joins the team at t = 60 s
-``task:VISIT@30:2.5,1.0``              the operator adds a VISIT task at (2.5, 1.0) at 30 s
-``release:7@30``                       the operator releases task 7 of the mission at 30 s
+``task:7@30``                          the operator adds task 7 of the mission at 30 s
+``task:VISIT@30:2.5,1.0``              the operator adds a new VISIT task at (2.5, 1.0) at 30 s
 =====================================  ==================================================
+
+Every kind has one name in a scenario file (``kind:``), on the command line and in a
+summary's ``faults`` block: an online task (§4.2) is a ``task`` fault, whether it adds a
+task of the mission withheld until then or a new one.
 """
 
 from __future__ import annotations
@@ -75,10 +79,10 @@ _KINDS: dict[type, str] = {
     Crash: "crash",
     Trap: "trap",
     LossWindow: "loss",
-    Partition: "split",
+    Partition: "partition",
     Blackout: "blackout",
     Arrive: "arrive",
-    OnlineTask: "onlinetask",
+    OnlineTask: "task",
 }
 """Each fault's kind in `FaultSchedule.describe` (the summary's ``faults`` block)."""
 
@@ -102,7 +106,10 @@ class FaultSchedule:
 
 
 def _fields(fault: Fault) -> dict[str, Any]:
-    return {name: getattr(fault, name) for name in fault.__dataclass_fields__}
+    fields = {name: getattr(fault, name) for name in fault.__dataclass_fields__}
+    if isinstance(fault, OnlineTask):  # a mission task, or a new one: only what it has
+        fields = {name: value for name, value in fields.items() if value not in (None, "")}
+    return fields
 
 
 _NUM = r"(\d+(?:\.\d*)?|\.\d+)"
@@ -114,8 +121,7 @@ _SPECS: dict[str, re.Pattern[str]] = {
     "partition": re.compile(r"([\w,|-]+)" + rf"@{_NUM}-{_NUM}"),
     "blackout": re.compile(r"(\*|[\w,-]+)" + rf"@{_NUM}-{_NUM}"),
     "arrive": re.compile(rf"{_ID}@{_NUM}"),
-    "task": re.compile(rf"{_ID}@{_NUM}:(-?{_NUM}),(-?{_NUM})"),
-    "release": re.compile(rf"(\d+)@{_NUM}"),
+    "task": re.compile(rf"(?:(\d+)@{_NUM}|{_ID}@{_NUM}:(-?{_NUM}),(-?{_NUM}))"),
 }
 
 
@@ -146,9 +152,9 @@ def _from_spec(kind: str, g: tuple[str, ...]) -> Fault:
         return Blackout(robots, float(g[1]), float(g[2]))
     if kind == "arrive":
         return Arrive(g[0], float(g[1]))
-    if kind == "release":
+    if g[0] is not None:  # task:7@30, a task of the mission
         return OnlineTask(float(g[1]), task=int(g[0]))
-    return OnlineTask(float(g[1]), type=g[0], location=(float(g[2]), float(g[4])))
+    return OnlineTask(float(g[3]), type=g[2], location=(float(g[4]), float(g[6])))
 
 
 def fault_from_data(entry: Mapping[str, Any]) -> Fault:
@@ -171,7 +177,10 @@ def _from_data(entry: Mapping[str, Any]) -> Fault:
         return Blackout(tuple(entry.get("robots", ())), entry["start"], entry["end"])
     if kind == "arrive":
         return Arrive(entry["robot"], entry["at"])
-    return OnlineTask(entry["at"], task=entry["task"])
+    if "task" in entry:
+        return OnlineTask(entry["at"], task=entry["task"])
+    location = entry["location"]
+    return OnlineTask(entry["at"], type=entry["type"], location=(location[0], location[1]))
 
 
 def _checked(build: Callable[..., Fault], *args: Any) -> Fault:

@@ -66,7 +66,9 @@ class FaultInjector:
         state.released.add(task.id)
         for robot in state.alive:
             state.tell(robot, task)
-        state.log({"ev": "fault", "kind": "task", "task": task.id, "type": task.type})
+        mark = {"kind": "task", "t": state.now, "task": task.id, "type": task.type}
+        state.marks.append(mark)
+        state.log({"ev": "fault", **mark})
 
     def threats(self) -> None:
         """A diver's weapon damages the robots within its range; each needs repair at the

@@ -1,4 +1,5 @@
-"""Pictures of a run: `paths.png` (paths, targets, obstacles, failures) and a GIF."""
+"""Pictures of a run: `paths.png` (paths, targets, areas, dependencies, obstacles,
+failures, titled with how the run ended) and a GIF or MP4."""
 
 from __future__ import annotations
 
@@ -10,8 +11,9 @@ import numpy.typing as npt
 from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
-from matplotlib.patches import Polygon, Rectangle
+from matplotlib.patches import FancyArrowPatch, Polygon, Rectangle
 
+from demircf.mission.model import DepKind, Point, Task
 from sim.runner import Result
 
 
@@ -32,7 +34,12 @@ def _scene(ax: Axes, result: Result) -> None:
         ax.add_patch(Rectangle((bx - w / 2, by - h / 2), w, h, color="tab:brown", alpha=0.6))
     unachievable = set(result.summary["tasks_unachievable"])
     for task in scenario.mission.tasks:
-        where = task.relinfo.location
+        if task.relinfo.area:
+            outline = Polygon(task.relinfo.area, closed=True, fill=False, ls=":", ec="tab:green")
+            ax.add_patch(outline)
+    _dependencies(ax, scenario.mission.tasks)
+    for task in scenario.mission.tasks:
+        where = _where(task)
         if where is None:
             continue
         style = "kx" if task.id in unachievable else "b^"
@@ -43,6 +50,33 @@ def _scene(ax: Axes, result: Result) -> None:
             ax.plot(*mark["at"], "o", color="red", ms=10, label=f"{mark['robot']} fails")
         elif mark["kind"] == "trap":
             ax.plot(*mark["at"], "s", color="orange", ms=8, label=f"{mark['robot']} trapped")
+
+
+def _where(task: Task) -> Point | None:
+    """Where a task is drawn: its location, else the centre of its area."""
+    info = task.relinfo
+    if info.location is not None:
+        return info.location
+    if info.area:
+        xs, ys = zip(*info.area, strict=True)
+        return (sum(xs) / len(xs), sum(ys) / len(ys))
+    return None
+
+
+def _dependencies(ax: Axes, tasks: tuple[Task, ...] | list[Task]) -> None:
+    """An arrow from each predecessor to its dependent: solid for a hard dependency,
+    dashed for a soft one (§4.2)."""
+    where = {task.id: _where(task) for task in tasks}
+    for task in tasks:
+        for dep in task.deplist:
+            start, end = where.get(dep.task), where[task.id]
+            if start is None or end is None:
+                continue
+            style = "-" if dep.kind is DepKind.HARD else "--"
+            arrow = FancyArrowPatch(
+                start, end, arrowstyle="->", mutation_scale=8, ls=style, color="0.5", lw=0.7
+            )
+            ax.add_patch(arrow)
 
 
 def render_paths(result: Result, path: Path) -> None:
@@ -57,9 +91,9 @@ def render_paths(result: Result, path: Path) -> None:
             ax.plot(xs[0], ys[0], "k.", ms=5)
     summary = result.summary
     ax.set_title(
-        f"{summary['scenario']} seed {summary['seed']}: {summary['tasks_achieved']}/"
-        f"{summary['tasks_total']} tasks, {summary['sim_time_s']:.1f} s, "
-        f"{summary['total_path_m']:.1f} m",
+        f"{summary['scenario']} seed {summary['seed']}: {summary['outcome']['status']} "
+        f"at {summary['sim_time_s']:.1f} s\n{summary['tasks_achieved']}/"
+        f"{summary['tasks_total']} tasks achieved, {summary['total_path_m']:.1f} m",
         fontsize=9,
     )
     ax.legend(fontsize=7, loc="upper right")

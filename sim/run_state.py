@@ -149,7 +149,7 @@ def build_world(scenario: Scenario, seed: int) -> World:
     for box in scenario.boxes:
         world.add_box(box.id, box.at, box.size, box.mass, box.mu)
     for item in scenario.items:
-        world.add_item(item.id, item.at)
+        world.add_item(item.id, item.at, item.radius, item.mass)
     for mine in scenario.mines:
         world.add_mine(mine.id, mine.at, mine.kind)
     for diver in scenario.divers:

@@ -24,7 +24,7 @@ from demircf.mission.files import load_mission, mission_from_data
 from demircf.mission.located import line_of, parse_yaml_with_lines, schema_problem
 from demircf.mission.model import FieldPath, Mission, MissionError, Point, Problem, Robot
 from demircf.runtime.agent import Timing
-from sim.bodies import convex
+from sim.bodies import convex, inside_convex
 from sim.faults import Arrive, Crash, FaultError, FaultSchedule, OnlineTask, Trap, fault_from_data
 from sim.radio import RadioConfig
 from sim.search_grid import interest_points
@@ -53,10 +53,13 @@ class ScenarioError(MissionError):
 
 @dataclass(frozen=True)
 class Body:
-    """A robot's body: a disc of `radius` m, its motor force (N), mass and sensor range."""
+    """A robot's body: a disc of `radius` m, its motor force (N), mass and sensor range.
+
+    The default 0.5 N motor is the one every small-robot scenario uses: one robot cannot
+    push heavy_box.yaml's box (0.74 N of ground friction) alone, two can (§7.3)."""
 
     radius: float = 0.035
-    max_force: float = 1.0
+    max_force: float = 0.5
     mass: float = 1.0
     sensor_range: float = 0.3
 
@@ -74,11 +77,14 @@ class BoxSpec:
 
 @dataclass(frozen=True)
 class Thing:
-    """An item, a mine or a mine-like object at a point."""
+    """An item, a mine or a mine-like object at a point; an item is a disc of `radius`
+    m and `mass` kg, held on the ground by friction (`sim.bodies.make_item`)."""
 
     id: str
     at: Point
     kind: str = "item"
+    radius: float = 0.05
+    mass: float = 0.1
 
 
 @dataclass(frozen=True)
@@ -152,6 +158,8 @@ class Scenario:
     time_limit: float = 600.0
     tick: float = 0.1
     dt: float = 0.05
+    lines: Mapping[FieldPath, int] = field(default_factory=dict, compare=False, repr=False)
+    """The line of each field of the scenario file, to locate warnings (`sim.lint`)."""
 
     @property
     def size(self) -> Point:
@@ -223,61 +231,6 @@ class Scenario:
         return scenario
 
 
-def scenario_warnings(scenario: Scenario) -> list[str]:
-    """What runs but deserves a word: goto tasks with nothing to reach, tasks inside an
-    obstacle, and tasks the robots present at the start cannot do until late robots
-    arrive (accepted: the mission becomes feasible then)."""
-    found = [*_idle_warnings(scenario), *_late_warnings(scenario)]
-    return found
-
-
-def _idle_warnings(scenario: Scenario) -> list[str]:
-    found = []
-    boxes = {box.id for box in scenario.boxes}
-    for task in scenario.mission.tasks:
-        info = task.relinfo
-        idle = info.location is None and info.object not in boxes
-        if scenario.controller(task.type) == "goto" and idle:
-            found.append(
-                f"task {task.id} ({task.type}) has no relinfo.location: the robot that "
-                "executes it achieves it where it stands"
-            )
-        for k, outline in enumerate(scenario.obstacles):
-            if any(
-                p is not None and _inside(p, outline) for p in (info.location, info.destination)
-            ):
-                found.append(
-                    f"task {task.id} lies inside world.obstacles[{k}]: it will be unachievable"
-                )
-    return found
-
-
-def _late_warnings(scenario: Scenario) -> list[str]:
-    late = scenario.late()
-    if not late:
-        return []
-    arrivals = {f.robot: f.at for f in scenario.faults.of(Arrive)}
-    start = [r for r in scenario.mission.robots if r.id not in late]
-    found = []
-    for task in scenario.mission.tasks:
-        present = [r.id for r in start if r.suits(task)]
-        if len(present) >= task.reqno:
-            continue
-        coming = sorted(
-            (arrivals[r.id], r.id)
-            for r in scenario.mission.robots
-            if r.id in late and r.suits(task)
-        )
-        when = coming[task.reqno - len(present) - 1][0]
-        found.append(
-            f"task {task.id} needs {task.reqno} robot(s) with "
-            f"{', '.join(sorted(task.reqcap)) or 'no capabilities'}; {len(present)} present "
-            f"at the start, so it can be done only from t = {when:g} s, when "
-            f"{', '.join(r for _, r in coming)} arrive(s)"
-        )
-    return found
-
-
 def _rebuild(mission: Mission, robots: list[Robot]) -> Mission:
     return Mission(mission.tasks, robots, mission.capabilities, **mission.options())
 
@@ -303,7 +256,7 @@ def load_scenario(path: str | Path) -> Scenario:
     except MissionError as error:
         raise ScenarioError(error.problems, source) from None
     try:
-        return _scenario(data, source, Path(path).parent)
+        return replace(_scenario(data, source, Path(path).parent), lines=lines)
     except MissionError as error:
         if error.source not in (None, source):
             raise
@@ -348,7 +301,10 @@ def _scenario(data: Any, source: str, folder: Path) -> Scenario:
             BoxSpec(b["id"], _pt(b["at"]), _pt(b["size"]), b["mass"], b.get("mu", 0.5))
             for b in world.get("boxes", [])
         ),
-        items=tuple(Thing(i["id"], _pt(i["at"])) for i in world.get("items", [])),
+        items=tuple(
+            Thing(i["id"], _pt(i["at"]), "item", i.get("radius", 0.05), i.get("mass", 0.1))
+            for i in world.get("items", [])
+        ),
         mines=tuple(
             Thing(m["id"], _pt(m["at"]), m.get("kind", "mine")) for m in world.get("mines", [])
         ),
@@ -496,6 +452,7 @@ def _cross_problems(scenario: Scenario) -> list[Problem]:
         problems.append(Problem(("time_limit",), "must be finite"))
     problems += _limit_problems(scenario)
     problems += _body_problems(scenario)
+    problems += _placement_problems(scenario)
     problems += _controller_problems(scenario)
     return problems
 
@@ -577,8 +534,49 @@ def _body_problems(scenario: Scenario) -> list[Problem]:
             )
             problems.append(Problem(path, message))
         for k, outline in enumerate(scenario.obstacles):
-            if _inside(robot.start, outline):
+            if inside_convex(robot.start, outline):
                 message = f"robot {robot.id} starts inside world.obstacles[{k}]"
+                problems.append(Problem(path, message))
+    return problems
+
+
+def _placement_problems(scenario: Scenario) -> list[Problem]:
+    """Loose bodies outside the walls of the world, and boxes pushed to where no box can
+    be (outside the world, into an obstacle): a push there is never achieved nor found
+    unachievable (its pushers stall, give it up and take it again), so the run could
+    only end at its time limit."""
+    problems: list[Problem] = []
+    width, height = scenario.size
+    for index, box in enumerate(scenario.boxes):
+        (x, y), (w, h) = box.at, box.size
+        if not (w / 2 <= x <= width - w / 2 and h / 2 <= y <= height - h / 2):
+            message = (
+                f"box {box.id} ({w:g} x {h:g}) at {list(box.at)} does not lie inside the "
+                f"{width:g} x {height:g} world"
+            )
+            problems.append(Problem(("world", "boxes", index, "at"), message))
+    for group, things in (("items", scenario.items), ("mines", scenario.mines)):
+        for index, thing in enumerate(things):
+            x, y = thing.at
+            if not (0.0 <= x <= width and 0.0 <= y <= height):
+                message = (
+                    f"{thing.id} at {list(thing.at)} lies outside the {width:g} x {height:g} world"
+                )
+                problems.append(Problem(("world", group, index, "at"), message))
+    for index, task in enumerate(scenario.mission.tasks):
+        goal = task.relinfo.destination
+        if scenario.controller(task.type) != "push" or goal is None:
+            continue
+        path: FieldPath = ("mission", "tasks", index, "relinfo", "destination")
+        if not (0.0 < goal[0] < width and 0.0 < goal[1] < height):
+            message = f"task {task.id} pushes its box to {list(goal)}, outside the world"
+            problems.append(Problem(path, message))
+        for k, outline in enumerate(scenario.obstacles):
+            if inside_convex(goal, outline):
+                message = (
+                    f"task {task.id} pushes its box to {list(goal)}, inside "
+                    f"world.obstacles[{k}]: it can never get there"
+                )
                 problems.append(Problem(path, message))
     return problems
 
@@ -655,18 +653,6 @@ def _instance_search_problems(scenario: Scenario) -> list[Problem]:
         )
         problems.append(Problem(("mission", "tasks", index, "reqno"), message))
     return problems
-
-
-def _inside(point: Point, outline: tuple[Point, ...]) -> bool:
-    """Whether `point` lies strictly inside the convex polygon `outline`."""
-    sides = set()
-    for index, (ax, ay) in enumerate(outline):
-        bx, by = outline[(index + 1) % len(outline)]
-        cross = (bx - ax) * (point[1] - ay) - (by - ay) * (point[0] - ax)
-        if cross == 0.0:
-            return False
-        sides.add(cross > 0.0)
-    return len(sides) == 1
 
 
 def _members(fault: object) -> list[str]:

@@ -1,8 +1,9 @@
 """A finished run's outputs: its summary (`summary.json`) and its radio events.
 
-The summary counts tasks, paths, messages, frames and copies, lists the faults scheduled
-and applied, and, for a mission with waypoints, Table 6.1's figures: coverage (M_C) and
-identification (M_I), or a split search's (§6.4).
+The summary says how the run ended (`sim.outcome`), counts tasks, paths, messages,
+frames and copies, lists the faults scheduled and applied, and, only for a survey (the
+regions variant, or discovery rules over the waypoints), Table 6.1's figures: coverage
+(M_C) and identification (M_I), or a split search's (§6.4).
 """
 
 from __future__ import annotations
@@ -11,10 +12,11 @@ from collections import Counter
 from typing import Any
 
 from demircf.runtime.messages import Message
+from sim.lint import scenario_warnings
 from sim.mcm import VisitReport
+from sim.outcome import outcome
 from sim.radio import RadioEvent
 from sim.run_state import Record, RunState
-from sim.scenario import scenario_warnings
 from sim.search import Searched
 from sim.sensing import Discovery
 
@@ -51,6 +53,7 @@ def summarize(state: RunState, completed: bool, wall: float) -> dict[str, Any]:
         "scenario": state.scenario.name,
         "seed": state.seed,
         "completed": completed,
+        "outcome": outcome(state, completed),
         "tasks_total": len(state.released),
         "tasks_achieved": len(state.truth),
         "tasks_unachievable": sorted(state.unreachable - state.truth),
@@ -75,9 +78,11 @@ def summarize(state: RunState, completed: bool, wall: float) -> dict[str, Any]:
 
 
 def _mcm_summary(state: RunState) -> dict[str, Any]:
-    """Table 6.1's figures when the mission has waypoints: M_C (coverage) and M_I
-    (identification of the world's mine-like objects, by the discovered tasks)."""
-    if not state.coverage.waypoints:
+    """Table 6.1's figures for a survey of waypoints: M_C (coverage) and M_I
+    (identification of the world's mine-like objects, by the discovered tasks). A
+    mission of VISIT tasks without regions or discovery rules is no survey."""
+    survey = state.survey is not None or bool(state.scenario.discover)
+    if not state.coverage.waypoints or not survey:
         return {}
     if state.survey is not None and state.survey.search is not None:
         return {"search": _search_summary(state, state.survey.search.task.id)}

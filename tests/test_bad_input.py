@@ -9,9 +9,10 @@ from pathlib import Path
 
 import pytest
 
+from sim.lint import scenario_warnings
 from sim.outputs import Overrides, prepare
 from sim.runner import run_scenario
-from sim.scenario import ScenarioError, load_scenario, scenario_warnings
+from sim.scenario import ScenarioError, load_scenario
 
 SCENARIOS = Path(__file__).parent.parent / "scenarios"
 S1 = (SCENARIOS / "realrobot_s1.yaml").read_text()
@@ -200,7 +201,9 @@ def test_visit_without_location_and_task_inside_an_obstacle_are_warned(tmp_path:
     text += "world:\n  obstacles:\n    - {rect: [1.4, 1.3, 1.6, 1.5]}\n"
     warnings = scenario_warnings(load_scenario(_write(tmp_path, text)))
     assert any("task 0 (VISIT) has no relinfo.location" in w for w in warnings)
-    assert any("task 3 lies inside world.obstacles[0]" in w for w in warnings)
+    assert any(
+        "task 3 (VISIT): its location" in w and "inside world.obstacles[0]" in w for w in warnings
+    )
     done = _cli("run", str(tmp_path / "bad.yaml"), "--no-render", "--out", str(tmp_path / "o"))
     assert "warning: task 0 (VISIT) has no relinfo.location" in done.stderr
 

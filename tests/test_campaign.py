@@ -148,7 +148,17 @@ def test_shrink_keeps_only_the_fault_that_makes_the_run_fail(tmp_path: Path) -> 
 def test_campaign_command_writes_rows_table_and_replayable_failures(tmp_path: Path) -> None:
     path = _short(tmp_path, 45)
     out = tmp_path / "out"
-    command = [sys.executable, "-m", "demircf", "campaign", path, "--runs", "4", "--seed", "5"]
+    command = [
+        sys.executable,
+        "-m",
+        "demircf",
+        "campaign",
+        path,
+        "--runs",
+        "4",
+        "--master-seed",
+        "5",
+    ]
     done = subprocess.run(
         [*command, "--classes", "trap", "--out", str(out), "--shrink-budget", "8"],
         capture_output=True,

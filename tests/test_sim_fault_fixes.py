@@ -82,7 +82,7 @@ def test_a_mission_feasible_once_a_robot_arrives_runs_with_a_warning() -> None:
 
 
 def test_no_completion_before_a_release_or_an_online_task_is_due() -> None:
-    released = _run("heavy_box", "release:0@10")
+    released = _run("heavy_box", "task:0@10")
     assert released["completed"] and released["tasks_achieved"] == 1
     assert released["sim_time_s"] > 10
     online = _run("mtrp_3x10", "task:VISIT@200:2.5,2.5")

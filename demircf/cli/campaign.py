@@ -7,12 +7,23 @@ import csv
 import json
 import statistics
 import sys
+import textwrap
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 MAX_RUNS = 100_000
 """The most runs one campaign accepts."""
+
+LEGEND = (
+    "feas: runs feasible by construction; done%: of those, completed; med s: median "
+    "simulated time of the completed runs; infs: runs infeasible by construction; then "
+    "failures by oracle: nondet (a repeated run gave another trace), exc (an exception), "
+    "inc (a feasible run did not complete), false (an infeasible run claimed completion), "
+    "safe (a spec invariant broke), replay (the trace is no behaviour of the FSM tables); "
+    "loss<=X: the runs whose base loss is at most X"
+)
+"""What the columns of the campaign's table mean (docs/fault-campaigns.md)."""
 
 
 def register(sub: Any) -> None:
@@ -25,24 +36,54 @@ def register(sub: Any) -> None:
         "campaign",
         help="randomized fault-injection runs checked by oracles, failures shrunk and saved",
         description=(
-            "Draw RUNS random fault schedules (round-robin over the scenarios and fault "
+            "Draw exactly RUNS random fault schedules (round-robin over the scenarios and fault "
             "classes, from the master seed), mark each feasible or infeasible by "
             "construction, run them and check the oracles (" + ", ".join(ORACLES) + "). "
             "Every failing run is shrunk to a minimal failing fault list and saved as "
             "DIR/failures/*.json, which `demircf run --faults-file` replays. Writes "
             "DIR/campaign.csv (a row per run) and DIR/campaign.json (rows, the table "
-            "scenario x fault class and the failures). Exit 0 when no oracle failed, 1 "
+            "scenario x fault class and the failures). Besides the RUNS runs, the first "
+            "--repeat of them run once more (the nondeterminism oracle) and each failure is "
+            "shrunk in at most --shrink-budget runs; the last line counts all three. With "
+            "--missions random, the runs are RUNS random user missions instead (no scenario "
+            "files, no --classes; see --missions). Exit 0 when no oracle failed, 1 "
             "otherwise, 2 on bad input."
         ),
+    )
+    parser.add_argument(
+        "--missions",
+        choices=("files", "random"),
+        default="files",
+        help=(
+            "files (default): fault schedules drawn on the scenario files; random: RUNS "
+            "random feasible user missions (sim.mission_draw: 2-8 robots, 4-20 tasks, "
+            "obstacles, half with a limited radio range, half without a timing block, "
+            "some with a crash or a withheld task), written to DIR/missions/*.yaml, run "
+            "unshrunk; prints completion by factor and each failure's outcome, writes "
+            "DIR/user_missions.json and DIR/user_missions.md, and saves failures as "
+            "DIR/failures/N.yaml + N.json (`demircf run --faults-file DIR/failures/N.json`)"
+        ),
+    )
+    parser.add_argument(
+        "--time-limit",
+        type=float,
+        help="with --missions random: every mission's time limit in s (default: its own)",
     )
     parser.add_argument(
         "scenarios",
         nargs="*",
         type=Path,
-        help="scenario files (default: the CI scenarios in ./scenarios)",
+        help="scenario files (default: the CI scenarios shipped with the package)",
     )
-    parser.add_argument("--runs", type=int, default=100, help="how many runs (100)")
-    parser.add_argument("--seed", type=int, default=1, help="master seed (1)")
+    parser.add_argument(
+        "--runs", type=int, default=100, help="how many fault schedules to draw and run (100)"
+    )
+    parser.add_argument(
+        "--master-seed",
+        type=int,
+        default=1,
+        help="the seed the schedules and their run seeds are drawn from (1)",
+    )
     parser.add_argument(
         "--classes",
         default=",".join(FAULT_CLASSES),
@@ -63,9 +104,12 @@ def register(sub: Any) -> None:
         "--repeat",
         type=int,
         default=5,
-        help="run the first K runs twice and check their traces are equal (5)",
+        help="run the first K runs once more and check their traces are equal (5)",
     )
     parser.add_argument("--out", type=Path, default=Path("out/campaign"), help="output folder")
+    parser.add_argument(
+        "--json", action="store_true", help="print DIR/campaign.json's table and failures"
+    )
     parser.set_defaults(run=run)
 
 
@@ -75,6 +119,8 @@ def run(args: argparse.Namespace) -> int:
     from sim.outputs import writable_problem
     from sim.pool import EngineError, run_all
 
+    if args.missions == "random":
+        return run_random(args)
     chosen = _arguments(args)
     if chosen is None:
         return 2
@@ -83,7 +129,7 @@ def run(args: argparse.Namespace) -> int:
     if problem:
         print(f"demircf campaign: --out {args.out}: {problem}", file=sys.stderr)
         return 2
-    cases = _draw(scenarios, args.runs, args.seed, classes, args.repeat)
+    cases = _draw(scenarios, args.runs, args.master_seed, classes, args.repeat)
     if cases is None:
         return 2
     progress = sys.stderr.isatty()
@@ -102,8 +148,18 @@ def run(args: argparse.Namespace) -> int:
     table = summary_table(outcomes)
     saved = _save_failures(args.out, failing, shrunk)
     _write(args.out, outcomes, table, saved, args)
+    repeated = sum(1 for o in outcomes if o.case.repeat)
+    shrinking = sum(small.runs for small in shrunk)
+    if args.json:
+        document = {"table": table, "failures": saved, "repeated": repeated}
+        print(json.dumps({**document, "shrink_runs": shrinking}, indent=1))
+        return 1 if failing else 0
     print(format_table(table))
-    print(f"{len(failing)} failing run(s) of {len(outcomes)}; rows: {args.out / 'campaign.csv'}")
+    print(textwrap.fill(LEGEND, width=100))
+    print(
+        f"{len(failing)} failing run(s) of {len(outcomes)} "
+        f"(and {repeated} repeated, {shrinking} to shrink); rows: {args.out / 'campaign.csv'}"
+    )
     for path in saved:
         loss = "" if path["loss"] is None else f" (base loss {path['loss']})"
         print(f"failure: {path['file']}: {' '.join(path['faults']) or '(no fault)'}{loss}")
@@ -118,7 +174,7 @@ def _shrink_job(job: tuple[Any, Any, int]) -> Any:
 
 
 def _arguments(args: argparse.Namespace) -> tuple[list[str], list[str]] | None:
-    from sim.catalogue import CAMPAIGN_SCENARIOS
+    from sim.catalogue import CAMPAIGN_SCENARIOS, SCENARIO_FOLDER
     from sim.fault_campaign import FAULT_CLASSES
 
     if not 1 <= args.runs <= MAX_RUNS:
@@ -131,13 +187,16 @@ def _arguments(args: argparse.Namespace) -> tuple[list[str], list[str]] | None:
     if args.address and args.engine != "ray":
         print("demircf campaign: --address needs --engine ray", file=sys.stderr)
         return None
+    if args.time_limit is not None:
+        print("demircf campaign: --time-limit applies to --missions random", file=sys.stderr)
+        return None
     classes = [c.strip() for c in args.classes.split(",") if c.strip()]
     unknown = [c for c in classes if c not in FAULT_CLASSES]
     if unknown or not classes:
         known = ", ".join(FAULT_CLASSES)
         print(f"demircf campaign: --classes: unknown {unknown} (known: {known})", file=sys.stderr)
         return None
-    paths = args.scenarios or [Path("scenarios") / f"{name}.yaml" for name in CAMPAIGN_SCENARIOS]
+    paths = args.scenarios or [SCENARIO_FOLDER / f"{name}.yaml" for name in CAMPAIGN_SCENARIOS]
     missing = [str(p) for p in paths if not p.is_file()]
     if missing:
         print(f"demircf campaign: no such scenario file: {', '.join(missing)}", file=sys.stderr)
@@ -262,7 +321,7 @@ def _write(
         writer.writerows(rows)
     document = {
         "runs": args.runs,
-        "seed": args.seed,
+        "master_seed": args.master_seed,
         "classes": args.classes.split(","),
         "engine": args.engine,
         "table": table,
@@ -270,3 +329,55 @@ def _write(
         "outcomes": [o.to_data() for o in outcomes],
     }
     (out / "campaign.json").write_text(json.dumps(document, indent=1) + "\n", encoding="utf-8")
+
+
+def run_random(args: argparse.Namespace) -> int:
+    """`--missions random`: draw, run and judge user missions, report by factor."""
+    from sim.fault_campaign import FAULT_CLASSES, execute
+    from sim.outputs import writable_problem
+    from sim.pool import EngineError, run_all
+    from sim.user_campaign import run_user_missions
+
+    problem = None
+    if args.scenarios:
+        problem = "--missions random takes no scenario files"
+    elif args.classes != ",".join(FAULT_CLASSES):
+        problem = "--classes applies to --missions files only"
+    elif not 1 <= args.runs <= MAX_RUNS:
+        problem = f"--runs must be in 1..{MAX_RUNS}"
+    elif args.jobs < 1 or args.repeat < 0:
+        problem = "--jobs must be >= 1 and --repeat >= 0"
+    elif args.address and args.engine != "ray":
+        problem = "--address needs --engine ray"
+    elif args.time_limit is not None and not 0 < args.time_limit <= 86400:
+        problem = "--time-limit must lie in (0, 86400]"
+    problem = problem or writable_problem(args.out)
+    if problem:
+        print(f"demircf campaign: {problem}", file=sys.stderr)
+        return 2
+    command = (
+        f"demircf campaign --missions random --runs {args.runs} --master-seed "
+        f"{args.master_seed} --jobs {args.jobs} --repeat {args.repeat}"
+        + ("" if args.time_limit is None else f" --time-limit {args.time_limit:g}")
+    )
+
+    def pool(cases: Sequence[Any]) -> list[Any]:
+        progress = sys.stderr.isatty() and not args.json
+        return run_all(execute, cases, args.engine, args.jobs, args.address, "runs", progress)
+
+    try:
+        report = run_user_missions(
+            args.runs, args.master_seed, args.out, pool, args.time_limit, args.repeat, command
+        )
+    except EngineError as error:
+        print(f"demircf campaign: {error}", file=sys.stderr)
+        return 2
+    failing = report["failures"]
+    if args.json:
+        print(json.dumps({k: report[k] for k in ("table", "causes", "failures")}, indent=1))
+        return 1 if failing else 0
+    print(report["markdown"])
+    print(f"{len(failing)} failing run(s) of {args.runs}; runs: {args.out / 'user_missions.json'}")
+    for path in failing:
+        print(f"failure: {path}")
+    return 1 if failing else 0

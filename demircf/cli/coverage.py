@@ -30,7 +30,9 @@ def register(sub: Any) -> None:
     parser.add_argument("paths", nargs="*", type=Path, help="trace files or folders of them")
     parser.add_argument("--ci", action="store_true", help="run the CI scenarios and the corpus")
     parser.add_argument("--campaign", type=int, default=0, metavar="N", help="N random schedules")
-    parser.add_argument("--seed", type=int, default=1, help="the campaign's seed (1)")
+    parser.add_argument(
+        "--master-seed", type=int, default=1, help="the seed the schedules are drawn from (1)"
+    )
     parser.add_argument("--steps", type=int, default=60, help="steps per schedule at most (60)")
     parser.add_argument(
         "--guided",
@@ -70,8 +72,8 @@ def _record(args: argparse.Namespace) -> list[Path]:
     if args.campaign:
         (out / "campaign").mkdir(parents=True, exist_ok=True)
         for index in tqdm(range(args.campaign), desc="campaign", unit="run", disable=args.json):
-            trace = out / "campaign" / f"{args.seed}-{args.steps}-{index}.jsonl"
-            run_schedule(random_schedule(args.seed, index, args.steps), trace=trace)
+            trace = out / "campaign" / f"{args.master_seed}-{args.steps}-{index}.jsonl"
+            run_schedule(random_schedule(args.master_seed, index, args.steps), trace=trace)
             written.append(trace)
     if args.guided:
         written += _guided(args)
@@ -90,7 +92,7 @@ def _guided(args: argparse.Namespace) -> list[Path]:
     bar = tqdm(total=args.guided, desc="guided", unit="run", disable=args.json)
 
     def rows_of(schedule: Schedule, index: int) -> set[tuple[str, ...]]:
-        trace = folder / f"{args.seed}-{index}.jsonl"
+        trace = folder / f"{args.master_seed}-{index}.jsonl"
         run_schedule(schedule, trace=trace)
         bar.update()
         return {
@@ -100,11 +102,11 @@ def _guided(args: argparse.Namespace) -> list[Path]:
             if s["guard"] != NO_ROW
         }
 
-    kept = set(guided_campaign(args.seed, args.guided, rows_of))
+    kept = set(guided_campaign(args.master_seed, args.guided, rows_of))
     bar.close()
     traces = []
     for index in range(args.guided):
-        trace = folder / f"{args.seed}-{index}.jsonl"
+        trace = folder / f"{args.master_seed}-{index}.jsonl"
         if index in kept:
             traces.append(trace)
         else:

@@ -12,7 +12,8 @@ from typing import Any
 FAULT_HELP = (
     "a fault to add, repeatable: crash:R3@40, crash:R3#1 (after its 1st task), "
     "trap:R2@30+20, loss:0.5@10-60, partition:R1,R2|R3@10-50, blackout:R1@10-20, "
-    "arrive:R4@60, task:VISIT@30:2.5,1.0, release:7@30"
+    "arrive:R4@60, task:7@30 (mission task 7 withheld until 30 s), task:VISIT@30:2.5,1.0 "
+    "(a new VISIT task at (2.5, 1.0) at 30 s)"
 )
 
 
@@ -62,7 +63,9 @@ def register(sub: Any) -> None:
         help="run a scenario in the simulator",
         description=(
             "Run SCENARIO to completion or its time limit; write DIR/summary.json, "
-            "DIR/trace.jsonl, DIR/events.jsonl and DIR/paths.png. Exit 0 when the mission "
+            "DIR/trace.jsonl, DIR/events.jsonl and DIR/paths.png, and print how the run "
+            "ended (the summary's outcome: completed, settled with unachievable tasks, or "
+            "time limit with the beliefs still unsettled). Exit 0 when the mission "
             "completed (and, with --check-trace, its trace is a behaviour of the spec), 1 "
             "when it did not, 2 on bad input."
         ),
@@ -79,7 +82,14 @@ def register(sub: Any) -> None:
         ),
     )
     parser.add_argument("--seed", type=int, help="the run's seed (1, or the --faults-file seed)")
-    parser.add_argument("--out", type=Path, default=Path("out/run"), help="output folder")
+    parser.add_argument(
+        "--out",
+        type=Path,
+        help="output folder (default: out/runs/SCENARIO/seed-N, by the file's name and the seed)",
+    )
+    parser.add_argument(
+        "--json", action="store_true", help="print the summary as JSON instead of the lines"
+    )
     parser.add_argument(
         "--record", choices=["gif", "mp4"], help="also write the animation DIR/run.gif or run.mp4"
     )
@@ -171,10 +181,17 @@ def read_faults_file(args: argparse.Namespace) -> str | None:
     return None
 
 
+def default_out(scenario: Path, seed: int) -> Path:
+    """The output folder of a run given no ``--out``: one per scenario file and seed."""
+    return Path("out") / "runs" / scenario.stem / f"seed-{seed}"
+
+
 def run(args: argparse.Namespace) -> int:
-    """Run once and say where the outputs are."""
+    """Run once and say how it ended and where the outputs are."""
+    from demircf.mission.model import Problem
+    from sim.lint import lint
+    from sim.outcome import outcome_line
     from sim.outputs import run_to, writable_problem
-    from sim.scenario import scenario_warnings
 
     if args.faults_file is not None:
         problem = read_faults_file(args)
@@ -186,6 +203,8 @@ def run(args: argparse.Namespace) -> int:
         return 2
     if args.seed is None:
         args.seed = 1
+    if args.out is None:
+        args.out = default_out(args.scenario, args.seed)
     problem = writable_problem(args.out)
     if problem:
         print(f"demircf run: --out {args.out}: {problem}", file=sys.stderr)
@@ -193,8 +212,9 @@ def run(args: argparse.Namespace) -> int:
     scenario = load(args, "run")
     if scenario is None:
         return 2
-    for warning in scenario_warnings(scenario):
-        print(f"warning: {warning}", file=sys.stderr)
+    for warning in lint(scenario):
+        located = Problem(warning.path, f"warning: {warning.message}", warning.line)
+        print(located.render(scenario.source), file=sys.stderr)
     result = run_to(
         scenario,
         args.seed,
@@ -204,14 +224,17 @@ def run(args: argparse.Namespace) -> int:
         progress=sys.stderr.isatty(),
     )
     s = result.summary
-    print(
-        f"{s['scenario']} seed {s['seed']}: completed={s['completed']} "
-        f"tasks {s['tasks_achieved']}/{s['tasks_total']} sim {s['sim_time_s']:.1f} s "
-        f"path {s['total_path_m']:.2f} m wall {s['wall_time_s']:.2f} s"
-    )
-    print(f"summary: {args.out / 'summary.json'}")
-    if not args.no_render:
-        print(f"picture: {args.out / 'paths.png'}")
+    if args.json:
+        print(json.dumps(s, indent=1))
+    else:
+        print(f"{s['scenario']} seed {s['seed']}: {outcome_line(s)}")
+        print(
+            f"path {s['total_path_m']:.2f} m, {s['copies']['sent']} copies sent, "
+            f"wall {s['wall_time_s']:.2f} s"
+        )
+        print(f"summary: {args.out / 'summary.json'}")
+        if not args.no_render:
+            print(f"picture: {args.out / 'paths.png'}")
     if args.check_trace:
         from demircf.cli.check_trace import check
 

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 import csv
+import json
+import os
 import statistics
 import sys
 from collections.abc import Sequence
@@ -38,8 +40,13 @@ def register(sub: Any) -> None:
     parser.add_argument(
         "--losses", help="comma list of loss rates, one batch each (default: --loss)"
     )
-    parser.add_argument("--jobs", type=int, default=1, help="parallel processes (1)")
+    parser.add_argument(
+        "--jobs", type=int, help="parallel processes (default: one per CPU, at most one per run)"
+    )
     parser.add_argument("--out", type=Path, default=Path("out/sweep"), help="output folder")
+    parser.add_argument(
+        "--json", action="store_true", help="print the rows and the table as JSON instead"
+    )
     parser.set_defaults(run=run)
 
 
@@ -87,7 +94,7 @@ def run(args: argparse.Namespace) -> int:
     except ValueError:
         print("demircf sweep: --losses reads a comma list of numbers", file=sys.stderr)
         return 2
-    if args.jobs < 1:
+    if args.jobs is not None and args.jobs < 1:
         print("demircf sweep: --jobs must be at least 1", file=sys.stderr)
         return 2
     problem = writable_problem(args.out)
@@ -101,21 +108,43 @@ def run(args: argparse.Namespace) -> int:
         if scenario is None:
             return 2
         batches += [(scenario, seed) for seed in chosen]
-    with ProcessPoolExecutor(max_workers=max(1, args.jobs)) as pool:
+    jobs = args.jobs or min(os.cpu_count() or 1, len(batches))
+    with ProcessPoolExecutor(max_workers=jobs) as pool:
         rows = list(pool.map(_one, batches))
     args.out.mkdir(parents=True, exist_ok=True)
     with open(args.out / "sweep.csv", "w", newline="", encoding="utf-8") as sheet:
         writer = csv.DictWriter(sheet, fieldnames=COLUMNS)
         writer.writeheader()
         writer.writerows(rows)
+    table = [
+        _cell(loss, [r for r in rows if r["loss"] == loss])
+        for loss in sorted({r["loss"] for r in rows})
+    ]
+    if args.json:
+        print(json.dumps({"rows": rows, "table": table}, indent=1))
+        return 0
     print(f"{'loss':>6} {'runs':>5} {'done':>5} {'time mean':>10} {'path mean':>10} {'msgs':>8}")
-    for loss in sorted({row["loss"] for row in rows}):
-        group = [row for row in rows if row["loss"] == loss]
+    for cell in table:
         print(
-            f"{loss:>6.2f} {len(group):>5} {sum(r['completed'] for r in group):>5} "
-            f"{statistics.mean(r['sim_time_s'] for r in group):>10.1f} "
-            f"{statistics.mean(r['total_path_m'] for r in group):>10.2f} "
-            f"{statistics.mean(r['messages'] for r in group):>8.0f}"
+            f"{cell['loss']:>6.2f} {cell['runs']:>5} {cell['completed']:>5} "
+            f"{cell['sim_time_mean_s']:>10.1f} {cell['path_mean_m']:>10.2f} "
+            f"{cell['copies_mean']:>8.0f}"
         )
+    print(
+        "done: runs completed; time, path: means over the runs (simulated s, m); "
+        "msgs: mean copies sent"
+    )
     print(f"rows: {args.out / 'sweep.csv'}")
     return 0
+
+
+def _cell(loss: float, group: list[dict[str, Any]]) -> dict[str, Any]:
+    """One loss rate's line of the table."""
+    return {
+        "loss": loss,
+        "runs": len(group),
+        "completed": sum(bool(r["completed"]) for r in group),
+        "sim_time_mean_s": statistics.mean(r["sim_time_s"] for r in group),
+        "path_mean_m": statistics.mean(r["total_path_m"] for r in group),
+        "copies_mean": statistics.mean(r["messages"] for r in group),
+    }
