@@ -37,7 +37,7 @@ from typing import Any
 
 from tqdm import tqdm
 
-from demircf.mission.model import Mission, MissionError, Robot, Task
+from demircf.mission.model import DepKind, Mission, MissionError, Robot, Task
 from demircf.planning.regions import REGION_TYPE
 from demircf.runtime.agent import Perception, RobotAgent
 from demircf.runtime.messages import Message
@@ -81,6 +81,7 @@ class Run(RunState):
         super().__init__(scenario, seed, frame_every)
         self.injector = FaultInjector(self, self._join)
         self.observer: Callable[[Run], None] | None = None
+        self.unknown: dict[str, set[str]] = {}
         late = scenario.late()
         for robot in scenario.mission.robots:
             if robot.id not in late:
@@ -110,8 +111,11 @@ class Run(RunState):
             mission = self._mission(tasks, present)
         except MissionError:
             # Feasible only once the late robots arrive: the agent plans with the whole
-            # team, as the scenario's mission does (`sim.scenario.scenario_warnings`).
+            # team, as the scenario's mission does (`sim.lint`).
             mission = self._mission(tasks, scenario.mission.robots)
+        self.unknown[robot.id] = {r.id for r in scenario.mission.robots} - {
+            r.id for r in mission.robots
+        }
         if mission.bid is None:
             agent = RobotAgent(
                 robot, mission, task_cost(self, robot.id), scenario.timing, seed=self.seed
@@ -187,6 +191,7 @@ class Run(RunState):
                 [self.specs[t] for t in sorted(self.released)],
                 team.capabilities,
                 self.scenario.late(),
+                self.unknown,
             ),
             self.recorder.lines,
             self.trace,
@@ -218,7 +223,12 @@ class Run(RunState):
                 job is not None and job.outcome is ControlOutcome.DONE and self._jointly(job.task)
             )
             lost = job is not None and job.reason == "unreachable"
-            if job is not None and job.outcome is ControlOutcome.FAILED and not lost:
+            if lost and job is not None and job.task in self.truth:
+                # The goal is met already (another robot achieved the task and may stand
+                # on it): the robot finds it done, never unachievable; an untraversable
+                # task is never achieved (spec `RobotFindUnachievable`, `RobotAchieveTask`).
+                lost, done = False, True
+            if job is not None and job.outcome is ControlOutcome.FAILED and not (lost or done):
                 out += self._abandon(name, job)
                 job = None
             seen = Perception(
@@ -346,9 +356,15 @@ class Run(RunState):
                     continue
             if any(b is None or b.state not in SETTLED_TASK_STATES for b in beliefs):
                 return False
-            if task not in self.truth and task not in self.unreachable:
+            if task not in self.truth and task not in self.unreachable and not self._blocked(task):
                 return False
         return True
+
+    def _blocked(self, task: int) -> bool:
+        """Whether a hard predecessor of `task`, directly or not, is unreachable, so that
+        `task` can never start (spec `RobotGiveUpDependent`)."""
+        hard = self.specs[task].predecessors(DepKind.HARD)
+        return any(h in self.unreachable or self._blocked(h) for h in hard)
 
 
 def _due_every(now: float, period: float, tick: float) -> bool:

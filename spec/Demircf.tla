@@ -183,19 +183,24 @@ TypeOK ==
                    suspicions : 0..MaxFalseSuspicions, early : 0..MaxEarlyTimeouts,
                    abandons : 0..MaxAbandons, takeovers : 0..MaxTakeovers]
 
-Init ==
+\* The initial state, given the robots' models of one another (rs): Init starts with
+\* none believed failed; a trace starts with the robots an agent did not know when it
+\* started (late ones) believed failed by it (TraceDemircf `InitialModels`).
+InitWith(rs) ==
     /\ alive = [r \in Robots |-> TRUE]
     /\ done = [t \in Tasks |-> FALSE]
     /\ achievers = [t \in Tasks |-> {}]
     /\ tstate = [r \in Robots |-> [t \in Tasks |-> InitialTaskState]]
     /\ owner = [r \in Robots |-> [t \in Tasks |-> NoRobot]]
-    /\ rstate = [r \in Robots |-> [q \in Robots |-> InitialRobotState]]
+    /\ rstate = rs
     /\ bids = [r \in Robots |-> {}]
     /\ coal = [r \in Robots |-> {}]
     /\ synced = [r \in Robots |-> {}]
     /\ net = [s \in Robots |-> [d \in Robots |-> <<>>]]
     /\ faults = [crashes |-> 0, losses |-> 0, dups |-> 0, suspicions |-> 0, early |-> 0, abandons |-> 0,
                 takeovers |-> 0]
+
+Init == InitWith([r \in Robots |-> [q \in Robots |-> InitialRobotState]])
 
 -----------------------------------------------------------------------------
 (* What a robot's state says *)
@@ -514,6 +519,18 @@ RobotFindUnachievable(r, t) ==
     /\ RobotLocalStep(r, t, "FindUnachievable")
     /\ UNCHANGED <<worldVars, rstate, faults>>
 
+\* ACTION: a task one of whose hard predecessors r believes unachievable can never start
+\* (HardDepsBeforeExecution), so r believes it unachievable too (DepUnachievable, beyond
+\* the thesis: issue 27).  Nobody ever held such a task (only a robot that believed its
+\* predecessors achieved could), so it is available, not even uncertain; r tells no one:
+\* each robot that learns the predecessor unachievable concludes the same, down the
+\* chain of dependencies.
+RobotGiveUpDependent(r, t) ==
+    /\ alive[r] /\ tstate[r][t] = "available"
+    /\ \E p \in HardDeps[t] : tstate[r][p] = "unachievable"
+    /\ RobotLocalStep(r, t, "DepUnachievable")
+    /\ UNCHANGED <<worldVars, rstate, faults>>
+
 \* ACTION: a robot gives up a task it is committed to (Abandon): its motion stalled
 \* (§5.5.3: a trap, a body on the target), or as the Algorithm 5/6 response to a cheaper
 \* announced task.  It tells the others (CANCEL_EXEC) so that another robot takes the
@@ -697,6 +714,7 @@ RobotTaskAction(r, t) ==
     \/ RobotQueryLeader(r, t)
     \/ RobotAchieveTask(r, t)
     \/ RobotFindUnachievable(r, t)
+    \/ RobotGiveUpDependent(r, t)
     \/ RobotAbandonTask(r, t)
     \/ RobotTakeOverTask(r, t)
     \/ RobotTimeoutTask(r, t)
@@ -752,6 +770,7 @@ Fairness ==
          /\ WF_vars(RobotCloseAuction(r, t)) /\ WF_vars(RobotStartTask(r, t))
          /\ WF_vars(RobotSynchronizeCoalition(r, t)) /\ WF_vars(RobotAchieveTask(r, t))
          /\ WF_vars(RobotFindUnachievable(r, t)) /\ WF_vars(RobotTimeoutStaleTask(r, t))
+         /\ WF_vars(RobotGiveUpDependent(r, t))
          /\ WF_vars(RobotRebroadcastAchieved(r, t)) /\ WF_vars(RobotBroadcastExecuting(r, t))
          /\ WF_vars(RobotQueryLeader(r, t))
     /\ DeliveryFairness

@@ -144,12 +144,15 @@ LiveRobotsAgree == <>[]AgreeOnAchieved
 
 \* The team has settled: the live robots agree on the achieved tasks, every task that
 \* can still be achieved is, no live robot holds a role in one that can (auctioneer,
-\* awarded, leader, member), and none is committed to one that can no longer be achieved.
+\* awarded, leader, member), none is committed to one that can no longer be achieved,
+\* and none leaves open a task whose hard predecessor it believes unachievable.
 Settled ==
     /\ AgreeOnAchieved
     /\ \A t \in Tasks : done[t] \/ ~Achievable(t)
     /\ \A r \in Robots, t \in Tasks :
          alive[r] => tstate[r][t] \notin IF Achievable(t) THEN ExclusiveTaskStates ELSE ExecutionTaskStates
+    /\ \A r \in Robots, t \in Tasks :
+         alive[r] /\ (\E p \in HardDeps[t] : tstate[r][p] = "unachievable") => tstate[r][t] = "unachievable"
 
 \* LIVENESS: the team settles for good.  Settles implies AchievableTasksAchieved,
 \* LiveRobotsAgree, ParallelExecutionTransient and CommitmentsEnd, and AuctionsClose

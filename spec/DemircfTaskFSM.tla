@@ -56,7 +56,7 @@ SettledTaskStates == {"achieved", "unachievable"}
 LocalTaskEvents == {
     "Select", "DirectExecute", "AuctionWon", "AuctionJoined", "AuctionDelegated",
     "AuctionFailed", "Preempted", "StartExec", "Synced", "Achieve", "FindUnachievable",
-    "Timeout", "OwnerFailed", "MemberFailed", "Abandon", "TakeOver"}
+    "Timeout", "OwnerFailed", "MemberFailed", "Abandon", "TakeOver", "DepUnachievable"}
 
 \* Message events: one per modelled message type; WARNING splits in two.
 MessageTaskEvents == {
@@ -162,6 +162,9 @@ TaskTransitions == {
     R("self_inexec", "Achieve", "Always", "achieved", "none", {<<"ACHIEVED", "all">>}, {"ClearCoalition"}),
     R("self_inexec", "FindUnachievable", "Always", "unachievable", "none",
       {<<"UNACHIEVABLE", "all">>, <<"TERMINATE_COAL", "members">>}, {"ClearCoalition"}),
+    \* ---- a hard predecessor believed unachievable: the task can never start (issue 27,  ----
+    \* ---- beyond the thesis); each robot concludes it from what it knows, sending nothing ----
+    R("available", "DepUnachievable", "Always", "unachievable", "none", {}, {}),
     \* ---- giving a task up: a stalled motion (§5.5.3), or the Algorithm 5/6 response ----
     \* ---- to a cheaper announced task (§5.2.1): the others may take it over        ----
     R("awarded", "Abandon", "Always", "available", "none",

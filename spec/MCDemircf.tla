@@ -154,6 +154,13 @@ MC_b_Cost == [r \in MC_b_Robots |-> [t \in MC_b_Tasks |->
                    [] r = "r3" /\ t = "t1" -> 3 [] r = "r1" /\ t = "t2" -> 6
                    [] r = "r2" /\ t = "t2" -> 4 [] r = "r3" /\ t = "t2" -> 5]]
 
+\* ---- model k: 2 robots, b's tasks with no dependency: t1 needs both, t2 either ----
+\* (a robot busy with t2 when the award of the coalition task t1 reaches it)
+MC_k_Deps == [t \in MC_b_Tasks |-> {}]
+MC_k_Cost == [r \in MC_a_Robots |-> [t \in MC_b_Tasks |->
+                 CASE r = "r1" /\ t = "t1" -> 1 [] r = "r2" /\ t = "t1" -> 2
+                   [] r = "r1" /\ t = "t2" -> 3 [] r = "r2" /\ t = "t2" -> 1]]
+
 \* ---- model c: heterogeneous; only r1 has the BRUSH that t1 needs; t2 hard-depends on t1 ----
 MC_c_Robots == {"r1", "r2"}
 MC_c_Tasks == {"t1", "t2"}

@@ -234,6 +234,7 @@ LineAction(c, e) ==
     \/ e.action = "RobotSynchronizeCoalition" /\ Core(c)!RobotSynchronizeCoalition(r, e.task)
     \/ e.action = "RobotAchieveTask" /\ Core(c)!RobotAchieveTask(r, e.task)
     \/ e.action = "RobotFindUnachievable" /\ Core(c)!RobotFindUnachievable(r, e.task)
+    \/ e.action = "RobotGiveUpDependent" /\ Core(c)!RobotGiveUpDependent(r, e.task)
     \/ e.action = "RobotAbandonTask" /\ Core(c)!RobotAbandonTask(r, e.task)
     \/ e.action = "RobotTakeOverTask" /\ Core(c)!RobotTakeOverTask(r, e.task)
     \/ e.action = "RobotTimeoutTask" /\ Core(c)!RobotTimeoutTask(r, e.task)
@@ -278,8 +279,17 @@ DropLost ==
 \* The cost table of line 1; Demircf's Init reads no cost.
 InitialCost == LineCost(1, DefaultCost)
 
+\* The robots each robot's agent did not know when it started (the runtime builds an
+\* agent with the robots present then, unless the mission needs the late ones too).
+Unknown(r) == IF "unknown" \in DOMAIN Header THEN ToSet(Header.unknown[r]) ELSE {}
+
+\* A robot knows of another only once it hears it: until then the other is, to it, as
+\* one believed failed (SoleCandidate, RobotSuspectRobot); a message heals that belief.
+InitialModels ==
+    [r \in Robots |-> [q \in Robots |-> IF q \in Unknown(r) THEN "failed" ELSE Links!InitialRobotState]]
+
 TraceInit ==
-    /\ Core(InitialCost)!Init
+    /\ Core(InitialCost)!InitWith(InitialModels)
     /\ l = 1
     /\ pending = {}
     /\ Cost = InitialCost
@@ -293,7 +303,7 @@ TraceNext == MatchLine \/ DropLost
 TaskActionNames ==
     {"RobotSelectTask", "RobotDirectExecute", "RobotCloseAuction", "RobotYieldAuction",
      "RobotStartTask", "RobotSynchronizeCoalition", "RobotQueryLeader", "RobotAchieveTask",
-     "RobotFindUnachievable", "RobotAbandonTask", "RobotTakeOverTask", "RobotTimeoutTask",
+     "RobotFindUnachievable", "RobotGiveUpDependent", "RobotAbandonTask", "RobotTakeOverTask", "RobotTimeoutTask",
      "RobotBroadcastExecuting", "RobotBroadcastLeaderInfo", "RobotRebroadcastAchieved"}
 
 TaskActionEnabled(c, n, r, t) ==
@@ -306,6 +316,7 @@ TaskActionEnabled(c, n, r, t) ==
       [] n = "RobotQueryLeader" -> ENABLED Core(c)!RobotQueryLeader(r, t)
       [] n = "RobotAchieveTask" -> ENABLED Core(c)!RobotAchieveTask(r, t)
       [] n = "RobotFindUnachievable" -> ENABLED Core(c)!RobotFindUnachievable(r, t)
+      [] n = "RobotGiveUpDependent" -> ENABLED Core(c)!RobotGiveUpDependent(r, t)
       [] n = "RobotAbandonTask" -> ENABLED Core(c)!RobotAbandonTask(r, t)
       [] n = "RobotTakeOverTask" -> ENABLED Core(c)!RobotTakeOverTask(r, t)
       [] n = "RobotTimeoutTask" -> ENABLED Core(c)!RobotTimeoutTask(r, t)

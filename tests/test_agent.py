@@ -248,6 +248,38 @@ def test_direct_execution_when_the_only_capable_robot_alive() -> None:
     assert {m.type for m in out} == {MsgType.EXECUTING}
 
 
+def test_a_task_whose_hard_predecessor_is_unachievable_is_given_up_down_the_chain() -> None:
+    """Spec `RobotGiveUpDependent` (DepUnachievable): 1 hard-depends on 0, 2 on 1, and 3
+    only softly on 0. When R1 finds 0 unachievable, both robots give up 1 and 2, the
+    finder at once and the other on the UNACHIEVABLE copy; 3 stays open."""
+    robots = [Robot(r, frozenset({"A"}), 1.0, (0.0, 0.0)) for r in ("R1", "R2")]
+    tasks = [
+        Task(0, "T", frozenset({"A"}), (), 1),
+        Task(1, "T", frozenset({"A"}), (Dependency(0, DepKind.HARD),), 1),
+        Task(2, "T", frozenset({"A"}), (Dependency(1, DepKind.HARD),), 1),
+        Task(3, "T", frozenset({"A"}), (Dependency(0, DepKind.SOFT),), 1),
+    ]
+    mission = Mission(tasks, robots)
+    costs = {"R1": {0: 1.0, 1: 1.0, 2: 1.0, 3: 9.0}, "R2": {0: 2.0, 1: 2.0, 2: 2.0, 3: 9.0}}
+    agents = {
+        r.id: RobotAgent(r, mission, lambda task, row=costs[r.id]: row[task.id], TIMING)
+        for r in robots
+    }
+    agents["R1"].suspect("R2")
+    agents["R1"].tick(0.0)
+    assert agents["R1"].state(0) is S.SELF_INEXEC
+    agents["R1"].quiet_until = math.inf
+    out = agents["R1"].tick(1.0, Perception(unachievable=frozenset({0})))
+    assert [agents["R1"].state(t) for t in range(4)][:3] == [S.UNACHIEVABLE] * 3
+    assert agents["R1"].state(3) is not S.UNACHIEVABLE
+    assert [m.type for m in out if m.task in (1, 2)] == []  # concluded, not told
+    agents["R2"].quiet_until = math.inf
+    route(agents, [m for m in out if m.dst == "R2"], 1.0)
+    agents["R2"].tick(1.0)
+    assert [agents["R2"].state(t) for t in range(3)] == [S.UNACHIEVABLE] * 3
+    assert agents["R2"].state(3) is not S.UNACHIEVABLE
+
+
 def test_precaution_warning_for_an_achieved_task() -> None:
     agents = team({"R1": {0: 1}, "R2": {0: 2}}, {0: 1})
     agents["R1"].suspect("R2")

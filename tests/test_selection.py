@@ -79,7 +79,8 @@ def test_direct_flag_matches_the_spec_sole_candidate() -> None:
 def test_capacity_left_bounds_the_selection() -> None:
     agents = make({"R1": {0: 1}, "R2": {0: 2}}, [task(0, reqcs=5.0)], capacity=3.0)
     assert DptssSelector().decide(agents["R1"]).choice is Choice.IDLE
-    assert agents["R1"].tick(0.0) == []
+    # nothing announced (a beacon says only that R1 is alive)
+    assert [m for m in agents["R1"].tick(0.0) if m.type is not MsgType.MY_LOCATION] == []
 
 
 def test_consumed_capacity_is_subtracted_after_achievement() -> None:

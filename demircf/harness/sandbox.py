@@ -46,8 +46,11 @@ FUZZ_TIMING = Timing(
     rebroadcast=4.0,
     query=2.0,
     retry=6.0,
+    beacon=None,
 )
-"""Timer lengths for schedules: short, so that healing settles in few rounds."""
+"""Timer lengths for schedules: short, so that healing settles in few rounds; no beacons
+(a schedule's ticks and deliveries are the signs of life, and the saved corpus was found
+without them)."""
 
 PARALLEL_BOUND = 4
 """Healing rounds two robots may execute one single-robot task before it is a violation."""

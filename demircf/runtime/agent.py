@@ -99,7 +99,9 @@ class Timing:
         heartbeat: period of EXECUTING messages for the tasks the robot executes.
         rebroadcast: period of ACHIEVED re-broadcasts of known-achieved tasks.
         query: period of QUERY_LEADER while a coalition member waits for synchronization.
-        beacon: period of MY_LOCATION beacons, None for none (any message is a sign of life).
+        beacon: period of MY_LOCATION beacons, None for none (any message is a sign of
+            life). On by default, a third of `silence`, so that idle robots are not
+            believed failed (spec/README.md, "Defaults that complete").
         retry: a failed auction pauses selection for a time drawn uniformly from
             [0, retry), so that robots whose auctions keep colliding drift apart.
         max_age: copies older than this are stale and ignored.
@@ -113,7 +115,7 @@ class Timing:
     heartbeat: float = 2.0
     rebroadcast: float = 5.0
     query: float = 2.0
-    beacon: float | None = None
+    beacon: float | None = 10.0
     retry: float = 8.0
     max_age: float = math.inf
 
@@ -464,6 +466,7 @@ class RobotAgent:
         self._check_silence()
         self._fire_timers()
         self._advance_tasks()
+        self._give_up_dependents()
         self._select()
         self._take_over()
         self._periodic()
@@ -664,6 +667,22 @@ class RobotAgent:
             ):
                 with self._action("RobotSynchronizeCoalition", task):
                     self._local(task, LocalTaskEvent.SYNCED)
+
+    def _give_up_dependents(self) -> None:
+        """Spec `RobotGiveUpDependent` (DepUnachievable, beyond the thesis): an available
+        task one of whose hard predecessors the robot believes unachievable can never
+        start, so the robot believes it unachievable too, down the chain of dependencies."""
+        changed = True
+        while changed:
+            changed = False
+            for task, belief in sorted(self.tasks.items()):
+                hard = self.specs[task].predecessors(DepKind.HARD)
+                if belief.state is TaskState.AVAILABLE and any(
+                    h in self.tasks and self.tasks[h].state is TaskState.UNACHIEVABLE for h in hard
+                ):
+                    with self._action("RobotGiveUpDependent", task):
+                        step = self._local(task, LocalTaskEvent.DEP_UNACHIEVABLE)
+                    changed = changed or not step.ignored
 
     def _select(self) -> None:
         """The selector's decision "auction" (spec `RobotSelectTask`, `RobotDirectExecute`)."""

@@ -192,9 +192,12 @@ def header(
     tasks: Iterable[Task],
     capabilities: Iterable[str],
     late: Iterable[str] = (),
+    unknown: Mapping[str, Iterable[str]] | None = None,
 ) -> Line:
     """The constants of the run: the team, the tasks and what `Demircf` needs of them;
-    `late` robots join after the start (the others learn of them when they hear them)."""
+    `late` robots join after the start; `unknown` gives, per robot, the robots its agent
+    did not know when it started (it learns of them when it hears them; none if not
+    given)."""
     team = sorted(robots, key=lambda r: r.id)
     work = sorted(tasks, key=lambda t: t.id)
     return {
@@ -209,6 +212,7 @@ def header(
         "hard": {task_name(t.id): _names(t.predecessors(DepKind.HARD)) for t in work},
         "soft": {task_name(t.id): _names(t.predecessors(DepKind.SOFT)) for t in work},
         "late": sorted(late),
+        "unknown": {r.id: sorted((unknown or {}).get(r.id, ())) for r in team},
     }
 
 

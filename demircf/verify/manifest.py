@@ -177,6 +177,7 @@ def live_jobs(manifest: dict, models: dict[str, dict], default: float) -> list[T
                 float(lv.get("timeout_s", default)),
                 invariants=(),
                 properties=props,
+                constraint=lv.get("constraint"),
                 edits=_edits(lv),
                 expect=lv.get("violates"),
                 pin_states=lv.get("distinct_states"),
