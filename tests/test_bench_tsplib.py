@@ -10,20 +10,14 @@ import pytest
 
 from bench.tsp_table import TOLERANCE_PERCENT, main
 
-TSPLIB_DIR = Path(__file__).resolve().parents[2] / "shared" / "data" / "tsplib"
 INSTANCES = {"att48", "eil51", "berlin52", "eil101"}
-needs_tsplib = pytest.mark.skipif(
-    not all((TSPLIB_DIR / f"{name}.tsp").exists() for name in INSTANCES),
-    reason="the TSPLIB instances of ../shared/data/tsplib are not present",
-)
 
 
-@needs_tsplib
 def test_the_table_matches_the_thesis_and_writes_json_and_csv(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+    tsplib_dir: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     out_json, out_csv = tmp_path / "t.json", tmp_path / "t.csv"
-    assert main(["--data", str(TSPLIB_DIR), "--json", str(out_json), "--csv", str(out_csv)]) == 0
+    assert main(["--data", str(tsplib_dir), "--json", str(out_json), "--csv", str(out_csv)]) == 0
     assert "berlin52" in capsys.readouterr().out
     records = json.loads(out_json.read_text())
     assert {r["instance"] for r in records} == INSTANCES

@@ -5,8 +5,6 @@ runtime mutant with the same defect reproduces the violation."""
 from __future__ import annotations
 
 import json
-import os
-import shutil
 from pathlib import Path
 
 import pytest
@@ -18,10 +16,7 @@ from demircf.runtime.agent import RobotAgent
 from demircf.verify.cex import CexError, model_counterexample, replay
 from generated.task_fsm import LocalTaskEvent, TaskState
 
-pytestmark = pytest.mark.skipif(
-    not os.environ.get("TLA2TOOLS_JAR") or shutil.which("java") is None,
-    reason="TLC: set TLA2TOOLS_JAR",
-)
+pytestmark = pytest.mark.usefixtures("tlc")  # conftest.py: skips, or fails under CI=true
 
 
 class AnnouncesWhileBusy(RobotAgent):

@@ -15,11 +15,6 @@ from demircf.cli.main import main
 from demircf.planning.routing import HEURISTICS, Heuristic, construct_route, improve, route_length
 from demircf.planning.tsplib import load_tsplib
 
-TSPLIB_DIR = Path(__file__).resolve().parents[2] / "shared" / "data" / "tsplib"
-needs_tsplib = pytest.mark.skipif(
-    not TSPLIB_DIR.is_dir(), reason=f"TSPLIB instances not found in {TSPLIB_DIR}"
-)
-
 # Start above (1, 0); targets on the x axis at 0, 1 and 4 (see tests/test_costs.py).
 START_ABOVE_LINE = [(1.0, 1.0), (0.0, 0.0), (1.0, 0.0), (4.0, 0.0)]
 
@@ -136,15 +131,14 @@ def test_an_improved_route_has_no_shorter_2_opt_or_node_move_neighbour(seed: int
         assert route_length(points, neighbour) >= length - 1e-9
 
 
-@needs_tsplib
 @pytest.mark.parametrize(
     ("name", "thesis_fac"),
     [("att48", 33537.83), ("eil51", 444.01), ("berlin52", 8104.99), ("eil101", 725.31)],
 )
 def test_fac_reproduces_the_thesis_table_5_1_length_within_half_a_percent(
-    name: str, thesis_fac: float
+    tsplib_dir: Path, name: str, thesis_fac: float
 ) -> None:
-    points = load_tsplib(TSPLIB_DIR / f"{name}.tsp").points
+    points = load_tsplib(tsplib_dir / f"{name}.tsp").points
     length = route_length(points, construct_route(points, "fac"))
     assert length == pytest.approx(thesis_fac, rel=0.005)
 

@@ -9,8 +9,6 @@ against the spec by TLC, and so is a mutant that takes tasks over from cheaper h
 
 from __future__ import annotations
 
-import os
-import shutil
 from pathlib import Path
 
 import pytest
@@ -24,9 +22,7 @@ from generated.message_types import MsgType
 from generated.task_fsm import LocalTaskEvent, TaskState
 
 S = TaskState
-needs_tlc = pytest.mark.skipif(
-    not (os.environ.get("TLA2TOOLS_JAR") and shutil.which("java")), reason="TLC: set TLA2TOOLS_JAR"
-)
+needs_tlc = pytest.mark.usefixtures("tlc")  # conftest.py: skips, or fails under CI=true
 
 
 def scenario(switching: float | None, r2_cost: int = 1) -> SandboxSetup:

@@ -8,8 +8,6 @@ the faulty action, naming that action.
 
 from __future__ import annotations
 
-import os
-import shutil
 from pathlib import Path
 
 import pytest
@@ -30,11 +28,7 @@ CORPUS = Path(__file__).parent / "corpus"
 SPEC = Path(__file__).parent.parent / "spec"
 
 
-def _tlc_available() -> bool:
-    return bool(os.environ.get("TLA2TOOLS_JAR")) and shutil.which("java") is not None
-
-
-needs_tlc = pytest.mark.skipif(not _tlc_available(), reason="TLC: set TLA2TOOLS_JAR")
+needs_tlc = pytest.mark.usefixtures("tlc")  # conftest.py: skips, or fails under CI=true
 
 
 def test_the_trace_spec_passes_on_every_constant_of_demircf_but_cost() -> None:

@@ -3,8 +3,6 @@ test_trace_check.py) are behaviours of the spec: check-trace validates their tra
 
 from __future__ import annotations
 
-import os
-import shutil
 from pathlib import Path
 
 import pytest
@@ -13,10 +11,7 @@ from demircf.verify.tracecheck import CheckResult, check_trace
 from sim.catalogue import SCENARIO_FOLDER, TRACE_SCENARIOS
 from sim.outputs import Overrides, prepare, run_to
 
-pytestmark = pytest.mark.skipif(
-    not os.environ.get("TLA2TOOLS_JAR") or shutil.which("java") is None,
-    reason="TLC: set TLA2TOOLS_JAR",
-)
+pytestmark = pytest.mark.usefixtures("tlc")  # conftest.py: skips, or fails under CI=true
 
 FAULTED = [
     ("reference", 2, Overrides(loss=0.3)),

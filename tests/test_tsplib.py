@@ -9,8 +9,6 @@ import pytest
 
 from demircf.planning.tsplib import TsplibError, load_tsplib, parse_tsplib
 
-TSPLIB_DIR = Path(__file__).resolve().parents[2] / "shared" / "data" / "tsplib"
-
 SMALL = """NAME: small
 COMMENT : four nodes
 TYPE : TSP
@@ -117,7 +115,6 @@ def test_a_binary_file_is_reported_with_the_line_of_the_bad_byte(tmp_path: Path)
     assert caught.value.line == 3
 
 
-@pytest.mark.skipif(not TSPLIB_DIR.is_dir(), reason=f"TSPLIB instances not found in {TSPLIB_DIR}")
 @pytest.mark.parametrize(
     ("name", "n", "first"),
     [
@@ -128,8 +125,8 @@ def test_a_binary_file_is_reported_with_the_line_of_the_bad_byte(tmp_path: Path)
     ],
 )
 def test_the_thesis_instances_parse_with_node_one_first(
-    name: str, n: int, first: tuple[int, int]
+    tsplib_dir: Path, name: str, n: int, first: tuple[int, int]
 ) -> None:
-    instance = load_tsplib(TSPLIB_DIR / f"{name}.tsp")
+    instance = load_tsplib(tsplib_dir / f"{name}.tsp")
     assert (instance.name, instance.n) == (name, n)
     assert tuple(instance.points[0]) == first
