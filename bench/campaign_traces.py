@@ -13,25 +13,17 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-import tempfile
-import time
 from pathlib import Path
 
-from demircf.verify.tracecheck import check_trace
+from bench.trace_validation import check_run
 from sim.catalogue import CAMPAIGN_SCENARIOS, SCENARIO_FOLDER
 from sim.fault_campaign import FAULT_CLASSES, FaultCase, draw_cases
-from sim.outputs import prepare, run_to
+from sim.outputs import prepare
 from sim.pool import run_all
 
 
 def validate_case(case: FaultCase) -> dict[str, object]:
     """Run `case`, check its trace; one row of the table."""
-    scenario = prepare(Path(case.scenario), case.overrides())
-    with tempfile.TemporaryDirectory() as out:
-        started = time.perf_counter()
-        result = run_to(scenario, case.seed, Path(out), render=False)
-        run_s = time.perf_counter() - started
-        verdict = check_trace(Path(out) / "trace.jsonl")
     return {
         "index": case.index,
         "scenario": Path(case.scenario).stem,
@@ -39,13 +31,7 @@ def validate_case(case: FaultCase) -> dict[str, object]:
         "faults": list(case.faults),
         "loss": case.loss,
         "seed": case.seed,
-        "completed": result.summary["completed"],
-        "lines": verdict.lines,
-        "distinct_states": verdict.distinct,
-        "run_s": round(run_s, 2),
-        "check_s": round(verdict.seconds, 2),
-        "ok": verdict.ok,
-        "first_unmatched": None if verdict.ok else verdict.describe(),
+        **check_run(prepare(Path(case.scenario), case.overrides()), case.seed),
     }
 
 

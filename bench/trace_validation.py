@@ -19,22 +19,20 @@ from tqdm import tqdm
 from demircf.verify.tracecheck import check_trace
 from sim.catalogue import SCENARIO_FOLDER, TRACE_SCENARIOS
 from sim.outputs import Overrides, prepare, run_to
+from sim.scenario import Scenario
 
 QUICK = ("reference", "walled_target", "realrobot_s1")
 """The three smallest of `TRACE_SCENARIOS`, for `--quick`."""
 
 
-def validate(name: str, seed: int, faults: tuple[str, ...] = ()) -> dict[str, object]:
-    """Run `name` with `seed` (and `faults`), check its trace; one row of the table."""
-    scenario = prepare(SCENARIO_FOLDER / f"{name}.yaml", Overrides(faults=faults))
+def check_run(scenario: Scenario, seed: int) -> dict[str, object]:
+    """Run `scenario` with `seed` and check its trace: the run's and the check's columns."""
     with tempfile.TemporaryDirectory() as out:
         started = time.perf_counter()
         result = run_to(scenario, seed, Path(out), render=False)
         run_s = time.perf_counter() - started
         verdict = check_trace(Path(out) / "trace.jsonl")
     return {
-        "scenario": name,
-        "faults": list(faults),
         "completed": result.summary["completed"],
         "lines": verdict.lines,
         "distinct_states": verdict.distinct,
@@ -43,6 +41,12 @@ def validate(name: str, seed: int, faults: tuple[str, ...] = ()) -> dict[str, ob
         "ok": verdict.ok,
         "first_unmatched": None if verdict.ok else verdict.describe(),
     }
+
+
+def validate(name: str, seed: int, faults: tuple[str, ...] = ()) -> dict[str, object]:
+    """Run `name` with `seed` (and `faults`), check its trace; one row of the table."""
+    scenario = prepare(SCENARIO_FOLDER / f"{name}.yaml", Overrides(faults=faults))
+    return {"scenario": name, "faults": list(faults), **check_run(scenario, seed)}
 
 
 def main() -> None:
