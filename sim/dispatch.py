@@ -8,10 +8,12 @@ and a task is achieved in the ground truth when a controller meets its goal.
 
 from __future__ import annotations
 
+import contextlib
+
 from demircf.mission.model import Task
 from demircf.planning.regions import REGION_TYPE
 from generated.task_fsm import TaskState
-from sim.controllers import Controller, ControlOutcome
+from sim.controllers import Controller, ControlOutcome, GoTo
 from sim.mcm import WAYPOINT_TYPE
 from sim.run_state import Job, RunState
 from sim.tasks import controller_for
@@ -23,6 +25,8 @@ def step_controllers(state: RunState, steps: int) -> None:
     for name in sorted(state.alive):
         _assign(state, name)
     local, searching = state.local, _searching(state)
+    for name in sorted(state.alive):
+        _meet(state, name, searching)
     for _ in range(steps):
         for name, job in sorted(state.jobs.items()):
             if job.outcome is not ControlOutcome.RUNNING:
@@ -31,10 +35,49 @@ def step_controllers(state: RunState, steps: int) -> None:
             if status.outcome is not ControlOutcome.RUNNING:
                 job.outcome, job.reason = status.outcome, status.reason
                 _settle(state, name, job)
+        for job in state.meetings.values():
+            if job.outcome is ControlOutcome.RUNNING:
+                status = job.controller.step(state.world)
+                job.outcome, job.reason = status.outcome, status.reason
         if local is not None:
             for name in searching:
                 local.step(name)
         state.world.step()
+
+
+def _meet(state: RunState, name: str, searching: list[str]) -> None:
+    """Drive a robot with no task to execute to the location of the multi-robot task it
+    goes to meet its partners at (`RobotAgent.rendezvous`, spec `NearAfter`: coalitions
+    that meet, beyond the thesis); it stays there once arrived."""
+    task = state.agents[name].rendezvous
+    if task is None or name in state.jobs or name in searching:
+        if state.meetings.pop(name, None) is not None:
+            state.log({"ev": "meet", "robot": name, "status": "stop"})
+        return
+    held = state.meetings.get(name)
+    if held is not None and held.task == task:
+        return
+    point = _meeting_point(state, task)
+    if point is None:
+        state.meetings.pop(name, None)
+        return
+    radius = state.world.robots[name].radius
+    tolerance = 4.0 * radius
+    info = state.specs[task].relinfo
+    if info.object in state.world.boxes:
+        tolerance += state.world.boxes[info.object].half_diagonal
+    state.meetings[name] = Job(task, GoTo(name, point, tolerance=tolerance))
+    state.log({"ev": "meet", "robot": name, "task": task, "status": "start"})
+
+
+def _meeting_point(state: RunState, task: int) -> tuple[float, float] | None:
+    """Where the partners of `task` will be: its object (box, item, diver) where it is
+    now, else the task's location."""
+    info = state.specs[task].relinfo
+    if info.object is not None:
+        with contextlib.suppress(KeyError):
+            return state.world.position(info.object)
+    return info.location
 
 
 def _searching(state: RunState) -> list[str]:

@@ -65,6 +65,7 @@ class RunState:
         self.agents: dict[str, RobotAgent] = {}
         self.alive: set[str] = set()
         self.jobs: dict[str, Job] = {}
+        self.meetings: dict[str, Job] = {}
         self.truth: set[int] = set()
         self.unreachable: set[int] = set()
         self.achievers: dict[int, list[str]] = {}

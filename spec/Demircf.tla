@@ -65,6 +65,16 @@ CONSTANTS
     MaxAbandons,        \* how often robots may give a task up in a run (RobotAbandonTask)
     MaxTakeovers        \* how often robots may take a task over in a run (RobotTakeOverTask)
 
+\* The radio's reach (issue 27): the pairs of robots that hear each other directly at the
+\* start, and how often a link may go down or come up in a run (NetworkChangeLink).  By
+\* default every pair hears every other, for good; a model with limited range overrides
+\* both in its cfg (`InRange <- ...`), as definitions, so the other models name neither.
+InRange == {{r, q} : r, q \in Robots}
+MaxLinkChanges == 0
+\* Every pair of robots is in range, for good: no link of such a model changes
+\* (NetworkChangeLink).  A constant, which TLC evaluates once.
+FullRange == InRange = {{r, q} : r, q \in Robots}
+
 -----------------------------------------------------------------------------
 (* What the constants and the tables of DemircfTaskFSM and DemircfRobotFSM must be *)
 
@@ -80,9 +90,10 @@ ASSUME CostAssumption ==
     /\ Cost \in [Robots -> [Tasks -> Nat]]
     /\ \A t \in Tasks : \A r, q \in Robots : r # q => Cost[r][t] # Cost[q][t]
 ASSUME UntraversableAssumption == Untraversable \subseteq Tasks
+ASSUME InRangeAssumption == InRange \subseteq SUBSET Robots
 ASSUME BudgetAssumption ==
     {MaxCrashes, MaxLosses, MaxDuplicates, MaxFalseSuspicions, MaxEarlyTimeouts, MaxAbandons,
-     MaxTakeovers} \subseteq Nat
+     MaxTakeovers, MaxLinkChanges} \subseteq Nat
 
 \* The task table is well formed: rows sharing (from, on) use exclusive guards of one group.
 ASSUME TaskTableAssumption ==
@@ -160,13 +171,16 @@ VARIABLES
     \* the network: a lossy FIFO link per ordered pair of robots
     net,         \* [Robots -> [Robots -> Seq(SUBSET Messages)]]: net[s][d], the copies in
                  \* flight from s to d as one bundle per sending step, oldest first
+    links,       \* SUBSET SUBSET Robots: the pairs in range of each other now (InRange)
+    \* where a robot went to meet its partners (Plan B beyond the thesis: RobotCloseAuction)
+    near,        \* [Robots -> SUBSET Tasks]: {t} at t's location, else {}
     \* the fault budgets spent in the run
-    faults       \* [crashes, losses, dups, suspicions, early, abandons, takeovers]
+    faults       \* [crashes, losses, dups, suspicions, early, abandons, takeovers, relinks]
 
-worldVars == <<alive, done, achievers>>
+worldVars == <<alive, done, achievers, links>>
 beliefVars == <<tstate, owner, rstate>>
-ownVars == <<bids, coal, synced>>
-vars == <<alive, done, achievers, tstate, owner, rstate, bids, coal, synced, net, faults>>
+ownVars == <<bids, coal, synced, near>>
+vars == <<alive, done, achievers, tstate, owner, rstate, bids, coal, synced, net, links, near, faults>>
 
 TypeOK ==
     /\ alive \in [Robots -> BOOLEAN]
@@ -179,9 +193,12 @@ TypeOK ==
     /\ coal \in [Robots -> SUBSET Robots]
     /\ synced \in [Robots -> SUBSET Robots]
     /\ net \in [Robots -> [Robots -> Seq(SUBSET Messages \ {{}})]]
+    /\ links \subseteq SUBSET Robots
+    /\ near \in [Robots -> SUBSET Tasks] /\ \A r \in Robots : Cardinality(near[r]) <= 1
     /\ faults \in [crashes : 0..MaxCrashes, losses : 0..MaxLosses, dups : 0..MaxDuplicates,
                    suspicions : 0..MaxFalseSuspicions, early : 0..MaxEarlyTimeouts,
-                   abandons : 0..MaxAbandons, takeovers : 0..MaxTakeovers]
+                   abandons : 0..MaxAbandons, takeovers : 0..MaxTakeovers,
+                   relinks : 0..MaxLinkChanges]
 
 \* The initial state, given the robots' models of one another (rs): Init starts with
 \* none believed failed; a trace starts with the robots an agent did not know when it
@@ -197,8 +214,10 @@ InitWith(rs) ==
     /\ coal = [r \in Robots |-> {}]
     /\ synced = [r \in Robots |-> {}]
     /\ net = [s \in Robots |-> [d \in Robots |-> <<>>]]
+    /\ links = InRange
+    /\ near = [r \in Robots |-> {}]
     /\ faults = [crashes |-> 0, losses |-> 0, dups |-> 0, suspicions |-> 0, early |-> 0, abandons |-> 0,
-                takeovers |-> 0]
+                takeovers |-> 0, relinks |-> 0]
 
 Init == InitWith([r \in Robots |-> [q \in Robots |-> InitialRobotState]])
 
@@ -208,6 +227,9 @@ Init == InitWith([r \in Robots |-> [q \in Robots |-> InitialRobotState]])
 Free(r) == \A t \in Tasks : tstate[r][t] \notin ExclusiveTaskStates
 DepsBelievedAchieved(r, t) == \A h \in HardDeps[t] : tstate[r][h] = "achieved"
 Partners(r) == coal[r] \ {r}
+
+\* r and q hear each other: in range, or both where they went to meet (the same task).
+Hears(r, q) == {r, q} \in links \/ near[r] \cap near[q] # {}
 
 \* The bids of r's auction from robots r does not believe failed (its own included): a
 \* bidder suspected after it bid must not be awarded, for nothing would ever again tell
@@ -330,8 +352,8 @@ MatchingRows(r, t, e, s, m) ==
     ELSE {x \in TaskIndex[tstate[r][t]][e] : TaskGuardHolds(x.guard, r, t, s, m)}
 
 \* The copies of out that the network carries: none to a crashed robot, which would
-\* never receive it (spec/README.md, "Modelling abstractions").
-Carried(out) == {m \in out : alive[m.dst]}
+\* never receive it, and none out of range (spec/README.md, "Modelling abstractions").
+Carried(out) == {m \in out : alive[m.dst] /\ Hears(m.src, m.dst)}
 
 (* The network: net[s][d] is the link from s to d, a sequence of bundles. *)
 
@@ -375,15 +397,28 @@ TaskStep(r, t, e, s, m) ==
     LET rows == MatchingRows(r, t, e, s, m) IN
     IF rows = {}
     THEN [changed |-> FALSE, to |-> tstate[r][t], owner |-> owner[r][t], bids |-> bids[r],
-          coal |-> coal[r], synced |-> synced[r], out |-> {}]
+          coal |-> coal[r], synced |-> synced[r], out |-> {}, meet |-> FALSE]
     ELSE LET x == CHOOSE y \in rows : TRUE IN
          LET o == NewOwner(x.owner, r, t, s, m) IN
          [changed |-> TRUE, to |-> x.to, owner |-> o,
           bids |-> NewBids(x.do, r, s), coal |-> NewCoal(x.do, r, t, s, m),
-          synced |-> NewSynced(x.do, r, t, s), out |-> Emitted(x.emit, e, r, t, s, o)]
+          synced |-> NewSynced(x.do, r, t, s), out |-> Emitted(x.emit, e, r, t, s, o),
+          meet |-> e = "AuctionFailed" /\ ReqNo[t] > 1]
 
 \* One step of r's robot-model FSM for q.
 RobotStep(st, e) == RobotIndex[st][e]
+
+\* Where r is after a task step for t: at t's location after a failed auction of a
+\* multi-robot task (it goes where its partners will be, to auction again from there:
+\* coalitions that meet, a Plan B precaution beyond the thesis, issue 27); gone from the
+\* place it went to once it works on another task; else where it was.
+\* With every pair in range for good, where a robot is changes no hearing, and near
+\* stays {}: the models with full range keep their state spaces (and their pins).
+NearAfter(r, t, res) ==
+    IF FullRange THEN {}
+    ELSE IF res.meet THEN {t}
+    ELSE IF res.to \in ExecutionTaskStates /\ near[r] # {t} THEN {}
+    ELSE near[r]
 
 \* Apply a task step result of robot r for task t.
 ApplyTaskStep(r, t, res) ==
@@ -392,6 +427,7 @@ ApplyTaskStep(r, t, res) ==
     /\ bids' = [bids EXCEPT ![r] = res.bids]
     /\ coal' = [coal EXCEPT ![r] = res.coal]
     /\ synced' = [synced EXCEPT ![r] = res.synced]
+    /\ near' = [near EXCEPT ![r] = NearAfter(r, t, res)]
 
 \* The task event a message raises: a WARNING with no holder says "already achieved".
 MsgEvent(m) ==
@@ -510,7 +546,7 @@ RobotAchieveTask(r, t) ==
     /\ done' = [done EXCEPT ![t] = TRUE]
     /\ achievers' = [achievers EXCEPT ![t] = {q \in Robots : alive[q] /\ tstate[q][t] = "self_inexec"}]
     /\ RobotLocalStep(r, t, "Achieve")
-    /\ UNCHANGED <<alive, rstate, faults>>
+    /\ UNCHANGED <<alive, links, rstate, faults>>
 
 \* ACTION: the executor finds the task untraversable (§5.5.3).
 RobotFindUnachievable(r, t) ==
@@ -612,11 +648,12 @@ FailureEvent(r, q, t) ==
     ELSE "None"
 
 \* ACTION: r has not heard from q past the threshold: q is believed failed and the
-\* tasks r believed q held become uncertain.  False suspicions use the budget.
+\* tasks r believed q held become uncertain.  False suspicions of a robot in range use
+\* the budget; a live robot out of range is silent, and suspected at no cost.
 RobotSuspectRobot(r, q) ==
     /\ alive[r] /\ q # r /\ rstate[r][q] # "failed"
-    /\ \/ ~alive[q] /\ UNCHANGED faults
-       \/ alive[q] /\ faults.suspicions < MaxFalseSuspicions
+    /\ \/ ~(alive[q] /\ Hears(r, q)) /\ UNCHANGED faults
+       \/ alive[q] /\ Hears(r, q) /\ faults.suspicions < MaxFalseSuspicions
           /\ faults' = [faults EXCEPT !.suspicions = @ + 1]
     /\ \E res \in {[t \in Tasks |-> TaskStep(r, t, FailureEvent(r, q, t), q, NoMsg(r, t))]} :
        \* At most one of r's tasks is exclusive; it alone touches r's own auction and
@@ -629,6 +666,7 @@ RobotSuspectRobot(r, q) ==
                   /\ bids' = [bids EXCEPT ![r] = res[t].bids]
                   /\ coal' = [coal EXCEPT ![r] = res[t].coal]
                   /\ synced' = [synced EXCEPT ![r] = res[t].synced]
+                  /\ UNCHANGED near
              ELSE UNCHANGED ownVars
           /\ net' = Post(net, Carried(UNION {res[t].out : t \in Tasks}))
     /\ rstate' = [rstate EXCEPT ![r][q] = RobotStep(@, "Silence")]
@@ -639,7 +677,7 @@ RobotSuspectRobot(r, q) ==
 RobotRebroadcastAchieved(r, t) ==
     /\ alive[r] /\ tstate[r][t] = "achieved"
     /\ \E q \in Others(r) :
-         /\ alive[q] /\ tstate[q][t] # "achieved"
+         /\ alive[q] /\ Hears(r, q) /\ tstate[q][t] # "achieved"
          /\ Msg("ACHIEVED", r, q, t, {r}) \notin InFlight
          /\ net' = Post(net, {Msg("ACHIEVED", r, q, t, {r})})
     /\ UNCHANGED <<worldVars, beliefVars, ownVars, faults>>
@@ -650,7 +688,7 @@ RobotRebroadcastAchieved(r, t) ==
 RobotBroadcastExecuting(r, t) ==
     /\ alive[r] /\ tstate[r][t] \in {"self_inexec_wait_sync", "self_inexec"}
     /\ \E q \in Others(r) :
-         /\ alive[q]
+         /\ alive[q] /\ Hears(r, q)
          /\ tstate[q][t] \in {"available", "uncertain", "others_auctioned"} \/ rstate[q][r] = "failed"
          /\ Msg("EXECUTING", r, q, t, {owner[r][t]}) \notin InFlight
          /\ net' = Post(net, {Msg("EXECUTING", r, q, t, {owner[r][t]})})
@@ -663,7 +701,7 @@ RobotBroadcastLeaderInfo(r, t) ==
     /\ alive[r] /\ tstate[r][t] = "self_inexec" /\ owner[r][t] = r /\ ReqNo[t] > 1
     /\ Partners(r) # {}
     /\ \E q \in Others(r) \ coal[r] :
-         /\ alive[q]
+         /\ alive[q] /\ Hears(r, q)
          /\ \/ tstate[q][t] \in {"available", "uncertain"}
             \/ tstate[q][t] = "others_inexec" /\ Free(q) /\ Capable(q, t)
                /\ Cost[q][t] < Cost[Costliest(Partners(r), t)][t]
@@ -697,7 +735,22 @@ RobotCrash(r) ==
     /\ alive' = [alive EXCEPT ![r] = FALSE]
     /\ faults' = [faults EXCEPT !.crashes = @ + 1]
     /\ net' = [s \in Robots |-> [d \in Robots |-> IF r \in {s, d} THEN <<>> ELSE net[s][d]]]
-    /\ UNCHANGED <<done, achievers, beliefVars, ownVars>>
+    /\ UNCHANGED <<done, achievers, links, beliefVars, ownVars>>
+
+\* ACTION: the radio link between r and q goes down (out of range) or comes up again,
+\* within the budget MaxLinkChanges, in a model with limited range.  A link that goes
+\* down loses what is in flight on it both ways, unless the two are together where they
+\* went to meet.
+NetworkChangeLink(r, q) ==
+    /\ r # q /\ ~FullRange /\ faults.relinks < MaxLinkChanges
+    /\ faults' = [faults EXCEPT !.relinks = @ + 1]
+    /\ IF {r, q} \in links
+       THEN /\ links' = links \ {{r, q}}
+            /\ net' = IF near[r] \cap near[q] # {} THEN net
+                      ELSE [s \in Robots |-> [d \in Robots |-> IF {s, d} = {r, q} THEN <<>> ELSE net[s][d]]]
+       ELSE /\ links' = links \cup {{r, q}}
+            /\ UNCHANGED net
+    /\ UNCHANGED <<alive, done, achievers, beliefVars, ownVars>>
 
 -----------------------------------------------------------------------------
 (* The next-state relation *)
@@ -729,6 +782,7 @@ Next ==
     \/ \E x, d \in Robots : \E i \in DOMAIN net[x][d] : \E m \in net[x][d][i] :
          NetworkDropMessage(m, i)
     \/ \E r \in Robots : RobotCrash(r)
+    \/ \E r, q \in Robots : NetworkChangeLink(r, q)
 
 -----------------------------------------------------------------------------
 (* Fairness, and the specifications *)
@@ -759,7 +813,8 @@ LinkLeaves(r, s) == LinkSize(net', s, r) < LinkSize(net, s, r) \/ faults'.dups >
 FairLink(r, s) == []<>~LinkWaiting(r, s) \/ []<><<LinkLeaves(r, s)>>_vars
 
 RobotTimeoutStaleTask(r, t) == TimerStale(r, t) /\ RobotTimeoutTask(r, t)
-RobotSuspectCrashed(r, q) == ~alive[q] /\ RobotSuspectRobot(r, q)
+\* A crashed robot, and a live one out of range, is silent: r comes to suspect it.
+RobotSuspectSilent(r, q) == ~(alive[q] /\ Hears(r, q)) /\ RobotSuspectRobot(r, q)
 
 \* Every link's head is eventually delivered (a cfg of the set network overrides this).
 DeliveryFairness == \A r \in Robots : \A s \in Others(r) : FairLink(r, s)
@@ -774,7 +829,7 @@ Fairness ==
          /\ WF_vars(RobotRebroadcastAchieved(r, t)) /\ WF_vars(RobotBroadcastExecuting(r, t))
          /\ WF_vars(RobotQueryLeader(r, t))
     /\ DeliveryFairness
-    /\ \A r, q \in Robots : WF_vars(RobotSuspectCrashed(r, q))
+    /\ \A r, q \in Robots : WF_vars(RobotSuspectSilent(r, q))
 
 Spec == Init /\ [][Next]_vars
 LivenessSpec == Spec /\ Fairness

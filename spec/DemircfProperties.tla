@@ -108,6 +108,17 @@ TeammatesAreNotRivals ==
           /\ owner[m.dst][m.task] \in Robots /\ Holder(m) = owner[m.dst][m.task])
          => tstate'[m.dst][m.task] # "others_inexec"]_vars
 
+\* PROPERTY: coalition maintenance (§4.7, HolderRival): a robot working on a multi-robot
+\* task that is delivered a WARNING naming its own leader or a member of its coalition as
+\* the holder (a stale one, sent while both auctioned) does not leave for others_inexec in
+\* that step: the coalition they formed since is not broken by it.
+WarnedTeammatesStay ==
+    [][\A m \in AllHeads :
+         (/\ m.type = "WARNING" /\ m.arg # {} /\ HeadLeaves(m) /\ faults'.losses = faults.losses
+          /\ alive'[m.src] /\ alive'[m.dst] /\ ReqNo[m.task] > 1
+          /\ tstate[m.dst][m.task] \in ExecutionTaskStates
+          /\ Holder(m) \in coal[m.dst] \cup {owner[m.dst][m.task]})
+         => tstate'[m.dst][m.task] # "others_inexec"]_vars
 \* PROPERTY: task switching goes to a cheaper robot (§4.4): a robot that believed another
 \* robot executes a task starts executing it itself only when it is cheaper than that one.
 TakeoversGoCheaper ==
@@ -118,19 +129,33 @@ TakeoversGoCheaper ==
 -----------------------------------------------------------------------------
 (* Liveness *)
 
-\* A task can still be achieved: it is traversable, enough live robots can do it,
-\* and so can all its hard predecessors.
+\* A task can still be achieved: it is traversable, and enough live robots of one group
+\* joined by the radio can do it and each of its hard predecessors (issue 27: liveness
+\* relative to connectivity; with every pair in range, enough live robots).
 RECURSIVE HardPreds(_)
 HardPreds(t) == HardDeps[t] \cup UNION {HardPreds(h) : h \in HardDeps[t]}
-Doable(t) == t \notin Untraversable /\ Cardinality({r \in Robots : alive[r] /\ Capable(r, t)}) >= ReqNo[t]
-Achievable(t) == Doable(t) /\ \A h \in HardPreds(t) : Doable(h)
+\* The live robots r is joined to by a path of live robots that hear each other
+\* (Hears: in range, or met at a task's location), r included.
+Joined(r) ==
+    LET Reach[n \in 0 .. Cardinality(Robots)] ==
+          IF n = 0 THEN {r}
+          ELSE Reach[n - 1] \cup {q \in Robots : alive[q] /\ \E p \in Reach[n - 1] : Hears(p, q)}
+    IN Reach[Cardinality(Robots)]
+\* The groups of live robots so joined; every live robot is in one of them (all live
+\* robots, in a model where every pair is in range).
+Groups ==
+    IF FullRange THEN {{x \in Robots : alive[x]}} ELSE {Joined(r) : r \in {x \in Robots : alive[x]}}
+\* t can be done by the group G: it is traversable and enough robots of G can do it.
+DoableBy(t, G) == t \notin Untraversable /\ Cardinality({r \in G : Capable(r, t)}) >= ReqNo[t]
+Achievable(t) == \E G \in Groups : DoableBy(t, G) /\ \A h \in HardPreds(t) : DoableBy(h, G)
 
 \* Two live robots execute the same single-robot task.
 ParallelExecution(t) ==
     ReqNo[t] = 1 /\ Cardinality({r \in Robots : alive[r] /\ tstate[r][t] = "self_inexec"}) > 1
 
+\* Joined live robots agree on the achieved tasks (with full range, all live robots).
 AgreeOnAchieved ==
-    \A r, q \in Robots : (alive[r] /\ alive[q]) =>
+    \A r, q \in Robots : (alive[r] /\ alive[q] /\ (FullRange \/ Hears(r, q) \/ q \in Joined(r))) =>
         \A t \in Tasks : (tstate[r][t] = "achieved") <=> (tstate[q][t] = "achieved")
 
 \* LIVENESS: every achievable task is eventually achieved.
@@ -139,7 +164,7 @@ AchievableTasksAchieved == \A t \in Tasks : <>(done[t] \/ ~Achievable(t))
 \* LIVENESS: parallel executions of a single-robot task are transient (Table 4.4 row 4).
 ParallelExecutionTransient == \A t \in Tasks : ParallelExecution(t) ~> ~ParallelExecution(t)
 
-\* LIVENESS: all live robots eventually agree, for good, on the achieved tasks.
+\* LIVENESS: joined live robots eventually agree, for good, on the achieved tasks.
 LiveRobotsAgree == <>[]AgreeOnAchieved
 
 \* The team has settled: the live robots agree on the achieved tasks, every task that

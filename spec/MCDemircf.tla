@@ -40,6 +40,12 @@ ModelView ==
       [r \in Robots |-> [q \in Robots |-> rstate[r][q] = "failed"]],
       bids, coal, synced, net, faults>>
 
+\* The view leaves links and near out: in a model where every pair is in range (InRange
+\* by default, FullRange) no link changes and Hears is always true, so nothing reads them
+\* but NearAfter, and states that differ only there are bisimilar.  VIEW of the models
+\* with limited range (models l_*), which read them:
+RadioView == <<ModelView, links, near>>
+
 \* VIEW of the models with a crash among three robots: ModelView with the own variables
 \* of a crashed robot erased.  A crashed robot takes no step and its variables freeze
 \* (CrashedRobotsFrozen), and no step reads them but behind ~alive (tests/test_spec_view.py),
@@ -209,4 +215,32 @@ MC_h_RobotCaps == [r \in MC_d_Robots |-> IF r = "r1" THEN {"BUMPER"} ELSE {}]
 
 \* ---- model g: 3 robots, 1 task that needs all three ----
 MC_g_ReqNo == [t \in MC_d_Tasks |-> 3]
+
+\* ---- models l: limited radio range (issue 27), three robots in a line r1 - r2 - r3 ----
+\* r1 and r3 are out of each other's range; each hears r2.
+MC_l_Robots == {"r1", "r2", "r3"}
+MC_l_InRange == {{"r1"}, {"r2"}, {"r3"}, {"r1", "r2"}, {"r2", "r3"}}
+MC_l_Caps == {"BUMPER", "GRIPPER", "CAMERA"}
+\* l_line_relay: t1 needs r1's gripper, t2 needs r3's camera and hard-depends on t1, so r3
+\* learns that t1 is achieved only through r2 (the brigade's relaying, §4.8.2).
+MC_l_RobotCaps == [r \in MC_l_Robots |->
+                     CASE r = "r1" -> {"GRIPPER"} [] r = "r2" -> {"BUMPER"} [] r = "r3" -> {"CAMERA"}]
+MC_l_Tasks == {"t1", "t2"}
+MC_l_ReqCap == [t \in MC_l_Tasks |-> IF t = "t1" THEN {"GRIPPER"} ELSE {"CAMERA"}]
+MC_l_ReqNo == [t \in MC_l_Tasks |-> 1]
+MC_l_HardDeps == [t \in MC_l_Tasks |-> IF t = "t2" THEN {"t1"} ELSE {}]
+MC_l_SoftDeps == [t \in MC_l_Tasks |-> {}]
+MC_l_Cost == [r \in MC_l_Robots |-> [t \in MC_l_Tasks |->
+                 CASE r = "r1" -> 1 [] r = "r2" -> 2 [] r = "r3" -> IF t = "t1" THEN 3 ELSE 0]]
+\* l_line_meet: t1 needs two grippers, r1's and r3's, which hear each other only once both
+\* went to t1's location (coalitions that meet); r2 can do nothing but pass copies on.
+MC_lm_RobotCaps == [r \in MC_l_Robots |-> IF r = "r2" THEN {"BUMPER"} ELSE {"GRIPPER"}]
+MC_lm_ReqCap == [t \in MC_d_Tasks |-> {"GRIPPER"}]
+MC_lm_ReqNo == [t \in MC_d_Tasks |-> 2]
+\* l_pair_relink: e's pair out of range at the start; the link between them may come up
+\* and go down again.
+MC_lp_InRange == {{"r1"}, {"r2"}}
+MC_lp_LinkChanges == 2
+MC_lm_Cost == [r \in MC_l_Robots |-> [t \in MC_d_Tasks |-> CASE r = "r1" -> 1 [] r = "r2" -> 2 [] r = "r3" -> 3]]
+
 =============================================================================

@@ -47,7 +47,7 @@ CONSTANTS
     MaxAbandons, MaxTakeovers
 
 \* Demircf's variables, passed on by name.
-VARIABLES alive, done, achievers, tstate, owner, rstate, bids, coal, synced, net, faults
+VARIABLES alive, done, achievers, tstate, owner, rstate, bids, coal, synced, net, links, near, faults
 
 VARIABLES
     Cost,       \* [Robots -> [Tasks -> Nat]]: the cost orders the line being matched read
@@ -157,7 +157,7 @@ ExtraCopy(c, r, m) ==
        /\ res.bids = bids[r] /\ res.coal = coal[r] /\ res.synced = synced[r]
        /\ res.out \subseteq InFlight
     /\ rstate' = [rstate EXCEPT ![r][m.src] = Core(c)!RobotStep(@, Core(c)!MsgRobotEvent[m.type])]
-    /\ UNCHANGED <<alive, done, achievers, tstate, owner, bids, coal, synced, net, faults>>
+    /\ UNCHANGED <<alive, done, achievers, tstate, owner, bids, coal, synced, net, links, near, faults>>
 
 \* A copy the spec has in flight is delivered from the head of its link: FIFO.  A
 \* duplicated delivery leaves the link as it was.
@@ -172,7 +172,7 @@ ReceiveLine(c, e) ==
 HearLine(c, e) ==
     /\ alive[e.robot]
     /\ rstate' = [rstate EXCEPT ![e.robot][e.msg.src] = Core(c)!RobotStep(@, e.heard[1].on)]
-    /\ UNCHANGED <<alive, done, achievers, tstate, owner, bids, coal, synced, net, faults>>
+    /\ UNCHANGED <<alive, done, achievers, tstate, owner, bids, coal, synced, net, links, near, faults>>
 
 \* The sender-side condition of each periodic action: the runtime sends copy x in that
 \* state.
@@ -217,7 +217,7 @@ PeriodicLine(c, e) ==
     /\ \A x \in C : Sends(c, e, x)
     /\ net' = Links!Post(net, IF StrictPeriodic THEN {x \in C : SpecSends(c, e, x)}
                              ELSE Core(c)!Carried(C))
-    /\ UNCHANGED <<alive, done, achievers, tstate, owner, rstate, bids, coal, synced, faults>>
+    /\ UNCHANGED <<alive, done, achievers, tstate, owner, rstate, bids, coal, synced, links, near, faults>>
 
 -----------------------------------------------------------------------------
 (* A trace line, by the name of its action. *)
@@ -274,7 +274,7 @@ DropLost ==
     /\ net' = WithoutNewest(net, pending)
     /\ faults' = [faults EXCEPT !.losses = @ + Cardinality(pending \cap InFlight)]
     /\ pending' = {}
-    /\ UNCHANGED <<alive, done, achievers, tstate, owner, rstate, bids, coal, synced, l, Cost>>
+    /\ UNCHANGED <<alive, done, achievers, tstate, owner, rstate, bids, coal, synced, links, near, l, Cost>>
 
 \* The cost table of line 1; Demircf's Init reads no cost.
 InitialCost == LineCost(1, DefaultCost)

@@ -166,7 +166,7 @@ def test_no_step_reads_a_crashed_robots_own_variables() -> None:
 
 def test_an_untested_read_of_another_robot_would_be_seen() -> None:
     text = (SPEC / "Demircf.tla").read_text()
-    peer = "         /\\ alive[q]\n         /\\ \\/ tstate[q][t] \\in {"
+    peer = "         /\\ alive[q] /\\ Hears(r, q)\n         /\\ \\/ tstate[q][t] \\in {"
     assert peer in text
     seeded = text.replace(peer, "         /\\ \\/ tstate[q][t] \\in {")
     assert "RobotBroadcastLeaderInfo: q" in unguarded_crash_reads(seeded)[0]

@@ -57,6 +57,7 @@ from generated.message_types import MsgType
 from generated.robot_fsm import MSG_ROBOT_EVENT, RobotEvent, RobotState
 from generated.task_fsm import (
     EXCLUSIVE_TASK_STATES,
+    EXECUTION_TASK_STATES,
     INITIAL_TASK_STATE,
     OPEN_TASK_STATES,
     SELF_INEXEC_TASK_STATES,
@@ -236,6 +237,9 @@ class RobotAgent:
         self._auction_opened: dict[int, float] = {}
         self.announced: dict[int, float] = {}
         """The cost the robot announced its latest auction of a task with (its AUCTION)."""
+        self.meeting: int | None = None
+        """The multi-robot task whose location the robot goes to, to meet partners out of
+        its radio's range (spec `near`, `NearAfter`)."""
 
     # ---- the views of demircf.runtime.guards, .operators, .selection and .rough ----
 
@@ -895,6 +899,7 @@ class RobotAgent:
             lambda: operators.team(self, task),
             lambda robot: self.cost(robot, task),
         )
+        self._meet_after(task, event, result.state)
         if belief.state is TaskState.SELF_INEXEC and result.state is TaskState.ACHIEVED:
             self.consumed += self.specs[task].relinfo.reqcs or 0.0
         if result.state is TaskState.ACHIEVED:
@@ -909,6 +914,28 @@ class RobotAgent:
             # auction's deadline is armed once, when it opens.
             self._arm(task, belief, result.timers)
         return result
+
+    def _meet_after(self, task: int, event: TaskEvent, after: TaskState) -> None:
+        """Spec `NearAfter` (coalitions that meet, a Plan B precaution beyond the thesis,
+        issue 27): after a failed auction of a multi-robot task the robot goes to the
+        task's location, where its partners will be, and auctions again from there; it
+        leaves once it works on another task."""
+        if event is LocalTaskEvent.AUCTION_FAILED and self.reqno(task) > 1:
+            self.meeting = task
+        elif after in EXECUTION_TASK_STATES and self.meeting != task:
+            self.meeting = None
+
+    @property
+    def rendezvous(self) -> int | None:
+        """The task whose location the robot should move to while it has nothing to
+        execute: its meeting place, while the task is still open to it (available or
+        uncertain) and the robot is free."""
+        task = self.meeting
+        if task is None or not self.free():
+            return None
+        if self.tasks[task].state not in (TaskState.AVAILABLE, TaskState.UNCERTAIN):
+            return None
+        return task
 
     def guards(self, task: int, sender: str, msg: Message | None) -> Guards:
         """The guard binding for (this robot, `task`, `sender`, `msg`)."""
