@@ -1,7 +1,9 @@
 """How a run ended: the summary's ``outcome`` and the one line `demircf run` prints.
 
-A run ends ``completed`` (every released task achieved and so believed by every live
-robot), ``settled with unachievable tasks`` (the same, some tasks found unachievable,
+A run ends ``completed`` (every released task achieved and so believed by some live
+robot and every live robot the radio joins to it; ``out_of_range`` lists the beliefs of
+robots out of range of every robot that knows, which no copy can reach),
+``settled with unachievable tasks`` (the same, some tasks found unachievable,
 each with why), or at its ``time limit``: then the outcome lists, for every task the
 live robots do not all believe settled, each robot that does not, its belief (the
 task-model state of Table 4.3, the holder, the armed timer) and what it still waits
@@ -33,10 +35,18 @@ def outcome(state: RunState, completed: bool) -> dict[str, Any]:
     )
     given_up = sorted(set(given_up) | (state.unreachable - state.truth))
     if completed:
-        if not given_up:
-            return {"status": COMPLETED, "at": state.now}
-        why = [{"task": t, "type": state.specs[t].type, "why": _why(state, t)} for t in given_up]
-        return {"status": SETTLED, "at": state.now, "unachievable": why}
+        ended: dict[str, Any] = {"status": COMPLETED if not given_up else SETTLED, "at": state.now}
+        if given_up:
+            ended["unachievable"] = [
+                {"task": t, "type": state.specs[t].type, "why": _why(state, t)} for t in given_up
+            ]
+        untold = [
+            {"robot": row["robot"], "task": row["task"], "state": row["state"]}
+            for row in _unsettled(state)
+        ]
+        if untold:
+            ended["out_of_range"] = untold
+        return ended
     found: dict[str, Any] = {"status": TIME_LIMIT, "at": state.now}
     reasons = _blockers(state)
     if reasons:
@@ -52,10 +62,17 @@ def outcome_line(summary: dict[str, Any]) -> str:
     done = summary["outcome"]
     tasks = f"{summary['tasks_achieved']}/{summary['tasks_total']} tasks achieved"
     head = f"{done['status']} at {done['at']:.1f} s, {tasks}"
-    if done["status"] == SETTLED:
-        named = "; ".join(f"task {u['task']}: {u['why']}" for u in done["unachievable"])
-        return f"{head}; unachievable: {named}"
-    if done["status"] == COMPLETED:
+    if done["status"] in (COMPLETED, SETTLED):
+        if done["status"] == SETTLED:
+            named = "; ".join(f"task {u['task']}: {u['why']}" for u in done["unachievable"])
+            head = f"{head}; unachievable: {named}"
+        untold = done.get("out_of_range", [])
+        if untold:
+            robots = sorted({row["robot"] for row in untold})
+            head += (
+                f"; not told, out of range of every robot that knows: {', '.join(robots)}"
+                f" ({len(untold)} belief(s) in summary.json)"
+            )
         return head
     parts = list(done.get("because", []))
     rows = done["unsettled"]

@@ -197,6 +197,15 @@ class Radio(Generic[M]):
             self._seq += 1
 
     def _cut(self, src: str, dst: str, draw: float, loss: float) -> str:
+        unreachable = self._unreachable(src, dst)
+        if unreachable:
+            return unreachable
+        if draw < loss:
+            return "loss"
+        return ""
+
+    def _unreachable(self, src: str, dst: str) -> str:
+        """Why no copy from `src` reaches `dst` now whatever the loss draw, or ""."""
         now = self._now
         if dst not in self._inboxes:
             return "absent"
@@ -206,9 +215,12 @@ class Radio(Generic[M]):
             return "blackout"
         if math.dist(self._position(src), self._position(dst)) > self.config.range_m:
             return "range"
-        if draw < loss:
-            return "loss"
         return ""
+
+    def hears(self, a: str, b: str) -> bool:
+        """`a` and `b` are in range of each other now, both ways, no cut between them
+        (spec `Hears`): a copy between them is lost only by chance."""
+        return not self._unreachable(a, b) and not self._unreachable(b, a)
 
     def advance(self, now: float) -> None:
         """Move the clock to `now`, delivering every copy due by then (in due order, ties

@@ -119,6 +119,23 @@ class RunState:
         self.pending[robot].append(task)
         return True
 
+    def radio_groups(self) -> dict[str, int]:
+        """The live robots joined by a path of live robots that hear each other now
+        (spec `Joined`, `Groups`): each robot's group, numbered from 0."""
+        group: dict[str, int] = {}
+        for start in sorted(self.alive):
+            if start in group:
+                continue
+            index, frontier = len(set(group.values())), [start]
+            group[start] = index
+            while frontier:
+                robot = frontier.pop()
+                for other in sorted(self.alive - group.keys()):
+                    if self.radio.hears(robot, other):
+                        group[other] = index
+                        frontier.append(other)
+        return group
+
     def log(self, record: Record) -> None:
         """Add `record` to the run's events, stamped with the time."""
         self.trace.append({"t": self.now, **record})

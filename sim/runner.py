@@ -339,26 +339,37 @@ class Run(RunState):
             self.transmit(name, str(frame.type), [(dst, frame) for dst in others])
 
     def _complete(self) -> bool:
-        """Every released task is achieved or unachievable and every live robot believes
-        so, at least one task was achieved, and no task, release or arrival is to come.
-        A region no live UUV knows of (one a UUV cut and crashed before telling) is no
-        task of the team's."""
+        """Every released task is achieved or unachievable and so believed by some live
+        robot and by every live robot joined to it by the radio (spec `Settled`,
+        `AgreeOnAchieved` on `Groups`: a robot out of range of every robot that knows is
+        not told, and the outcome names it), at least one task was achieved, and no task,
+        release or arrival is to come. A region no live UUV knows of (one a UUV cut and
+        crashed before telling) is no task of the team's."""
         if not self.alive or not self.truth:
             return False
         coming = self.scenario.faults.of(OnlineTask) + self.scenario.faults.of(Arrive)
         if any(fault.at > self.now for fault in coming):
             return False
+        groups: dict[str, int] | None = None
         for task in self.released:
-            beliefs = [self.agents[r].tasks.get(task) for r in self.alive]
             if self.survey is not None and self.specs[task].type == REGION_TYPE:
                 uuvs = self.alive & set(self.survey.uuvs)
                 if all(task not in self.agents[r].tasks for r in uuvs):
                     continue
-            if any(b is None or b.state not in SETTLED_TASK_STATES for b in beliefs):
-                return False
+            knows = {r for r in self.alive if self._settled(r, task)}
+            if knows != self.alive:
+                groups = groups if groups is not None else self.radio_groups()
+                told = {groups[r] for r in knows}
+                if not knows or any(groups[r] in told for r in self.alive - knows):
+                    return False
             if task not in self.truth and task not in self.unreachable and not self._blocked(task):
                 return False
         return True
+
+    def _settled(self, robot: str, task: int) -> bool:
+        """`robot` believes `task` settled (achieved or unachievable)."""
+        belief = self.agents[robot].tasks.get(task)
+        return belief is not None and belief.state in SETTLED_TASK_STATES
 
     def _blocked(self, task: int) -> bool:
         """Whether a hard predecessor of `task`, directly or not, is unreachable, so that

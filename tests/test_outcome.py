@@ -5,8 +5,10 @@ summary holds only the blocks that apply and the picture's title says the outcom
 from __future__ import annotations
 
 import json
+import math
 import subprocess
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -16,6 +18,7 @@ from sim.outcome import COMPLETED, SETTLED, TIME_LIMIT, outcome_line
 from sim.outputs import Overrides, prepare, run_to
 from sim.pictures import render_paths
 from sim.runner import run_scenario
+from sim.scenario import load_scenario
 
 SCENARIOS = Path(__file__).parent.parent / "scenarios"
 
@@ -95,3 +98,36 @@ def test_the_picture_title_says_the_outcome(
     result = run_to(scenario, 1, None)
     render_paths(result, tmp_path / "paths.png")
     assert titles and titles[0].startswith("heavy-box seed 1: time limit at 20.0 s")
+
+
+STRANDED = """\
+scenario: 1
+name: stranded
+mission:
+  version: 1
+  name: stranded
+  world: {width: 30.0, height: 4.0}
+  capabilities: [BUMPER, CAMERA]
+  robots:
+    - {id: R1, capabilities: [BUMPER], speed: 0.3, start: [1.0, 2.0]}
+    - {id: R2, capabilities: [CAMERA], speed: 0.3, start: [28.0, 2.0]}
+  tasks:
+    - {id: 0, type: VISIT, reqcap: [BUMPER], reqno: 1, relinfo: {location: [3.0, 2.0]}}
+radio: {range_m: 3.0}
+time_limit: 300
+"""
+
+
+def test_a_robot_out_of_range_of_all_that_know_is_named_not_waited_for(tmp_path: Path) -> None:
+    """Spec `Settled` on `Groups`: R2, 27 m from R1 with a 3 m range and able to do no
+    task, is never told that task 0 is achieved; the run completes and names it."""
+    path = tmp_path / "stranded.yaml"
+    path.write_text(STRANDED)
+    summary = run_scenario(load_scenario(path), 1).summary
+    assert summary["completed"] and summary["outcome"]["status"] == COMPLETED
+    assert summary["outcome"]["out_of_range"] == [{"robot": "R2", "task": 0, "state": "available"}]
+    assert "not told, out of range of every robot that knows: R2" in outcome_line(summary)
+    near = load_scenario(path)
+    near = replace(near, radio=replace(near.radio, range_m=math.inf))
+    told = run_scenario(near, 1).summary
+    assert told["completed"] and "out_of_range" not in told["outcome"]
