@@ -103,9 +103,24 @@ def test_hard_predecessors_must_be_achieved(box: Mission) -> None:
     assert done.active == {2, 4}
 
 
-def test_successors_of_an_unachievable_task_are_never_eligible(box: Mission) -> None:
-    # 1 (S0), 2 (H0), 4 (H0) and, through them, 3 can never start.
-    assert task_sets(Beliefs(box, "R2", states={0: "unachievable"})).eligible == frozenset()
+def test_hard_successors_of_an_unachievable_task_are_never_eligible(box: Mission) -> None:
+    # 2 (H0), 4 (H0) and, through 2, 3 can never start; 1 (S0) only had to start with 0,
+    # which never will, so it is free (spec `RobotSelectTask` reads hard predecessors
+    # only; a random user mission stalled on a soft successor of an unreachable PICKUP).
+    assert task_sets(Beliefs(box, "R2", states={0: "unachievable"})).eligible == {1}
+
+
+def test_a_soft_predecessor_no_live_robot_can_do_orders_nothing() -> None:
+    """Task 1 soft-depends on 0, which only R2 can do, and R1 believes R2 failed: 0
+    never starts, so 1 is active for R1 (a random user mission stalled on this)."""
+    mission = Mission(
+        (task(0, "CAMERA"), task(1, "BUMPER", "S0")),
+        (robot("R1", "BUMPER"), robot("R2", "CAMERA")),
+    )
+    sets = task_sets(Beliefs(mission, "R1", states={0: "uncertain"}, failed=frozenset({"R2"})))
+    assert sets.active == {1}
+    alive = task_sets(Beliefs(mission, "R1", states={0: "uncertain"}))
+    assert alive.active == frozenset() and alive.inactive == {1}
 
 
 def test_achieved_tasks_are_ineligible(box: Mission) -> None:
@@ -445,6 +460,28 @@ def test_the_schedule_respects_every_binding_dependency(beliefs: Beliefs, rule: 
                 assert place[dep.task] < place[task_id]
 
 
+def _never_starts(beliefs: Beliefs, task_id: int) -> bool:
+    """`task_id` hard-depends, directly or not, on a task believed unachievable."""
+    task_ = beliefs.mission.task(task_id)
+    return any(
+        dep.kind is DepKind.HARD
+        and (
+            beliefs.state(beliefs.mission.task(dep.task)) == "unachievable"
+            or _never_starts(beliefs, dep.task)
+        )
+        for dep in task_.deplist
+    )
+
+
+def _doable(beliefs: Beliefs, task_id: int) -> bool:
+    """Enough robots not believed failed (the robot itself included) suit `task_id`."""
+    task_ = beliefs.mission.task(task_id)
+    team = [
+        r for r in beliefs.mission.robots if r.id == beliefs.robot or r.id not in beliefs.failed
+    ]
+    return sum(1 for r in team if r.suits(task_)) >= task_.reqno
+
+
 @settings(max_examples=200)
 @given(random_beliefs())
 def test_a_selected_task_is_active_affordable_and_ready(beliefs: Beliefs) -> None:
@@ -459,7 +496,12 @@ def test_a_selected_task_is_active_affordable_and_ready(beliefs: Beliefs) -> Non
         state = beliefs.state(beliefs.mission.task(dep.task))
         if dep.kind is DepKind.HARD:
             assert state == "achieved"
-        else:
-            assert state == "achieved" or state in IN_EXEC_TASK_STATES
+        else:  # a soft predecessor that can never start orders nothing
+            assert (
+                state in {"achieved", "unachievable"}
+                or state in IN_EXEC_TASK_STATES
+                or _never_starts(beliefs, dep.task)
+                or not _doable(beliefs, dep.task)
+            )
     if beliefs.capacity is not None:
         assert (task_.relinfo.reqcs or 0.0) <= beliefs.capacity

@@ -18,7 +18,11 @@ Readings of the thesis made here, where its text leaves the choice open:
   decide to continue them.
 * A hard predecessor is satisfied when achieved, a soft one as soon as it is in
   execution (soft dependencies allow parallel execution, §4.2 item 4). A task that
-  depends, directly or not, on an unachievable task can never start and is not eligible.
+  hard-depends, directly or not, on an unachievable task can never start and is not
+  eligible (spec `DepsBelievedAchieved`, `RobotGiveUpDependent`); a soft predecessor
+  that is unachievable, can never start, or that too few robots not believed failed
+  can do, orders nothing (spec `RobotSelectTask` reads the hard ones only), so that its
+  successors are not left open for ever.
 * The number of suitable robots counts the team members not believed failed; a task is
   executable when that number reaches its reqno.
 """
@@ -31,7 +35,7 @@ from dataclasses import dataclass, field
 from enum import StrEnum
 from typing import Final
 
-from demircf.mission.model import TASK_STATES, DepKind, Mission, Task
+from demircf.mission.model import TASK_STATES, DepKind, Mission, Robot, Task
 from demircf.runtime.priority import DEFAULT_RULE, ActivityNetwork, rule_values
 from generated.task_fsm import (
     HELD_BY_OTHERS_TASK_STATES,
@@ -181,6 +185,11 @@ class _Analysis:
     level: Mapping[int, int]
 
 
+def _doable(task: Task, team: list[Robot]) -> bool:
+    """Enough of the robots not believed failed suit `task` to execute it."""
+    return sum(1 for robot in team if robot.suits(task)) >= task.reqno
+
+
 def _analyse(beliefs: Beliefs) -> _Analysis:
     mission = beliefs.mission
     me = mission.robot(beliefs.robot)
@@ -197,7 +206,10 @@ def _analyse(beliefs: Beliefs) -> _Analysis:
     level: dict[int, int] = {}
     for task_id in mission.topological_order():
         task = tasks[task_id]
-        if any(state[dep.task] == "unachievable" or dep.task in blocked for dep in task.deplist):
+        if any(
+            dep.kind is DepKind.HARD and (state[dep.task] == "unachievable" or dep.task in blocked)
+            for dep in task.deplist
+        ):
             blocked.add(task_id)
             continue
         if state[task_id] in SETTLED_TASK_STATES:
@@ -207,7 +219,8 @@ def _analyse(beliefs: Beliefs) -> _Analysis:
         for dep in task.deplist:
             before = dep.task
             if before in level and (
-                dep.kind is DepKind.HARD or state[before] not in IN_EXEC_TASK_STATES
+                dep.kind is DepKind.HARD
+                or (state[before] not in IN_EXEC_TASK_STATES and _doable(tasks[before], team))
             ):
                 arcs.append((before, task_id, dep.kind))
                 depth = max(depth, level[before] + 1)
