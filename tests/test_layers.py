@@ -26,12 +26,24 @@ LAYERS: Mapping[str, frozenset[str]] = {
     "demircf.planning": frozenset({"demircf.mission", "generated"}),
     "demircf.runtime": frozenset(_ROBOT),
     "demircf.harness": frozenset(_ROBOT),
-    "sim": frozenset({*_ROBOT, "demircf.harness"}),
-    "demircf.verify": frozenset({*_ROBOT, "demircf.harness"}),
-    "bench": frozenset({*_ROBOT, "demircf.harness", "demircf.verify", "sim"}),
-    "scripts": frozenset({*_ROBOT, "demircf.harness", "demircf.verify"}),
+    "demircf.transport": frozenset({*_ROBOT, "demircf.harness"}),
+    "sim": frozenset({*_ROBOT, "demircf.harness", "demircf.transport"}),
+    "demircf.verify": frozenset({*_ROBOT, "demircf.harness", "demircf.transport"}),
+    "bench": frozenset(
+        {*_ROBOT, "demircf.harness", "demircf.transport", "demircf.verify", "sim"}
+    ),
+    "scripts": frozenset({*_ROBOT, "demircf.harness", "demircf.transport", "demircf.verify"}),
     "demircf.cli": frozenset(
-        {*_ROBOT, "demircf.harness", "demircf.verify", "sim", "bench", "codegen", "demircf"}
+        {
+            *_ROBOT,
+            "demircf.harness",
+            "demircf.transport",
+            "demircf.verify",
+            "sim",
+            "bench",
+            "codegen",
+            "demircf",
+        }
     ),
     "demircf": frozenset({"demircf.cli"}),
 }
@@ -160,8 +172,8 @@ def test_no_two_modules_share_a_stem() -> None:
     stems: dict[str, list[str]] = defaultdict(list)
     for name in project_sources():
         stem = name.rsplit(".", 1)[-1]
-        if stem not in {"__main__", *PACKAGES}:
-            stems[stem].append(name)
+        if stem not in {"__main__", *PACKAGES} and name not in LAYERS:
+            stems[stem].append(name)  # a layer's package is named by the layer table
     assert {s: m for s, m in stems.items() if len(m) > 1} == {}
 
 
