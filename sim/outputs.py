@@ -86,10 +86,24 @@ def run_to(
     result = run_scenario(scenario, seed, progress=progress, frame_every=frame_every)
     if out is None:
         return result
+    write_outputs(result, out, render, recording)
+    return result
+
+
+def write_outputs(
+    result: Result,
+    out: Path,
+    render: bool = True,
+    recording: str | None = None,
+    trace: bool = True,
+) -> None:
+    """Write a finished run's `summary.json`, `events.jsonl`, pictures and, with `trace`,
+    its `trace.jsonl` into `out` (a launched run merges its trace apart)."""
     out.mkdir(parents=True, exist_ok=True)
     summary: dict[str, Any] = result.summary
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
-    write_trace(out / "trace.jsonl", result.header, result.lines)
+    if trace:
+        write_trace(out / "trace.jsonl", result.header, result.lines)
     write_jsonl(out / "events.jsonl", result.trace)
     if render or recording:
         from sim.pictures import record, render_paths
@@ -98,4 +112,3 @@ def run_to(
             render_paths(result, out / "paths.png")
         if recording:
             record(result, out / f"run.{recording}")
-    return result

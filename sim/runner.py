@@ -91,6 +91,18 @@ class Run(RunState):
 
     def _join(self, robot: Robot) -> None:
         """Bring `robot` into the run: its body, its agent and its radio."""
+        mission, known = self._join_body(robot)
+        agent, planner = build_agent(
+            self.scenario, robot, mission, task_cost(self, robot.id), self._positions, self.seed
+        )
+        if planner is not None:
+            self.planners[robot.id] = planner
+        agent.add_hook(self.recorder.hook(robot.id))
+        self._enlist(robot, agent, known)
+
+    def _join_body(self, robot: Robot) -> tuple[Mission, list[int]]:
+        """Add `robot`'s body to the world; the mission its agent starts with (the tasks
+        released so far but regions, the robots present) and those tasks' ids."""
         scenario = self.scenario
         body = scenario.body(robot.id)
         self.world.add_robot(
@@ -108,32 +120,18 @@ class Run(RunState):
         known = sorted(t for t in self.released if self.specs[t].type != REGION_TYPE)
         tasks = [self.specs[t] for t in known]
         try:
-            mission = self._mission(tasks, present)
+            mission = team_mission(scenario, tasks, present)
         except MissionError:
             # Feasible only once the late robots arrive: the agent plans with the whole
             # team, as the scenario's mission does (`sim.lint`).
-            mission = self._mission(tasks, scenario.mission.robots)
+            mission = team_mission(scenario, tasks, scenario.mission.robots)
         self.unknown[robot.id] = {r.id for r in scenario.mission.robots} - {
             r.id for r in mission.robots
         }
-        if mission.bid is None:
-            agent = RobotAgent(
-                robot, mission, task_cost(self, robot.id), scenario.timing, seed=self.seed
-            )
-        else:
-            planner = RoughPlanner(robot.id, mission.bid, mission.objective, self._positions)
-            agent = RobotAgent(
-                robot,
-                mission,
-                planner.cost,
-                scenario.timing,
-                planner,
-                seed=self.seed,
-                responder=planner.cancels,
-            )
-            planner.bind(agent)
-            self.planners[robot.id] = planner
-        agent.add_hook(self.recorder.hook(robot.id))
+        return mission, known
+
+    def _enlist(self, robot: Robot, agent: Any, known: list[int]) -> None:
+        """Count `robot`'s agent (or its stand-in) among the live ones, with its radio."""
         self.agents[robot.id] = agent
         self.alive.add(robot.id)
         self.radio.attach(robot.id)
@@ -143,12 +141,6 @@ class Run(RunState):
             self.survey.join(robot.id, self.now)
         if self.local is not None:
             self.local.join(robot.id)
-
-    def _mission(self, tasks: list[Task], robots: Sequence[Robot]) -> Mission:
-        mission = self.scenario.mission
-        return Mission(
-            tasks, robots, mission.capabilities, **{**mission.options(), "description": ""}
-        )
 
     def _positions(self) -> dict[str, tuple[float, float]]:
         """The latest position of every live robot (what their beacons tell)."""
@@ -218,17 +210,8 @@ class Run(RunState):
                     out += agent.receive(self.now, envelope.payload)
             news = self._sense(name)
             out += self._regions(name, agent)
-            job = self.jobs.get(name)
-            done = (
-                job is not None and job.outcome is ControlOutcome.DONE and self._jointly(job.task)
-            )
-            lost = job is not None and job.reason == "unreachable"
-            if lost and job is not None and job.task in self.truth:
-                # The goal is met already (another robot achieved the task and may stand
-                # on it): the robot finds it done, never unachievable; an untraversable
-                # task is never achieved (spec `RobotFindUnachievable`, `RobotAchieveTask`).
-                lost, done = False, True
-            if job is not None and job.outcome is ControlOutcome.FAILED and not (lost or done):
+            job, done, lost, failed = self._job_outcome(name)
+            if failed and job is not None:
                 out += self._abandon(name, job)
                 job = None
             seen = Perception(
@@ -251,6 +234,20 @@ class Run(RunState):
                 newly = {t for t, b in agent.tasks.items() if b.state is TaskState.ACHIEVED}
                 if job.task in newly - before:
                     self.injector.count_achieved(name)
+
+    def _job_outcome(self, name: str) -> tuple[Job | None, bool, bool, bool]:
+        """`name`'s job and what its controller came to since the last tick: achieved
+        (done, and jointly for a coalition), unachievable (lost), or failed otherwise."""
+        job = self.jobs.get(name)
+        done = job is not None and job.outcome is ControlOutcome.DONE and self._jointly(job.task)
+        lost = job is not None and job.reason == "unreachable"
+        if lost and job is not None and job.task in self.truth:
+            # The goal is met already (another robot achieved the task and may stand
+            # on it): the robot finds it done, never unachievable; an untraversable
+            # task is never achieved (spec `RobotFindUnachievable`, `RobotAchieveTask`).
+            lost, done = False, True
+        failed = job is not None and job.outcome is ControlOutcome.FAILED and not (lost or done)
+        return job, done, lost, failed
 
     def _regions(self, name: str, agent: RobotAgent) -> list[Message]:
         """§6.2.1-6.2.2: the regions `name` cuts now become its online tasks; regions of
@@ -365,6 +362,41 @@ class Run(RunState):
         `task` can never start (spec `RobotGiveUpDependent`)."""
         hard = self.specs[task].predecessors(DepKind.HARD)
         return any(h in self.unreachable or self._blocked(h) for h in hard)
+
+
+def team_mission(scenario: Scenario, tasks: Sequence[Task], robots: Sequence[Robot]) -> Mission:
+    """The mission an agent of `scenario` starts with: `tasks` and `robots`, with the
+    scenario's capabilities and options; raises MissionError when infeasible."""
+    mission = scenario.mission
+    return Mission(
+        list(tasks), robots, mission.capabilities, **{**mission.options(), "description": ""}
+    )
+
+
+def build_agent(
+    scenario: Scenario,
+    robot: Robot,
+    mission: Mission,
+    cost: Callable[[Task], float],
+    positions: Callable[[], dict[str, tuple[float, float]]],
+    seed: int,
+) -> tuple[RobotAgent, RoughPlanner | None]:
+    """The agent of `robot` with `cost` (or, for a mission with a bid rule, the rough
+    planner over the robots' `positions`, §5.2.1), and that planner."""
+    if mission.bid is None:
+        return RobotAgent(robot, mission, cost, scenario.timing, seed=seed), None
+    planner = RoughPlanner(robot.id, mission.bid, mission.objective, positions)
+    agent = RobotAgent(
+        robot,
+        mission,
+        planner.cost,
+        scenario.timing,
+        planner,
+        seed=seed,
+        responder=planner.cancels,
+    )
+    planner.bind(agent)
+    return agent, planner
 
 
 def _due_every(now: float, period: float, tick: float) -> bool:

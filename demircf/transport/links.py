@@ -149,6 +149,8 @@ class FaultLayer(Generic[M]):
         self.peers: tuple[str, ...] = ()
         self.gone: set[str] = set()
         self.events: list[LinkEvent] = []
+        self.frames_sent = 0
+        """Frames handed to the transport below (the receivers' barrier counts them)."""
         self._seq: dict[str, int] = {}
         self._last_due: dict[str, float] = {}
         self._busy = 0.0
@@ -217,6 +219,7 @@ class FaultLayer(Generic[M]):
             times = 2 if twice < config.dup else 1
             out.append((dst, Timed(payload, due, seq, times, stamp)))
         if out:
+            self.frames_sent += 1
             self.inner.send_frame(out, self.now)
 
     def _cut(self, dst: str, draw: float, loss: float) -> str:
