@@ -55,9 +55,9 @@ def hosting_problem(scenario: Scenario) -> str | None:
 class WorldLink(Protocol):
     """The world's side of the agent↔body seam (README, "Running as processes")."""
 
-    def start(self, robot: str, mission: dict[str, Any], now: float) -> None:
-        """Have `robot`'s agent started (if it is not) with `mission`; return once it is
-        ready."""
+    def start(self, missions: dict[str, dict[str, Any]], now: float) -> None:
+        """Have each robot's agent started with its mission (robot -> mission); return
+        once they are all ready."""
         ...
 
     def tick(self, clock: dict[str, Any]) -> dict[str, dict[str, Any]]:
@@ -169,8 +169,7 @@ class WorldRun(Run):
         self.reports: dict[str, dict[str, Any]] = {}
         super().__init__(scenario, seed)
         self.radio = RemoteRadio(scenario.radio, self.world.position, link, self.radio.robots)
-        for robot, mission in self._starting:
-            link.start(robot, mission, 0.0)
+        link.start(dict(self._starting), 0.0)
         self._ready = True
 
     def _join(self, robot: Robot) -> None:
@@ -179,7 +178,7 @@ class WorldRun(Run):
         self._enlist(robot, AgentMirror(robot, self.specs), known)
         record = mission_record(mission, sorted(self.unknown[robot.id]))
         if self._ready:
-            self.link.start(robot.id, record, self.now)
+            self.link.start({robot.id: record}, self.now)
         else:
             self._starting.append((robot.id, record))
 

@@ -14,6 +14,7 @@ it handles, and every frame it sends a stamp past its lines.
 from __future__ import annotations
 
 import random
+import time
 from collections import Counter
 from collections.abc import Mapping
 from dataclasses import replace
@@ -90,6 +91,8 @@ class RemoteAgent:
         self.planner: RoughPlanner | None = None
         self.stamped: list[tuple[int, Line]] = []
         self.tick_index = -1
+        self.decisions: list[float] = []
+        """Wall seconds each tick's handling took (copies, tick, sends)."""
 
     def start(self, mission: Mapping[str, Any]) -> None:
         """Build the agent from the world's `mission` record (`sim.deploy.mission_record`)."""
@@ -118,6 +121,7 @@ class RemoteAgent:
         agent = self.agent
         if agent is None:
             raise RuntimeError("step before start")
+        started = time.perf_counter()
         self.lamport.observe(int(clock["lamport"]))
         self.tick_index = int(clock["tick"])
         now = float(clock["now"])
@@ -146,6 +150,7 @@ class RemoteAgent:
             self.planner.think()
         self._stamp()
         report = self._send(out)
+        self.decisions.append(time.perf_counter() - started)
         newly = {t for t, b in agent.tasks.items() if b.state is TaskState.ACHIEVED} - before
         report.update(self.beliefs(), newly_achieved=sorted(newly), tick=self.tick_index)
         report["events"] = [
@@ -209,11 +214,12 @@ class LocalLink:
         self.agents: dict[str, RemoteAgent] = {}
         self.killed: list[RemoteAgent] = []
 
-    def start(self, robot: str, mission: dict[str, Any], now: float) -> None:
-        """Start `robot`'s agent at once."""
-        agent = RemoteAgent(self.scenario, robot, self.seed, self.hub.endpoint(robot))
-        agent.start(mission)
-        self.agents[robot] = agent
+    def start(self, missions: dict[str, dict[str, Any]], now: float) -> None:
+        """Start each robot's agent at once."""
+        for robot, mission in missions.items():
+            agent = RemoteAgent(self.scenario, robot, self.seed, self.hub.endpoint(robot))
+            agent.start(mission)
+            self.agents[robot] = agent
 
     def tick(self, clock: dict[str, Any]) -> dict[str, dict[str, Any]]:
         """Step every live agent, in id order."""

@@ -13,6 +13,7 @@ from demircf.cli import (
     campaign,
     check_trace,
     coverage,
+    deploy,
     generate,
     replay,
     replay_cex,
@@ -33,6 +34,7 @@ COMMANDS: list[Callable[[Any], None]] = [
     check_trace.register,
     coverage.register,
     replay_cex.register,
+    deploy.register,
 ]
 
 

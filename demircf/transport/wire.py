@@ -66,6 +66,7 @@ class CopyFrame:
     sent_at: float
     entries: tuple[Entry, ...]
     message: Message
+    wall: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -174,7 +175,13 @@ def task_from_record(record: Any) -> Task:
 
 
 def encode_copy(
-    lamport: int, src: str, number: int, sent_at: float, entries: list[Entry], msg: Message
+    lamport: int,
+    src: str,
+    number: int,
+    sent_at: float,
+    entries: list[Entry],
+    msg: Message,
+    wall: float = 0.0,
 ) -> bytes:
     """One COPY frame of `msg` from `src` to `entries` (the message's own dst is ignored)."""
     if len(entries) > _MAX_DSTS:
@@ -182,7 +189,7 @@ def encode_copy(
     out = _Writer()
     out.parts.append(_HEAD.pack(MAGIC, WIRE_VERSION, KIND_COPY, lamport))
     out.str8(src)
-    out.pack(">Id", number, sent_at)
+    out.pack(">Idd", number, sent_at, wall)
     out.pack(">B", len(entries))
     for entry in entries:
         out.str8(entry.dst)
@@ -243,7 +250,7 @@ def decode(data: bytes) -> Frame:
 
 def _decode_copy(read: _Reader, lamport: int) -> CopyFrame:
     src = read.str8()
-    number, sent_at = read.unpack(">Id")
+    number, sent_at, wall = read.unpack(">Idd")
     entries = []
     for _ in range(read.unpack(">B")[0]):
         dst = read.str8()
@@ -276,11 +283,11 @@ def _decode_copy(read: _Reader, lamport: int) -> CopyFrame:
             info = task_from_record(json.loads(raw.decode("utf-8")))
         except (UnicodeDecodeError, json.JSONDecodeError) as error:
             raise WireError(f"task description is not JSON: {error}") from None
-    if not (math.isfinite(sent_at) and math.isfinite(msg_sent)):
+    if not (math.isfinite(sent_at) and math.isfinite(msg_sent) and math.isfinite(wall)):
         raise WireError("send times must be finite")
     message = Message(kind, src, "", task, arg, cost, tuple(costs), msg_sent, caps, info, revision)
     if math.isnan(cost) or cost < 0 or any(math.isnan(c) or c < 0 for _, c in costs):
         raise WireError("costs must be numbers >= 0")
     if info is not None and info.id != task:
         raise WireError("the task description is of another task")
-    return CopyFrame(lamport, src, number, sent_at, tuple(entries), message)
+    return CopyFrame(lamport, src, number, sent_at, tuple(entries), message, wall)

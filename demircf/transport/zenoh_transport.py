@@ -21,8 +21,8 @@ import zenoh
 
 from demircf.runtime.messages import Message
 from demircf.runtime.transport import Envelope
-from demircf.transport.links import Timed
 from demircf.transport.keys import KeySpace
+from demircf.transport.links import Timed
 from demircf.transport.wire import CopyFrame, Entry, WireError, decode, encode_copy
 
 
@@ -44,6 +44,8 @@ class ZenohTransport:
         self.frames_sent = 0
         self.frames_seen: dict[str, int] = {}
         self.rejected: list[str] = []
+        self.latencies: list[float] = []
+        """Wall seconds from each frame's put to its decoding here (one machine's clock)."""
         self._ready: list[Envelope[Timed[Message]]] = []
 
     def _on_sample(self, sample: zenoh.Sample) -> None:
@@ -57,7 +59,13 @@ class ZenohTransport:
         first = copies[0][1]
         entries = [Entry(dst, t.seq, t.due, t.times) for dst, t in copies]
         data = encode_copy(
-            first.lamport, self.robot, self.frames_sent, sent_at, entries, first.payload
+            first.lamport,
+            self.robot,
+            self.frames_sent,
+            sent_at,
+            entries,
+            first.payload,
+            time.time(),
         )
         self._publisher.put(data)
 
@@ -83,6 +91,7 @@ class ZenohTransport:
             return
         if frame.src == self.robot:
             return
+        self.latencies.append(time.time() - frame.wall)
         seen = self.frames_seen.get(frame.src, 0)
         self.frames_seen[frame.src] = max(seen, frame.number)
         for entry in frame.entries:
