@@ -450,6 +450,19 @@ class _AgentLoop:
             f"token of every robot at tick {clock['tick']}",
         )
         counts = {s: n for s, n in clock["frames"].items() if s in alive}
-        if not self.transport.wait_frames(counts, self.timeout):
-            raise DeployError(f"copies of tick {clock['tick']} missing after {self.timeout:g} s")
+        deadline = time.monotonic() + self.timeout
+        while not self.transport.wait_frames(counts, 0.02):
+            self._drain()  # a world gone while copies are awaited ends the wait
+            if time.monotonic() > deadline:
+                raise DeployError(
+                    f"copies of tick {clock['tick']} missing after {self.timeout:g} s"
+                )
         return clock
+
+    def _drain(self) -> None:
+        while True:
+            try:
+                tag, key, data = self.inbox.get_nowait()
+            except queue.Empty:
+                return
+            self._handle(tag, key, data)
