@@ -1,6 +1,6 @@
 """The world and agent processes of a launched run, over Zenoh (§7.3; issue 28).
 
-`run_world` hosts `sim.deploy.WorldRun` behind a `ZenohWorldLink`; `run_agent` one
+`run_world` hosts `sim.world_run.WorldRun` behind a `ZenohWorldLink`; `run_agent` one
 `sim.remote_agent.RemoteAgent` over `demircf.transport.zenoh_transport.ZenohTransport`.
 Both are peers on loopback (`demircf.transport.session`); the keys are those of
 `demircf.transport.keys`. The world asks for agent processes to be started and killed
@@ -36,10 +36,10 @@ from demircf.transport.merge import Stamped, stamped_record
 from demircf.transport.session import close_all, open_peer
 from demircf.transport.wire import ControlFrame, WireError, decode, encode_control
 from demircf.transport.zenoh_transport import ZenohTransport
-from sim.deploy import WorldRun
 from sim.outputs import write_outputs
 from sim.remote_agent import RemoteAgent
 from sim.scenario import Scenario
+from sim.world_run import WorldRun
 
 WORLD = "world"
 """The world's name in the key space and among the per-process traces."""
@@ -82,7 +82,7 @@ def _liveliness(
 
 
 class ZenohWorldLink:
-    """`sim.deploy.WorldLink` over Zenoh; `announce` writes a request for the launcher."""
+    """`sim.world_run.WorldLink` over Zenoh; `announce` writes a request for the launcher."""
 
     def __init__(
         self,

@@ -30,11 +30,11 @@ from demircf.transport.lamport import LamportClock
 from demircf.transport.links import FaultLayer, LinkConfig, TimedTransport, Windows
 from demircf.transport.wire import task_from_record
 from generated.task_fsm import TaskState
-from sim.deploy import link_config_of
 from sim.run_state import RunState
 from sim.runner import build_agent, team_mission
 from sim.scenario import Scenario
 from sim.task_costs import task_cost
+from sim.world_run import link_config_of
 
 
 class _Bodies:
@@ -95,7 +95,7 @@ class RemoteAgent:
         """Wall seconds each tick's handling took (copies, tick, sends)."""
 
     def start(self, mission: Mapping[str, Any]) -> None:
-        """Build the agent from the world's `mission` record (`sim.deploy.mission_record`)."""
+        """Build the agent from the world's `mission` record (`sim.world_run.mission_record`)."""
         tasks = [task_from_record(t) for t in mission["tasks"]]
         team = self.scenario.mission
         robots = [team.robot(r) for r in mission["robots"]]
@@ -117,7 +117,7 @@ class RemoteAgent:
         lines.clear()
 
     def step(self, clock: Mapping[str, Any]) -> dict[str, Any]:
-        """One tick at `clock` (a `sim.deploy.WorldRun` clock); the report for the world."""
+        """One tick at `clock` (a `sim.world_run.WorldRun` clock); the report for the world."""
         agent = self.agent
         if agent is None:
             raise RuntimeError("step before start")
@@ -182,7 +182,7 @@ class RemoteAgent:
         }
 
     def beliefs(self) -> dict[str, Any]:
-        """The agent's beliefs for the world's `sim.deploy.AgentMirror`."""
+        """The agent's beliefs for the world's `sim.world_run.AgentMirror`."""
         agent = self.agent
         assert agent is not None
         return {
@@ -201,7 +201,7 @@ class RemoteAgent:
 
 
 class LocalLink:
-    """A `sim.deploy.WorldLink` whose agents are `RemoteAgent`s of this process over a
+    """A `sim.world_run.WorldLink` whose agents are `RemoteAgent`s of this process over a
     lossless loopback hub: the launched run's protocol without processes (tests, the
     in-process column of `bench.deploy`)."""
 

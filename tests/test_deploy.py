@@ -22,10 +22,10 @@ from demircf.transport.keys import KeySpace
 from demircf.transport.session import close_all, open_peer
 from demircf.transport.wire import WIRE_VERSION, Entry, encode_copy
 from generated.message_types import MsgType
-from sim.deploy import WorldRun, hosting_problem
 from sim.launch import Launch, Launcher
 from sim.outputs import Overrides, prepare
 from sim.remote_agent import LocalLink
+from sim.world_run import WorldRun, hosting_problem
 
 pytestmark = pytest.mark.deploy
 

@@ -136,7 +136,7 @@ def _problem(args: argparse.Namespace) -> str | None:
 
 def _scenario(args: argparse.Namespace, command: str) -> Any:
     """The scenario, hostable by the world process, or None after saying why not."""
-    from sim.deploy import hosting_problem
+    from sim.world_run import hosting_problem
 
     problem = _problem(args)
     if problem:
