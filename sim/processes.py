@@ -347,6 +347,8 @@ def _write_stats(path: Path, core: RemoteAgent, transport: ZenohTransport | None
         "ticks": len(dec),
         "max_rss_kib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss,
         "rejected_frames": transport.rejected if transport is not None else [],
+        "latency_samples": [round(x, 6) for x in lat],
+        "decision_samples": [round(x, 7) for x in dec],
         "pid": os.getpid(),
     }
     path.write_text(json.dumps(stats, indent=1, sort_keys=True) + "\n", encoding="utf-8")

@@ -36,7 +36,7 @@ class ZenohTransport:
         self.robot = robot
         self.keys = keys
         self.team = frozenset(team)
-        self._inbox: queue.SimpleQueue[tuple[str, bytes]] = queue.SimpleQueue()
+        self._inbox: queue.SimpleQueue[tuple[str, bytes, float]] = queue.SimpleQueue()
         self._publisher = session.declare_publisher(
             keys.copy(robot), congestion_control=zenoh.CongestionControl.BLOCK
         )
@@ -45,11 +45,11 @@ class ZenohTransport:
         self.frames_seen: dict[str, int] = {}
         self.rejected: list[str] = []
         self.latencies: list[float] = []
-        """Wall seconds from each frame's put to its decoding here (one machine's clock)."""
+        """Wall seconds from each frame's put to its arrival here (one machine's clock)."""
         self._ready: list[Envelope[Timed[Message]]] = []
 
     def _on_sample(self, sample: zenoh.Sample) -> None:
-        self._inbox.put((str(sample.key_expr), sample.payload.to_bytes()))
+        self._inbox.put((str(sample.key_expr), sample.payload.to_bytes(), time.time()))
 
     def send_frame(self, copies: Sequence[tuple[str, Timed[Message]]], sent_at: float) -> None:
         """One COPY frame: the message of the copies, an entry for each addressee."""
@@ -72,12 +72,12 @@ class ZenohTransport:
     def _drain(self) -> None:
         while True:
             try:
-                key, data = self._inbox.get_nowait()
+                key, data, arrived = self._inbox.get_nowait()
             except queue.Empty:
                 return
-            self._take(key, data)
+            self._take(key, data, arrived)
 
-    def _take(self, key: str, data: bytes) -> None:
+    def _take(self, key: str, data: bytes, arrived: float) -> None:
         try:
             frame = decode(data)
         except WireError as error:
@@ -91,7 +91,7 @@ class ZenohTransport:
             return
         if frame.src == self.robot:
             return
-        self.latencies.append(time.time() - frame.wall)
+        self.latencies.append(arrived - frame.wall)
         seen = self.frames_seen.get(frame.src, 0)
         self.frames_seen[frame.src] = max(seen, frame.number)
         for entry in frame.entries:
@@ -120,10 +120,10 @@ class ZenohTransport:
             if left <= 0:
                 return False
             try:
-                key, data = self._inbox.get(timeout=min(left, 0.05))
+                key, data, arrived = self._inbox.get(timeout=min(left, 0.05))
             except queue.Empty:
                 continue
-            self._take(key, data)
+            self._take(key, data, arrived)
 
     def close(self) -> None:
         """Undeclare the subscriber and the publisher (the session is the caller's)."""
