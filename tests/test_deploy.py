@@ -229,3 +229,20 @@ def test_which_scenarios_the_world_hosts() -> None:
     assert {"naval_mcm", "naval_mcm_ci", "homeland_security"}.isdisjoint(hosted)
     assert {"reference", "heavy_box", "pickup_delivery", "walled_target"} <= hosted
     assert len(hosted) == 11
+
+
+def test_a_late_robot_starts_when_due_and_the_trace_validates(tmp_path: Path, tlc: Path) -> None:
+    from demircf.verify.tracecheck import check_trace
+
+    faults = ["--fault", "arrive:R2@5", "--fault", "loss:0.3@0-20"]
+    launcher = Launcher(SCENARIOS / "heavy_box.yaml", 2, tmp_path, faults, render=False)
+    result = launcher.run()
+    summary = _summary(tmp_path)
+    assert result.errors == [] and summary["completed"]
+    arrival = next(m for m in summary["faults"]["applied"] if m["kind"] == "arrive")
+    assert arrival["robot"] == "R2" and arrival["t"] == pytest.approx(5.0)
+    first = json.loads((tmp_path / "procs" / "R2.trace.jsonl").read_text().splitlines()[0])
+    assert first["line"]["t"] >= 5.0, "R2's agent acts only once it has arrived"
+    verdict = check_trace(tmp_path / "trace.jsonl", timeout=300)
+    assert verdict.ok, verdict.describe()
+    _no_orphans(launcher)

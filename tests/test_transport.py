@@ -14,9 +14,9 @@ from hypothesis import strategies as st
 from demircf.harness.windows import Blackout, LossWindow, Partition
 from demircf.mission.model import Dependency, DepKind, PrecInfo, RelInfo, Task
 from demircf.runtime.messages import Message
-from demircf.transport.links import FaultLayer, LinkConfig, Windows
 from demircf.transport.keys import KeySpace
 from demircf.transport.lamport import LamportClock
+from demircf.transport.links import FaultLayer, LinkConfig, Windows
 from demircf.transport.loopback import LoopbackHub
 from demircf.transport.wire import (
     WIRE_VERSION,

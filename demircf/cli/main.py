@@ -13,8 +13,8 @@ from demircf.cli import (
     campaign,
     check_trace,
     coverage,
-    deploy,
     generate,
+    multiproc,
     replay,
     replay_cex,
     run,
@@ -34,7 +34,7 @@ COMMANDS: list[Callable[[Any], None]] = [
     check_trace.register,
     coverage.register,
     replay_cex.register,
-    deploy.register,
+    multiproc.register,
 ]
 
 
