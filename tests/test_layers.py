@@ -29,9 +29,7 @@ LAYERS: Mapping[str, frozenset[str]] = {
     "demircf.transport": frozenset({*_ROBOT, "demircf.harness"}),
     "sim": frozenset({*_ROBOT, "demircf.harness", "demircf.transport"}),
     "demircf.verify": frozenset({*_ROBOT, "demircf.harness", "demircf.transport"}),
-    "bench": frozenset(
-        {*_ROBOT, "demircf.harness", "demircf.transport", "demircf.verify", "sim"}
-    ),
+    "bench": frozenset({*_ROBOT, "demircf.harness", "demircf.transport", "demircf.verify", "sim"}),
     "scripts": frozenset({*_ROBOT, "demircf.harness", "demircf.transport", "demircf.verify"}),
     "demircf.cli": frozenset(
         {
