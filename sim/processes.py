@@ -379,6 +379,8 @@ class _AgentLoop:
         self.mission: dict[str, Any] | None = None
         self.stopped = False
         self.world_seen = False
+        self.mourned: set[str] = set()
+        """Robots gone whose last frames were waited for (once)."""
 
     def _pump(
         self, until: Callable[[], bool], what: str, tick: Callable[[], None] | None = None
@@ -452,6 +454,14 @@ class _AgentLoop:
             f"token of every robot at tick {clock['tick']}",
         )
         counts = {s: n for s, n in clock["frames"].items() if s in alive}
+        # A robot killed since its last report may have sent frames before it died: wait
+        # a little for them, so that their copies are dropped as a crash's, as recorded.
+        gone = {
+            s: n for s, n in clock["frames"].items() if s not in alive and s not in self.mourned
+        }
+        if gone:
+            self.transport.wait_frames(gone, min(1.0, self.timeout))
+            self.mourned |= set(gone)
         deadline = time.monotonic() + self.timeout
         while not self.transport.wait_frames(counts, 0.02):
             self._drain()  # a world gone while copies are awaited ends the wait

@@ -245,7 +245,10 @@ class FaultLayer(Generic[M]):
         """As `receive`, each copy with its sender's Lamport stamp."""
         for envelope in self.inner.receive():
             timed = envelope.payload
-            if envelope.src in self.gone or envelope.dst != self.robot:
+            if envelope.dst != self.robot:
+                continue
+            if envelope.src in self.gone:  # in flight when its sender crashed
+                self._log("drop", envelope.src, self.robot, timed.payload, "crash")
                 continue
             self._held.append((timed.due, envelope.src, timed.seq, envelope))
         self._held.sort(key=lambda item: item[:3])
