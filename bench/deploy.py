@@ -17,7 +17,8 @@ median and p99) and peak memory per agent (the in-process run's peak divided by 
 agents). Writes DIR/deploy_runs.json, DIR/deploy.md and DIR/deploy.png.
 
     .venv/bin/python -m bench.deploy [--scenarios NAME...] [--seeds N] [--losses L...]
-        [--team K...] [--team-scenario NAME] [--out DIR] [--check-trace] [--quick]
+        [--team K...] [--team-scenario NAME] [--out DIR] [--modes M...] [--check-trace]
+        [--quick]
 """
 
 from __future__ import annotations
@@ -146,19 +147,26 @@ def _row(mode: str, key: dict[str, Any], got: dict[str, Any]) -> dict[str, Any]:
     }
 
 
+MODES = ("in-process", "loopback", "launched")
+
+
 def measure(
     cases: Sequence[tuple[str, int, float | None, int | None]],
     progress: bool = True,
     check: bool = False,
+    modes: Sequence[str] = MODES,
 ) -> list[dict[str, Any]]:
-    """Every case (scenario, seed, loss, robots) three ways; one row per way."""
+    """Every case (scenario, seed, loss, robots) each way of `modes`; one row per way."""
     rows = []
     for name, seed, loss, robots in tqdm(cases, disable=not progress, unit="case"):
         path = SCENARIOS / f"{name}.yaml"
         key = {"scenario": name, "seed": seed, "loss": loss, "robots": robots}
-        rows.append(_row("in-process", key, in_process(path, seed, loss, robots)))
-        rows.append(_row("loopback", key, loopback(path, seed, loss, robots)))
-        rows.append(_row("launched", key, launched(path, seed, loss, robots, check)))
+        if "in-process" in modes:
+            rows.append(_row("in-process", key, in_process(path, seed, loss, robots)))
+        if "loopback" in modes:
+            rows.append(_row("loopback", key, loopback(path, seed, loss, robots)))
+        if "launched" in modes:
+            rows.append(_row("launched", key, launched(path, seed, loss, robots, check)))
     return rows
 
 
@@ -204,8 +212,10 @@ def render(rows: Sequence[dict[str, Any]]) -> str:
             continue
         lines.append("| " + " | ".join(_cell(row.get(k)) for k, _ in COLUMNS) + " |")
     lines.append("")
-    for mode in ("in-process", "loopback", "launched"):
+    for mode in MODES:
         mine = [r for r in rows if r["mode"] == mode]
+        if not mine:
+            continue
         done = sum(1 for r in mine if r.get("completed"))
         lines.append(f"- {mode}: {done}/{len(mine)} runs completed")
     checked = [r for r in rows if r.get("trace_ok") is not None]
@@ -278,6 +288,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--team-scenario", default="mtrp_3x10", help="scenario of the scaling runs")
     parser.add_argument("--out", type=Path, default=ROOT / "docs" / "results" / "deploy")
     parser.add_argument(
+        "--modes", nargs="+", choices=MODES, default=list(MODES), help="the ways to run (all)"
+    )
+    parser.add_argument(
         "--check-trace", action="store_true", help="validate each launched run's trace with TLC"
     )
     parser.add_argument(
@@ -316,12 +329,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         (n, seed, loss, None) for n in names for loss in losses for seed in range(1, args.seeds + 1)
     ]
     cases += [(args.team_scenario, 1, None, k) for k in args.team]
-    rows = measure(cases, progress=sys.stderr.isatty(), check=args.check_trace)
+    rows = measure(cases, sys.stderr.isatty(), args.check_trace, args.modes)
     args.out.mkdir(parents=True, exist_ok=True)
     (args.out / "deploy_runs.json").write_text(json.dumps(rows, indent=1) + "\n", encoding="utf-8")
     table = render(rows)
     (args.out / "deploy.md").write_text(table + "\n", encoding="utf-8")
-    plot(rows, args.out / "deploy.png")
+    if any(r["robots"] is not None for r in rows):
+        plot(rows, args.out / "deploy.png")
     print(table)
     return 0
 
