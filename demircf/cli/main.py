@@ -14,6 +14,7 @@ from demircf.cli import (
     check_trace,
     coverage,
     generate,
+    multiproc,
     replay,
     replay_cex,
     run,
@@ -33,6 +34,7 @@ COMMANDS: list[Callable[[Any], None]] = [
     check_trace.register,
     coverage.register,
     replay_cex.register,
+    multiproc.register,
 ]
 
 
