@@ -197,6 +197,7 @@ class RemoteAgent:
             },
             "robots": {r: [str(b.state), sorted(b.caps)] for r, b in sorted(agent.robots.items())},
             "coal": sorted(agent.coal),
+            "rendezvous": agent.rendezvous,
         }
 
 

@@ -79,6 +79,8 @@ class AgentMirror:
     tasks: dict[int, TaskBelief] = field(default_factory=dict)
     robots: dict[str, RobotBelief] = field(default_factory=dict)
     coal: frozenset[str] = frozenset()
+    rendezvous: int | None = None
+    """Where the agent goes to meet its partners (`RobotAgent.rendezvous`)."""
 
     def update(self, report: Mapping[str, Any]) -> None:
         """Take the beliefs of `report`."""
@@ -93,6 +95,7 @@ class AgentMirror:
             for r, (state, caps) in report["robots"].items()
         }
         self.coal = frozenset(report["coal"])
+        self.rendezvous = report.get("rendezvous")
 
     def reqno(self, task: int) -> int:
         """The task's reqno."""
