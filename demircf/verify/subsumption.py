@@ -29,7 +29,8 @@ def tla_code(text: str) -> str:
 
 def budget_misreads(name: str, spec_dir: Path = SPEC_DIR) -> list[str]:
     """Where a module of spec/ reads the constant `name` other than as a fault budget
-    (_BUDGET_READ), outside its declaration and an ASSUME that it is a natural number;
+    (_BUDGET_READ), outside its declaration (or its definition as a literal default) and
+    an ASSUME that it is a natural number;
     each as file:line: code.  A unit is a line at column 0 and the indented lines under
     it.  The check is textual: a negation around a whole guard would pass it."""
     found = []
@@ -43,7 +44,11 @@ def budget_misreads(name: str, spec_dir: Path = SPEC_DIR) -> list[str]:
                 units[-1].append((number, code))
         for unit in units:
             text = " ".join(code for _, code in unit)
-            declared = re.match(r"CONSTANTS?\b", text)
+            # declared as a constant, or defined as a literal default (`MaxLinkChanges`,
+            # which a model with limited range overrides in its cfg)
+            declared = re.match(r"CONSTANTS?\b", text) or re.fullmatch(
+                rf"{name} == \d+", text.strip()
+            )
             if declared or (text.startswith("ASSUME") and "\\subseteq Nat" in text):
                 continue
             found += [
