@@ -72,16 +72,44 @@ def relative_distances(
     return own - nearest_other
 
 
-def rough_target_set(robot: ArrayLike, others: ArrayLike, targets: ArrayLike) -> NDArray[np.intp]:
+def rough_target_set(
+    robot: ArrayLike,
+    others: ArrayLike,
+    targets: ArrayLike,
+    precedes: ArrayLike | None = None,
+) -> NDArray[np.intp]:
     """Indices of the targets in the robot's rough schedule T_Rj (Eq. 5.1).
 
     A target belongs to T_Rj when the robot is strictly closer to it than every other
     active robot (reldist < 0). A robot with no other active robot keeps every target.
+
+    Eq. 5.1 as written leaves a target that lies as near to two robots as to each other
+    (reldist = 0) out of both sets, and out of every set when they are its nearest: two
+    robots on one spot (a shared start, or two that drove to one target) then leave
+    every target nearest them unvisited for ever, since only an idle robot whose set is
+    empty stays idle (Algorithm 3). With `precedes` (one flag per other robot: whether
+    this robot comes before it, e.g. by id) a tie goes to the robot that precedes every
+    other robot tied with it, so that robots sharing one view of the team's positions
+    split the unvisited targets into sets that cover them all and never overlap. Ties
+    are distances equal within a relative 1e-12.
     """
     target_points = as_points(targets)
-    if len(as_points(others)) == 0:
+    other_robots = as_points(others)
+    if len(other_robots) == 0:
         return np.arange(len(target_points))
-    return np.flatnonzero(relative_distances(robot, others, target_points) < 0.0)
+    own = distances(robot, target_points)
+    apart = np.asarray([distances(other, target_points) for other in other_robots])
+    nearest = apart.min(axis=0)
+    tie = np.isclose(own, nearest, rtol=_TIE_RTOL, atol=1e-12)
+    closer = (own < nearest) & ~tie
+    if precedes is None:
+        return np.flatnonzero(closer)
+    first = np.asarray(precedes, dtype=bool).reshape(-1)
+    if first.shape != (len(other_robots),):
+        raise ValueError(f"precedes needs one flag per other robot, got {first.shape}")
+    tied_with = np.isclose(apart, own[None, :], rtol=_TIE_RTOL, atol=1e-12)
+    wins = np.all(first[:, None] | ~tied_with, axis=0)
+    return np.flatnonzero(closer | (tie & wins))
 
 
 def closest_cost(robot: ArrayLike, targets: ArrayLike) -> NDArray[np.float64]:

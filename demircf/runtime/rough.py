@@ -247,14 +247,20 @@ class RoughPlanner:
 
     def _region(self) -> list[int]:
         """Eq. 5.1 over T_U: the unvisited targets nearer to this robot than to any other
-        active robot (at its latest position)."""
+        active robot (at its latest position); a target as near to several robots goes to
+        the first of them by id (`rough_target_set`'s `precedes`), so that the sets of
+        robots sharing one view of the positions cover every unvisited target (issue 29:
+        with Eq. 5.1's strict inequality alone, two robots on one spot left the targets
+        nearest them in no set, and those targets were never selected)."""
         unvisited = self._unvisited()
         if not unvisited:
             return []
         positions = self.positions()
-        others = [positions[r] for r in self._active_others() if r in positions]
+        active = [r for r in self._active_others() if r in positions]
+        others = np.asarray([positions[r] for r in active]).reshape(-1, 2)
         points = [self._location(t) for t in unvisited]
-        chosen = rough_target_set(positions[self.me], np.asarray(others).reshape(-1, 2), points)
+        precedes = [self.me < r for r in active]
+        chosen = rough_target_set(positions[self.me], others, points, precedes)
         return [unvisited[i] for i in chosen]
 
     # ---- the insertion rule ----
