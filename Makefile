@@ -44,7 +44,7 @@ faults: N = 200
 faults: $(STAMP) ## random fault-injection campaign of N runs over the CI scenarios (make faults N=200)
 	$(VPY) -m demircf campaign --runs $(N) --jobs $(or $(JOBS),2) --out out/faults
 
-demo: $(STAMP) ## run the reference scenario (MTRP 3x10, R3 fails) in the simulator
+demo: $(STAMP) ## run the reference scenario (MTRP 3x10, R2 fails) in the simulator
 	$(VPY) -m demircf run scenarios/reference.yaml --seed 1 --out out/demo
 	@echo "make demo wrote out/demo/summary.json, out/demo/trace.jsonl and out/demo/paths.png"
 

@@ -3,9 +3,10 @@
 The 100 x 100 grid is scaled into a 5 m x 5 m world (70 mm robots, the Khepera radio of
 `scenarios/mtrp_3x10.yaml`); the simulator's robots form rough schedules and bid by a
 `demircf.runtime.rough` bid rule from where their beacons place them, as the headless runs do.
-(A mission without a bid rule would get the simulator's own CC costs with DPTSS's
-priority selection instead of Eq. 5.1's rough schedules and Algorithm 4: another
-algorithm, greedy nearest targets, far above the headless CC figure.) The total path
+The rule is always named (a mission without one would plan by the default, insertion;
+``dptss``, the simulator's own CC costs with DPTSS's priority selection instead of
+Eq. 5.1's rough schedules and Algorithm 4, is another algorithm, greedy nearest targets,
+far above the headless CC figure). The total path
 is scaled back to grid units, so that it compares with the headless runs and the
 optimum.
 """

@@ -6,6 +6,9 @@ name: realrobot-s5
 mission:
   version: 1
   name: realrobot-s5
+  # Pinned to the selection these figures were made with (DPTSS over the simulator's
+  # own costs), not the default insertion rule (docs/mission-format.md).
+  bid: dptss
   world: {width: 2.0, height: 2.0}
   robots:
     - {id: R1, speed: 0.05, start: [0.2, 0.2]}

@@ -9,7 +9,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-from demircf.mission.model import BidRule, Objective
+from demircf.mission.model import Objective
 from demircf.runtime.trace import write_trace
 from sim.faults import FaultSchedule, parse_fault
 from sim.runner import Result, run_scenario
@@ -42,7 +42,7 @@ def prepare(path: str | Path, overrides: Overrides) -> Scenario:
     if (overrides.objective, overrides.bid, overrides.task_switching) != (None, None, None):
         mission = scenario.mission.with_strategy(
             None if overrides.objective is None else Objective(overrides.objective),
-            None if overrides.bid is None else BidRule(overrides.bid),
+            overrides.bid,
             overrides.task_switching,
         )
         scenario = replace(scenario, mission=mission)

@@ -116,12 +116,17 @@ class Run(RunState):
         self.unknown[robot.id] = {r.id for r in scenario.mission.robots} - {
             r.id for r in mission.robots
         }
-        if mission.bid is None:
+        # A survey by regions (Eq. 6.1/6.2) and a scenario whose robots discover tasks as
+        # they go (§4.2) keep the simulator's own costs unless the mission names a rule:
+        # the default rule is for missions known whole to visit targets (`Mission.rule`).
+        keeps_own = self.survey is not None or bool(scenario.discover)
+        rule = mission.bid if keeps_own else mission.rule
+        if rule is None:
             agent = RobotAgent(
                 robot, mission, task_cost(self, robot.id), scenario.timing, seed=self.seed
             )
         else:
-            planner = RoughPlanner(robot.id, mission.bid, mission.objective, self._positions)
+            planner = RoughPlanner(robot.id, rule, mission.objective, self._positions)
             agent = RobotAgent(
                 robot,
                 mission,

@@ -54,8 +54,11 @@ def test_fault_injected_trace_is_a_behaviour_of_the_spec(
 @pytest.mark.parametrize("name", ["reference", "pickup_delivery"])
 def test_a_run_with_task_switching_is_a_behaviour_of_the_spec(name: str, tmp_path: Path) -> None:
     """Task switching (§4.4) in the simulator: at seed 1 a robot takes a task over on
-    each of these, and the holder yields to it, as `RobotTakeOverTask` says."""
-    scenario = prepare(SCENARIO_FOLDER / f"{name}.yaml", Overrides(task_switching=0.2))
+    each of these, and the holder yields to it, as `RobotTakeOverTask` says. Under DPTSS
+    over the simulator's costs (`bid: dptss`; the reference's default insertion plan
+    leaves no robot a cheaper way to a target another drives to, so none switches)."""
+    overrides = Overrides(task_switching=0.2, bid="dptss")
+    scenario = prepare(SCENARIO_FOLDER / f"{name}.yaml", overrides)
     result = run_to(scenario, 1, tmp_path, render=False)
     assert result.summary["completed"]
     assert any(line["action"] == "RobotTakeOverTask" for line in result.lines)

@@ -35,10 +35,12 @@ def add_scenario_options(parser: argparse.ArgumentParser, optional: bool = False
     )
     parser.add_argument(
         "--bid",
-        choices=["cc", "fac", "insertion"],
+        choices=["cc", "fac", "insertion", "dptss"],
         help=(
             "bid rule for missions whose tasks all have a location: cc/fac (Eq. 5.1 rough "
-            "schedules, Algorithms 3-4) or insertion (SSI team plan); the mission's by default"
+            "schedules, Algorithms 3-4), insertion (SSI team plan, the default of a "
+            "target-visiting mission) or dptss (the simulator's own costs, DPTSS); the "
+            "mission's by default"
         ),
     )
     parser.add_argument(

@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 from demircf.harness.invariants import agree, believed_achieved
 from demircf.harness.network import Fault, LinkModel, Network
 from demircf.harness.standin import StandIn
-from demircf.mission.model import BidRule, Mission, Objective, Point, Robot, Task
+from demircf.mission.model import OWN_COSTS, BidRule, Mission, Objective, Point, Robot, Task
 from demircf.runtime.agent import RobotAgent, Timing
 from demircf.runtime.messages import Message
 from demircf.runtime.priority import DEFAULT_RULE, Rule
@@ -92,14 +92,15 @@ def run_team(
     """Run the mission to the end (every task achieved and agreed on) or to `max_time`.
 
     `crashes` maps a robot to the time it fails (fail-stop); `bid` and `objective` (by
-    default the mission's; CC without one) set every robot's rough schedule and costs
+    default the mission's, `Mission.rule`: insertion for a target-visiting mission; CC
+    for the costs of any other) set every robot's rough schedule and costs
     (`demircf.runtime.rough`). Tasks with a location are
     selected by Algorithm 4 over the rough schedule; a mission with a task without one
     is selected by DPTSS with the priority `rule` (§4.5.1.2), costs by `bid` all the same.
     Without `until_agreed` the run ends as soon as every task is really achieved.
     """
     timing = timing or Timing(beacon=5.0)
-    bid = bid or mission.bid or BidRule.CC
+    bid = bid or mission.rule or BidRule.CC
     objective = objective or mission.objective
     robots = {robot.id: robot for robot in mission.robots}
     world = StandIn(
@@ -115,7 +116,9 @@ def run_team(
     def driven() -> dict[str, float]:
         return {name: world.driven(name) for name in robots}
 
-    visiting = all(task.relinfo.location is not None for task in mission.tasks)
+    visiting = all(task.relinfo.location is not None for task in mission.tasks) and (
+        mission.bid_field != OWN_COSTS
+    )
     agents: dict[str, RobotAgent] = {}
     planners: dict[str, RoughPlanner] = {}
     for name, robot in robots.items():

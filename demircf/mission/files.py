@@ -32,7 +32,6 @@ from demircf.mission.located import (
     schema_problem,
 )
 from demircf.mission.model import (
-    BidRule,
     Dependency,
     DepKind,
     FieldPath,
@@ -183,7 +182,7 @@ def mission_from_data(data: Any) -> Mission:
         description=data.get("description", ""),
         world=_world(data["world"]) if "world" in data else None,
         objective=Objective(data.get("objective", Objective.PATH)),
-        bid=BidRule(data["bid"]) if "bid" in data else None,
+        bid=data.get("bid"),
         task_switching=data.get("task_switching"),
     )
 
@@ -204,8 +203,8 @@ def mission_to_data(mission: Mission) -> dict[str, Any]:
         data["world"] = {"width": mission.world.width, "height": mission.world.height}
     if mission.objective is not Objective.PATH:
         data["objective"] = mission.objective.value
-    if mission.bid is not None:
-        data["bid"] = mission.bid.value
+    if mission.bid_field is not None:
+        data["bid"] = mission.bid_field
     if mission.task_switching is not None:
         data["task_switching"] = mission.task_switching
     data["capabilities"] = list(mission.capabilities)

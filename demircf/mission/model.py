@@ -86,6 +86,16 @@ class BidRule(StrEnum):
     """Own route of an SSI team allocation; insertion bids."""
 
 
+OWN_COSTS = "dptss"
+"""The `bid` value that keeps the runner's own costs and DPTSS selection (§4.5) for a
+target-visiting mission, as every mission without a `bid` had them before the default
+became `DEFAULT_BID`."""
+
+DEFAULT_BID = BidRule.INSERTION
+"""The bid rule of a target-visiting mission without a `bid` field (`Mission.rule`): the
+best measured, chosen over the thesis's CC for quality (README, "Defaults")."""
+
+
 @dataclass(frozen=True)
 class Problem:
     """One thing wrong with a mission: where it is and what is wrong."""
@@ -331,8 +341,9 @@ class Mission:
         description: free text.
         world: the rectangle positions must lie in, or None for no bound.
         objective: what the team optimizes (§5.2.1.3): total path or time.
-        bid: the bid rule of target-visiting missions (`demircf.runtime.rough`), or None for the
-            runner's own costs.
+        bid: the bid rule of target-visiting missions (`demircf.runtime.rough`), or None for
+            the default (`rule`: insertion for a target-visiting mission, else the
+            runner's own costs).
         task_switching: task switching (§4.4, spec `RobotTakeOverTask`): a free robot
             takes over a single-robot task another robot executes when its own cost is
             below the holder's by this fraction; None (the default) for no switching.
@@ -348,7 +359,7 @@ class Mission:
         description: str = "",
         world: WorldBounds | None = None,
         objective: Objective = Objective.PATH,
-        bid: BidRule | None = None,
+        bid: BidRule | str | None = None,
         task_switching: float | None = None,
     ) -> None:
         task_list = tuple(tasks)
@@ -362,7 +373,8 @@ class Mission:
         self._description = description
         self._world = world
         self._objective = Objective(objective)
-        self._bid = None if bid is None else BidRule(bid)
+        self._own_costs = bid == OWN_COSTS
+        self._bid = None if bid is None or self._own_costs else BidRule(bid)
         if task_switching is not None and not 0.0 <= task_switching < 1.0:
             message = f"the margin must be in [0, 1), got {task_switching}"
             raise MissionError([Problem(("task_switching",), message)])
@@ -398,8 +410,38 @@ class Mission:
 
     @property
     def bid(self) -> BidRule | None:
-        """The bid rule of a target-visiting mission, None for the runner's own costs."""
+        """The bid rule the mission names (its `bid` field), None when it names none or
+        names `OWN_COSTS`."""
         return self._bid
+
+    @property
+    def bid_field(self) -> str | None:
+        """The mission's `bid` field as written: a rule's name, `OWN_COSTS` or None."""
+        if self._own_costs:
+            return OWN_COSTS
+        return None if self._bid is None else self._bid.value
+
+    @property
+    def visiting(self) -> bool:
+        """Whether this is a target-visiting mission (the MTRP of §5.5): every task has a
+        location, needs one robot and depends on no other task."""
+        return bool(self._tasks) and all(
+            task.relinfo.location is not None and task.reqno == 1 and not task.deplist
+            for task in self._tasks.values()
+        )
+
+    @property
+    def rule(self) -> BidRule | None:
+        """The bid rule robots plan by: the mission's `bid`, else `DEFAULT_BID` for a
+        target-visiting mission (`visiting`), else None (the runner's own costs).
+
+        The default is the best rule measured, not the thesis's: the insertion rule is
+        0.6-0.8 % above the proven MTRP optimum where the thesis's CC (Eq. 5.1/5.3) is
+        near 10 % (`docs/results/mtrp.md`); ``bid: cc`` or ``bid: fac`` brings back
+        §5.2's rules."""
+        if self._bid is not None or self._own_costs:
+            return self._bid
+        return DEFAULT_BID if self.visiting else None
 
     @property
     def task_switching(self) -> float | None:
@@ -414,14 +456,14 @@ class Mission:
             "description": self._description,
             "world": self._world,
             "objective": self._objective,
-            "bid": self._bid,
+            "bid": self.bid_field,
             "task_switching": self._task_switching,
         }
 
     def with_strategy(
         self,
         objective: Objective | None = None,
-        bid: BidRule | None = None,
+        bid: BidRule | str | None = None,
         task_switching: float | None = None,
     ) -> Mission:
         """The same mission with another objective, bid rule and/or task-switching
