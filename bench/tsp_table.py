@@ -3,8 +3,9 @@
 For att48, eil51, berlin52 and eil101 the robot starts at node 1 and never returns;
 distances are plain Euclidean. Printed side by side: the thesis's FAC length, ours, ours
 after 2-opt/Or-opt repair, our CC baseline, the thesis's optimum, and each length's
-deviation from that optimum. Exit status 1 if our plain FAC is more than 0.5 % away
-from the thesis's figure on any instance, 2 on unreadable input.
+deviation from that optimum, and the repair's wall time. Exit status 1 if our plain FAC
+is more than 0.5 % away from the thesis's figure on any instance or the repaired route
+more than 0.5 % above the optimum, 2 on unreadable input.
 
     .venv/bin/python bench/tsp_table.py [--data DIR] [--json FILE] [--csv FILE] [--plot FILE]
 """
@@ -15,17 +16,21 @@ import argparse
 import csv
 import json
 import sys
+import time
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+from demircf.planning import ils
 from demircf.planning.costs import FAC_ALPHA
 from demircf.planning.routing import construct_route, improve, route_length
 from demircf.planning.tsplib import load_tsplib
 
 DEFAULT_DATA = Path(__file__).resolve().parents[2] / "shared" / "data" / "tsplib"
-REPAIR_KICKS = 1000
+REPAIR_KICKS = 800
 """Double-bridge kicks of the iterated repair (`demircf tsp --improve`'s default)."""
+REPAIR_TARGET = 0.5
+"""The repaired route's largest accepted deviation from the optimum, in percent."""
 TOLERANCE_PERCENT = 0.5
 """Largest accepted gap between our plain FAC length and the thesis's, in percent."""
 
@@ -50,6 +55,7 @@ class TourLengths:
     fac_repaired: float
     cc: float
     optimum: float
+    repair_seconds: float = 0.0
 
     @property
     def fac_vs_thesis(self) -> float:
@@ -82,6 +88,9 @@ def measure(data: Path) -> list[TourLengths]:
     for name, thesis_fac, optimum in THESIS_TABLE_5_1:
         points = load_tsplib(data / f"{name}.tsp").points
         fac_route = construct_route(points, "fac", FAC_ALPHA)
+        started = time.perf_counter()
+        repaired = ils.improve(points, fac_route, kicks=REPAIR_KICKS, seed=0)
+        seconds = time.perf_counter() - started
         rows.append(
             TourLengths(
                 instance=name,
@@ -89,9 +98,10 @@ def measure(data: Path) -> list[TourLengths]:
                 thesis_fac=thesis_fac,
                 fac=route_length(points, fac_route),
                 fac_improved=route_length(points, improve(points, fac_route)),
-                fac_repaired=route_length(points, improve(points, fac_route, kicks=REPAIR_KICKS)),
+                fac_repaired=route_length(points, repaired),
                 cc=route_length(points, construct_route(points, "cc")),
                 optimum=optimum,
+                repair_seconds=seconds,
             )
         )
     return rows
@@ -105,7 +115,7 @@ def render(rows: Sequence[TourLengths]) -> str:
     )
     deviations = (
         f"{'instance':<10}{'thesis FAC':>12}{'our FAC':>11}{'our FAC+improve':>17}"
-        f"{'our FAC+repair':>16}{'our CC':>11}"
+        f"{'our FAC+repair':>16}{'our CC':>11}{'repair s':>10}"
     )
     lines = [
         f"Table 5.1: one robot, open loop from node 1, Euclidean distances, alpha = {FAC_ALPHA}",
@@ -127,15 +137,16 @@ def render(rows: Sequence[TourLengths]) -> str:
         lines.append(
             f"{row.instance:<10}{_signed(dev['thesis_fac_dev']):>12}{_signed(dev['fac_dev']):>11}"
             f"{_signed(dev['fac_improved_dev']):>17}{_signed(dev['fac_repaired_dev']):>16}"
-            f"{_signed(dev['cc_dev']):>11}"
+            f"{_signed(dev['cc_dev']):>11}{row.repair_seconds:>10.2f}"
         )
     lines += [
         "",
         "thesis FAC and optimum: Table 5.1 (which truncates its deviations to 6.5, 7.37, "
         "10.94, 15.24).",
         "our FAC+improve: our FAC route repaired by 2-opt and Or-opt to a local optimum.",
-        f"our FAC+repair: the same, iterated with {REPAIR_KICKS} double-bridge kicks "
-        "(demircf tsp --improve).",
+        f"our FAC+repair: demircf tsp --improve, an iterated local search (2-opt and "
+        f"Or-opt over nearest neighbours) from {REPAIR_KICKS} segment-local double-bridge "
+        "kicks, seed 0; repair s: its wall time.",
     ]
     return "\n".join(lines)
 
@@ -223,6 +234,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     off = [row.instance for row in rows if abs(row.fac_vs_thesis) > TOLERANCE_PERCENT]
     if off:
         print(f"our FAC is more than {TOLERANCE_PERCENT}% off the thesis on: {', '.join(off)}")
+        return 1
+    far = [r.instance for r in rows if r.deviations()["fac_repaired_dev"] > REPAIR_TARGET]
+    if far:
+        print(f"the repaired route is more than {REPAIR_TARGET}% above the optimum on: {far}")
         return 1
     return 0
 

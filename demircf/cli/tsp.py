@@ -7,12 +7,14 @@ import json
 import sys
 from typing import Any
 
+from demircf.planning import ils
 from demircf.planning.costs import FAC_ALPHA
 from demircf.planning.routing import HEURISTICS, construct_route, improve, route_length
 from demircf.planning.tsplib import load_tsplib
 
-DEFAULT_KICKS = 1000
-"""Kicks of `demircf tsp --improve`: enough for 1 % of the optimum on Table 5.1's instances."""
+DEFAULT_KICKS = 800
+"""Kicks of `demircf tsp --improve` (`demircf.planning.ils`): within 0.5 % of the optimum
+on Table 5.1's instances, in about 2 s on a loaded 2-core machine."""
 
 
 def _alpha(text: str) -> float:
@@ -63,14 +65,19 @@ def register(sub: Any) -> None:
         help=f"FAC weight of the robot-to-target distance, in [0, 1]; default {FAC_ALPHA}",
     )
     parser.add_argument(
-        "--improve", action="store_true", help="then shorten the route by 2-opt and Or-opt"
+        "--improve",
+        action="store_true",
+        help=(
+            "then shorten the route by an iterated local search (2-opt and Or-opt over "
+            "nearest neighbours, from segment-local double-bridge kicks)"
+        ),
     )
     parser.add_argument(
         "--kicks",
         type=_count,
         default=DEFAULT_KICKS,
         help=(
-            "with --improve: double-bridge kicks of the iterated repair, 0 for plain "
+            "with --improve: double-bridge kicks of the iterated search, 0 for plain "
             f"2-opt/Or-opt to a local optimum; default {DEFAULT_KICKS}"
         ),
     )
@@ -98,7 +105,10 @@ def run(args: argparse.Namespace) -> int:
     alpha = FAC_ALPHA if args.alpha is None else args.alpha
     route = construct_route(instance.points, args.heuristic, alpha)
     if args.improve:
-        route = improve(instance.points, route, kicks=args.kicks, seed=args.seed)
+        if args.kicks:
+            route = ils.improve(instance.points, route, kicks=args.kicks, seed=args.seed)
+        else:
+            route = improve(instance.points, route)
     length = route_length(instance.points, route)
     if args.json:
         record = {
