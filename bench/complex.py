@@ -1,0 +1,343 @@
+"""Chapter 7's pick-up/delivery mission across team sizes (thesis §7.3, Fig. 7.1 and 7.2).
+
+Twenty tasks: ten PICKUPs of the parcels of `scenarios/pickup_delivery.yaml`, at their
+fixed places in every run, and ten DELIVERs, each hard-dependent on its PICKUP, all to
+the centre of the 5 m x 5 m world. Robots (grippers, 0.15 m/s, 70 mm bodies, the
+thesis's 9600-baud radio with 1 KiB buffers) start at random places drawn from a
+placement seed. For each team size and placement the Box2D simulator runs the mission
+(`sim.runner.run_scenario`) at each seed; the mission completion time (Fig. 7.1) and the
+team's total path (Fig. 7.2) are reported as mean, standard deviation, minimum and
+maximum per team size, beside the thesis's statements: completion time falls steeply
+with more robots, the total path varies little since every parcel goes to the centre.
+
+The baseline for the time objective is OR-Tools' pickup-and-delivery routing (a gripper
+holds one parcel, each DELIVER on its PICKUP's robot after it, open routes from the
+robots' starts), minimizing the longest route under a time limit: travel time at the
+robots' speed with no pick-up, put-down or turning time, a strong reference rather
+than a bound.
+
+    python bench/complex.py [--sizes 2 3 ...] [--placements N] [--seeds N]
+                            [--ortools-seconds S] [--out DIR] [--json FILE] [--no-progress]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import random
+import statistics
+import sys
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass, replace
+from pathlib import Path
+from typing import Any
+
+from tqdm import tqdm
+
+from bench.options import positive_int
+from demircf.mission.model import Mission, Point, Robot
+from sim.runner import run_scenario
+from sim.scenario import Scenario, ScenarioError, load_scenario
+
+ROOT = Path(__file__).resolve().parent.parent
+SOURCE = ROOT / "scenarios" / "pickup_delivery.yaml"
+"""The parcels' places (its PICKUPs) and the rest of the setting."""
+CENTRE: Point = (2.5, 2.5)
+"""Where every parcel goes (§7.3: delivered to the centre of the world)."""
+SIZES = tuple(range(2, 11))
+"""Team sizes of Fig. 7.1/7.2."""
+SPEED = 0.15
+"""Robot speed in m/s, as in scenarios/pickup_delivery.yaml."""
+MARGIN = 0.3
+"""Distance kept from the walls by the random starts, in metres."""
+TIME_LIMIT = 1500.0
+"""Simulated seconds a run may take."""
+
+
+@dataclass(frozen=True)
+class RunRow:
+    """One simulated run."""
+
+    robots: int
+    placement: int
+    seed: int
+    completed: bool
+    tasks_achieved: int
+    time_s: float
+    path_m: float
+    copies: int
+    wall_s: float
+
+
+def scenario(robots: int, placement: int, base: Scenario) -> Scenario:
+    """The mission with `robots` grippers at starts drawn from `placement`, every
+    DELIVER going to `CENTRE`."""
+    width, height = base.size
+    rng = random.Random(f"complex:{placement}:{robots}")
+    team = [
+        Robot(
+            f"C{i + 1}",
+            frozenset({"GRIPPER"}),
+            SPEED,
+            (
+                round(rng.uniform(MARGIN, width - MARGIN), 3),
+                round(rng.uniform(MARGIN, height - MARGIN), 3),
+            ),
+        )
+        for i in range(robots)
+    ]
+    tasks = []
+    for task in base.mission.tasks:
+        if task.type == "DELIVER":
+            task = replace(task, relinfo=replace(task.relinfo, destination=CENTRE))
+        tasks.append(task)
+    mission = Mission(
+        tasks,
+        team,
+        base.mission.capabilities,
+        **{**base.mission.options(), "name": f"complex-r{robots}-p{placement}"},
+    )
+    return replace(
+        base, name=mission.name, mission=mission, faults=type(base.faults)(), time_limit=TIME_LIMIT
+    ).validate()
+
+
+def run(robots: int, placement: int, seed: int, base: Scenario) -> RunRow:
+    """One run of the team of `robots` at `placement`."""
+    summary = run_scenario(scenario(robots, placement, base), seed).summary
+    return RunRow(
+        robots=robots,
+        placement=placement,
+        seed=seed,
+        completed=bool(summary["completed"]),
+        tasks_achieved=int(summary["tasks_achieved"]),
+        time_s=float(summary["sim_time_s"]),
+        path_m=float(summary["total_path_m"]),
+        copies=int(summary["copies"]["sent"]),
+        wall_s=float(summary["wall_time_s"]),
+    )
+
+
+def pickups(base: Scenario) -> list[Point]:
+    """The parcels' places, in task order."""
+    points = []
+    for task in base.mission.tasks:
+        if task.type == "PICKUP":
+            location = task.relinfo.location
+            assert location is not None
+            points.append(location)
+    return points
+
+
+def ortools_makespan(starts: Sequence[Point], items: Sequence[Point], seconds: float) -> float:
+    """The longest route's travel time (s) of OR-Tools' pickup-and-delivery plan: each
+    robot from its start, one parcel held at a time, every parcel to `CENTRE`;
+    guided local search for `seconds`. NaN when it finds no plan."""
+    from ortools.constraint_solver import pywrapcp, routing_enums_pb2
+
+    robots, count = len(starts), len(items)
+    places: list[Point] = [*starts, *items, *([CENTRE] * count)]
+    ends = len(places)
+    size = ends + robots
+    scale = 1000.0  # millimetres
+
+    def arc(i: int, j: int) -> int:
+        if j >= ends or i >= ends:
+            return 0
+        return round(math.dist(places[i], places[j]) * scale)
+
+    manager = pywrapcp.RoutingIndexManager(
+        size, robots, list(range(robots)), list(range(ends, size))
+    )
+    routing = pywrapcp.RoutingModel(manager)
+    matrix = [[arc(i, j) for j in range(size)] for i in range(size)]
+    transit = routing.RegisterTransitMatrix(matrix)
+    routing.SetArcCostEvaluatorOfAllVehicles(transit)
+    routing.AddDimension(transit, 0, 10**9, True, "distance")
+    distance = routing.GetDimensionOrDie("distance")
+    distance.SetGlobalSpanCostCoefficient(100)
+    loads = [0] * size
+    for k in range(count):
+        loads[robots + k], loads[robots + count + k] = 1, -1
+    load = routing.RegisterUnaryTransitVector(loads)
+    routing.AddDimensionWithVehicleCapacity(load, 0, [1] * robots, True, "load")
+    for k in range(count):
+        pick = manager.NodeToIndex(robots + k)
+        drop = manager.NodeToIndex(robots + count + k)
+        routing.AddPickupAndDelivery(pick, drop)
+        routing.solver().Add(routing.VehicleVar(pick) == routing.VehicleVar(drop))
+        routing.solver().Add(distance.CumulVar(pick) <= distance.CumulVar(drop))
+    params = pywrapcp.DefaultRoutingSearchParameters()
+    params.first_solution_strategy = (
+        routing_enums_pb2.FirstSolutionStrategy.PARALLEL_CHEAPEST_INSERTION
+    )
+    params.local_search_metaheuristic = (
+        routing_enums_pb2.LocalSearchMetaheuristic.GUIDED_LOCAL_SEARCH
+    )
+    params.time_limit.FromMilliseconds(int(seconds * 1000))
+    solution = routing.SolveWithParameters(params)
+    if solution is None:
+        return math.nan
+    longest = max(solution.Value(distance.CumulVar(routing.End(v))) for v in range(robots))
+    return longest / scale / SPEED
+
+
+def spread(values: Sequence[float]) -> dict[str, float]:
+    """Mean, standard deviation, minimum and maximum (NaN for none)."""
+    if not values:
+        return {"mean": math.nan, "std": math.nan, "min": math.nan, "max": math.nan}
+    return {
+        "mean": statistics.fmean(values),
+        "std": statistics.pstdev(values),
+        "min": min(values),
+        "max": max(values),
+    }
+
+
+def report(rows: Sequence[RunRow], baseline: dict[int, list[float]], command: str) -> str:
+    """docs/results/complex.md: the Fig. 7.1/7.2 table beside the thesis's statements."""
+    lines = [
+        "# Chapter 7: pick-up/delivery across team sizes (thesis §7.3, Fig. 7.1 and 7.2)",
+        "",
+        f"Reproduce with `{command}`. Ten parcels at the fixed places of "
+        "`scenarios/pickup_delivery.yaml`, each a PICKUP and a hard-dependent DELIVER to the "
+        "centre (2.5, 2.5) of the 5 m x 5 m world: 20 tasks. Grippers at 0.15 m/s start at "
+        "random places (one draw per placement and team size), 70 mm bodies, 9600-baud radio "
+        "with 1 KiB buffers; Box2D. Time: simulated seconds until every task is achieved. "
+        "Path: the team's total. OR-Tools: pickup-and-delivery routing, one parcel held at a "
+        "time, longest route minimized by guided local search, travel time only (no pick-up "
+        "or put-down time), from the same starts.",
+        "",
+        "| robots | runs | completed | time s mean ± std | time min-max | OR-Tools time s "
+        "| path m mean ± std | path min-max | copies per task |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for size in sorted({row.robots for row in rows}):
+        runs = [row for row in rows if row.robots == size]
+        done = [row for row in runs if row.completed]
+        time = spread([row.time_s for row in done])
+        path = spread([row.path_m for row in done])
+        base = spread([v for v in baseline.get(size, []) if not math.isnan(v)])
+        copies = statistics.fmean(row.copies / max(1, row.tasks_achieved) for row in runs)
+        lines.append(
+            f"| {size} | {len(runs)} | {len(done)} | {time['mean']:.1f} ± {time['std']:.1f} "
+            f"| {time['min']:.1f}-{time['max']:.1f} | {base['mean']:.1f} "
+            f"| {path['mean']:.2f} ± {path['std']:.2f} | {path['min']:.2f}-{path['max']:.2f} "
+            f"| {copies:.1f} |"
+        )
+    lines += [
+        "",
+        "Thesis (§7.3, Fig. 7.1/7.2): the completion time falls steeply as robots are "
+        "added; the total path varies little, since every item goes to the centre.",
+        "",
+        "![Fig. 7.1](complex_fig7_1.png) ![Fig. 7.2](complex_fig7_2.png)",
+        "",
+    ]
+    return "\n".join(lines)
+
+
+def plot(rows: Sequence[RunRow], baseline: dict[int, list[float]], out: Path) -> None:
+    """Fig. 7.1 (time) and Fig. 7.2 (path) against team size, mean with min-max bars."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    sizes = sorted({row.robots for row in rows})
+    for name, key, label in (
+        ("complex_fig7_1.png", "time_s", "mission completion time (s)"),
+        ("complex_fig7_2.png", "path_m", "total path length (m)"),
+    ):
+        means, lows, highs = [], [], []
+        for size in sizes:
+            values = [getattr(r, key) for r in rows if r.robots == size and r.completed]
+            s = spread(values)
+            means.append(s["mean"])
+            lows.append(s["mean"] - s["min"])
+            highs.append(s["max"] - s["mean"])
+        figure, axes = plt.subplots(figsize=(6, 4))
+        axes.errorbar(sizes, means, yerr=[lows, highs], marker="o", capsize=3, label="DEMiR-CF")
+        if key == "time_s":
+            base = [spread(baseline.get(s, []))["mean"] for s in sizes]
+            axes.plot(sizes, base, marker="s", linestyle="--", label="OR-Tools (travel only)")
+        axes.set_xlabel("robots")
+        axes.set_ylabel(label)
+        axes.set_title(f"Pick-up/delivery, 20 tasks ({label.split(' (')[0]})")
+        axes.legend()
+        figure.tight_layout()
+        figure.savefig(out / name, dpi=110)
+        plt.close(figure)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The command line."""
+    parser = argparse.ArgumentParser(
+        description="Fig. 7.1/7.2: the 20-task pick-up/delivery mission across team sizes.",
+        epilog="Exit 1 if a run does not complete, 2 on bad input.",
+    )
+    parser.add_argument(
+        "--sizes", type=positive_int, nargs="+", default=list(SIZES), help="team sizes"
+    )
+    parser.add_argument(
+        "--placements", type=positive_int, default=3, help="random placements per size (3)"
+    )
+    parser.add_argument("--seeds", type=positive_int, default=1, help="run seeds per placement")
+    parser.add_argument(
+        "--ortools-seconds", type=float, default=2.0, help="OR-Tools time limit per plan (2)"
+    )
+    parser.add_argument(
+        "--out", type=Path, default=ROOT / "docs" / "results", help="folder for complex.md"
+    )
+    parser.add_argument("--json", type=Path, metavar="FILE", help="also write every run as JSON")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run every team size, placement and seed; write the report, the plots, the JSON."""
+    args = build_parser().parse_args(argv)
+    if args.ortools_seconds <= 0:
+        print("bench/complex.py: --ortools-seconds must be positive", file=sys.stderr)
+        return 2
+    try:
+        base = load_scenario(SOURCE)
+    except (ScenarioError, ValueError) as err:
+        print(f"bench/complex.py: {err}", file=sys.stderr)
+        return 2
+    jobs = [
+        (size, placement, seed)
+        for size in args.sizes
+        for placement in range(args.placements)
+        for seed in range(1, args.seeds + 1)
+    ]
+    rows: list[RunRow] = []
+    baseline: dict[int, list[float]] = {}
+    items = pickups(base)
+    for size, placement, seed in tqdm(jobs, disable=args.no_progress, desc="complex"):
+        rows.append(run(size, placement, seed, base))
+        if seed == 1:
+            starts = [robot.start for robot in scenario(size, placement, base).mission.robots]
+            baseline.setdefault(size, []).append(
+                ortools_makespan(starts, items, args.ortools_seconds)
+            )
+    args.out.mkdir(parents=True, exist_ok=True)
+    command = (
+        f"python bench/complex.py --sizes {' '.join(map(str, args.sizes))} "
+        f"--placements {args.placements} --seeds {args.seeds} "
+        f"--ortools-seconds {args.ortools_seconds:g}"
+    )
+    (args.out / "complex.md").write_text(report(rows, baseline, command), encoding="utf-8")
+    plot(rows, baseline, args.out)
+    record: dict[str, Any] = {
+        "runs": [asdict(row) for row in rows],
+        "ortools_makespan_s": {str(k): v for k, v in baseline.items()},
+    }
+    if args.json:
+        args.json.write_text(json.dumps(record, indent=1) + "\n", encoding="utf-8")
+    print(report(rows, baseline, command))
+    return 0 if all(row.completed for row in rows) else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
