@@ -16,7 +16,13 @@ robots' starts), minimizing the longest route under a time limit: travel time at
 robots' speed with no pick-up, put-down or turning time, a strong reference rather
 than a bound.
 
+Fig. 7.3's scenarios 1 and 2 and Fig. 7.4's interrelated mission (`scenarios/fig7_*.yaml`)
+run over `--figure-seeds` seeds at each message loss; each run's trace is checked with
+TLC against the spec, and the table gives completion, time, path, copies per achieved
+task and who took which task.
+
     python bench/complex.py [--sizes 2 3 ...] [--placements N] [--seeds N]
+                            [--figure-seeds N] [--losses L ...] [--no-check] [--skip-sizes]
                             [--ortools-seconds S] [--out DIR] [--json FILE] [--no-progress]
 """
 
@@ -28,6 +34,7 @@ import math
 import random
 import statistics
 import sys
+import tempfile
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
@@ -37,6 +44,7 @@ from tqdm import tqdm
 
 from bench.options import positive_int
 from demircf.mission.model import Mission, Point, Robot
+from sim.outputs import run_to
 from sim.runner import run_scenario
 from sim.scenario import Scenario, ScenarioError, load_scenario
 
@@ -53,6 +61,10 @@ MARGIN = 0.3
 """Distance kept from the walls by the random starts, in metres."""
 TIME_LIMIT = 1500.0
 """Simulated seconds a run may take."""
+FIG_SCENARIOS = ("fig7_3_s1", "fig7_3_s2", "fig7_4")
+"""Fig. 7.3's scenarios 1 and 2 and Fig. 7.4's interrelated mission (`scenarios/`)."""
+LOSSES = (0.0, 0.25, 0.5)
+"""Message loss of the scenario table."""
 
 
 @dataclass(frozen=True)
@@ -117,6 +129,98 @@ def run(robots: int, placement: int, seed: int, base: Scenario) -> RunRow:
         copies=int(summary["copies"]["sent"]),
         wall_s=float(summary["wall_time_s"]),
     )
+
+
+@dataclass(frozen=True)
+class ScenarioRow:
+    """One run of a Fig. 7.3/7.4 scenario, its trace checked against the spec."""
+
+    scenario: str
+    loss: float
+    seed: int
+    completed: bool
+    tasks_achieved: int
+    tasks_total: int
+    time_s: float
+    path_m: float
+    copies_per_task: float
+    achievers: dict[str, list[str]]
+    trace_lines: int
+    trace_ok: bool | None
+    first_unmatched: str | None
+
+
+def run_figure(name: str, loss: float, seed: int, check: bool) -> ScenarioRow:
+    """Run `scenarios/NAME.yaml` at `loss` and `seed`; with `check`, validate its trace
+    with TLC (`demircf.verify.tracecheck.check_trace`, every task-FSM step a step of
+    the spec)."""
+    base = load_scenario(ROOT / "scenarios" / f"{name}.yaml").with_loss(loss)
+    with tempfile.TemporaryDirectory() as out:
+        result = run_to(base, seed, Path(out), render=False)
+        verdict = None
+        if check:
+            from demircf.verify.tracecheck import check_trace
+
+            verdict = check_trace(Path(out) / "trace.jsonl")
+    summary = result.summary
+    achieved = int(summary["tasks_achieved"])
+    achievers = {
+        str(task): list(team) if isinstance(team, list) else [str(team)]
+        for task, team in sorted(summary["achievers"].items(), key=lambda kv: int(kv[0]))
+    }
+    return ScenarioRow(
+        scenario=name,
+        loss=loss,
+        seed=seed,
+        completed=bool(summary["completed"]),
+        tasks_achieved=achieved,
+        tasks_total=int(summary["tasks_total"]),
+        time_s=float(summary["sim_time_s"]),
+        path_m=float(summary["total_path_m"]),
+        copies_per_task=int(summary["copies"]["sent"]) / max(1, achieved),
+        achievers=achievers,
+        trace_lines=len(result.lines),
+        trace_ok=None if verdict is None else bool(verdict.ok),
+        first_unmatched=None if verdict is None or verdict.ok else verdict.describe(),
+    )
+
+
+def figure_report(rows: Sequence[ScenarioRow]) -> list[str]:
+    """The Fig. 7.3/7.4 table: per scenario and loss, over the seeds."""
+    lines = [
+        "## Fig. 7.3 scenarios 1 and 2, Fig. 7.4's interrelated mission",
+        "",
+        "`scenarios/fig7_3_s1.yaml`, `fig7_3_s2.yaml` (a two-robot coalition pushes the "
+        "heavy box) and `fig7_4.yaml` (push, then carry, then inspect, each hard-dependent "
+        "on the one before, Fig. 7.5), on the thesis's radio with the given message loss. "
+        "Trace: the run's trace checked with TLC against the spec (every task-FSM step a "
+        "step of `Demircf`). Who took which task: the allocations met, with how many runs.",
+        "",
+        "| scenario | loss | runs | completed | traces valid | time s mean ± std "
+        "| path m mean ± std | copies per task | who took which task (runs) |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    keys = sorted({(row.scenario, row.loss) for row in rows})
+    for name, loss in keys:
+        runs = [row for row in rows if (row.scenario, row.loss) == (name, loss)]
+        done = [row for row in runs if row.completed]
+        checked = [row for row in runs if row.trace_ok is not None]
+        valid = f"{sum(bool(r.trace_ok) for r in checked)}/{len(checked)}" if checked else "-"
+        time = spread([row.time_s for row in done])
+        path = spread([row.path_m for row in done])
+        copies = statistics.fmean(row.copies_per_task for row in runs)
+        seen: dict[str, int] = {}
+        for row in runs:
+            text = ", ".join(f"{t}: {'+'.join(team)}" for t, team in row.achievers.items())
+            seen[text] = seen.get(text, 0) + 1
+        who = "; ".join(f"{k} ({v})" for k, v in sorted(seen.items(), key=lambda kv: -kv[1]))
+        lines.append(
+            f"| {name} | {loss:g} | {len(runs)} | {len(done)} | {valid} "
+            f"| {time['mean']:.1f} ± {time['std']:.1f} | {path['mean']:.2f} ± {path['std']:.2f} "
+            f"| {copies:.1f} | {who} |"
+        )
+    lines.append("")
+    return lines
 
 
 def pickups(base: Scenario) -> list[Point]:
@@ -284,6 +388,19 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--seeds", type=positive_int, default=1, help="run seeds per placement")
     parser.add_argument(
+        "--figure-seeds",
+        type=int,
+        default=10,
+        help="seeds of each Fig. 7.3/7.4 scenario and loss (10; 0 skips them)",
+    )
+    parser.add_argument(
+        "--losses", type=float, nargs="+", default=list(LOSSES), help="message losses (0 .25 .5)"
+    )
+    parser.add_argument(
+        "--no-check", action="store_true", help="do not validate the traces with TLC"
+    )
+    parser.add_argument("--skip-sizes", action="store_true", help="only the Fig. 7.3/7.4 scenarios")
+    parser.add_argument(
         "--ortools-seconds", type=float, default=2.0, help="OR-Tools time limit per plan (2)"
     )
     parser.add_argument(
@@ -300,6 +417,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.ortools_seconds <= 0:
         print("bench/complex.py: --ortools-seconds must be positive", file=sys.stderr)
         return 2
+    if args.figure_seeds < 0 or any(not 0.0 <= loss <= 1.0 for loss in args.losses):
+        print("bench/complex.py: --figure-seeds >= 0, --losses in [0, 1]", file=sys.stderr)
+        return 2
     try:
         base = load_scenario(SOURCE)
     except (ScenarioError, ValueError) as err:
@@ -307,7 +427,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     jobs = [
         (size, placement, seed)
-        for size in args.sizes
+        for size in ([] if args.skip_sizes else args.sizes)
         for placement in range(args.placements)
         for seed in range(1, args.seeds + 1)
     ]
@@ -321,22 +441,40 @@ def main(argv: Sequence[str] | None = None) -> int:
             baseline.setdefault(size, []).append(
                 ortools_makespan(starts, items, args.ortools_seconds)
             )
+    figures = [
+        (name, loss, seed)
+        for name in FIG_SCENARIOS
+        for loss in args.losses
+        for seed in range(1, args.figure_seeds + 1)
+    ]
+    scenario_rows = [
+        run_figure(name, loss, seed, not args.no_check)
+        for name, loss, seed in tqdm(figures, disable=args.no_progress, desc="fig 7.3/7.4")
+    ]
     args.out.mkdir(parents=True, exist_ok=True)
     command = (
         f"python bench/complex.py --sizes {' '.join(map(str, args.sizes))} "
         f"--placements {args.placements} --seeds {args.seeds} "
         f"--ortools-seconds {args.ortools_seconds:g}"
     )
-    (args.out / "complex.md").write_text(report(rows, baseline, command), encoding="utf-8")
-    plot(rows, baseline, args.out)
+    text = report(rows, baseline, command) if rows else ""
+    if scenario_rows:
+        text += "\n".join(figure_report(scenario_rows))
+    name = "complex.md" if rows else "complex_scenarios.md"
+    (args.out / name).write_text(text, encoding="utf-8")
+    if rows:
+        plot(rows, baseline, args.out)
     record: dict[str, Any] = {
         "runs": [asdict(row) for row in rows],
         "ortools_makespan_s": {str(k): v for k, v in baseline.items()},
+        "scenarios": [asdict(row) for row in scenario_rows],
     }
     if args.json:
         args.json.write_text(json.dumps(record, indent=1) + "\n", encoding="utf-8")
-    print(report(rows, baseline, command))
-    return 0 if all(row.completed for row in rows) else 1
+    print(text)
+    finished = all(row.completed for row in rows) and all(r.completed for r in scenario_rows)
+    valid = all(r.trace_ok is not False for r in scenario_rows)
+    return 0 if finished and valid else 1
 
 
 if __name__ == "__main__":

@@ -6,7 +6,16 @@ import math
 
 import pytest
 
-from bench.complex import CENTRE, SOURCE, SPEED, main, ortools_makespan, pickups, scenario
+from bench.complex import (
+    CENTRE,
+    SOURCE,
+    SPEED,
+    main,
+    ortools_makespan,
+    pickups,
+    run_figure,
+    scenario,
+)
 from sim.scenario import load_scenario
 
 
@@ -36,3 +45,16 @@ def test_the_baseline_is_no_faster_than_one_robot_s_lone_parcel() -> None:
 def test_a_bad_time_limit_exits_2(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["--ortools-seconds", "0"]) == 2
     assert "--ortools-seconds" in capsys.readouterr().err
+
+
+def test_fig7_3_scenario_2_pushes_the_heavy_box_with_a_coalition() -> None:
+    row = run_figure("fig7_3_s2", 0.0, 1, check=False)
+    assert row.completed and row.tasks_achieved == row.tasks_total == 6
+    assert sorted(row.achievers["4"]) == ["B1", "B2"]
+    assert {r for team in row.achievers.values() for r in team} <= {"G1", "G2", "B1", "B2"}
+
+
+def test_fig7_4_each_robot_takes_what_its_capabilities_and_costs_give_it() -> None:
+    row = run_figure("fig7_4", 0.0, 1, check=False)
+    assert row.completed
+    assert row.achievers == {"0": ["R3"], "1": ["R1"], "2": ["R1"], "3": ["R2"]}
