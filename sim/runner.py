@@ -82,6 +82,7 @@ class Run(RunState):
         self.injector = FaultInjector(self, self._join)
         self.observer: Callable[[Run], None] | None = None
         self.unknown: dict[str, set[str]] = {}
+        self._where: dict[str, tuple[float, float]] | None = None
         late = scenario.late()
         for robot in scenario.mission.robots:
             if robot.id not in late:
@@ -156,8 +157,16 @@ class Run(RunState):
         )
 
     def _positions(self) -> dict[str, tuple[float, float]]:
-        """The latest position of every live robot (what their beacons tell)."""
-        return {robot: self.world.position(robot) for robot in self.alive}
+        """The latest position of every live robot (what their beacons tell).
+
+        Robots move only when the controllers step the world, so the positions are read
+        from Box2D once per tick and kept until the next (or until a robot joins or
+        fails): every planner asks for all of them at every decision, which with 50
+        robots was a quarter of a run's time (`bench/system_speed.py --profile`)."""
+        where = self._where
+        if where is None or where.keys() != self.alive:
+            where = self._where = {robot: self.world.position(robot) for robot in self.alive}
+        return dict(where)
 
     # ---- stepping ----
 
@@ -174,6 +183,7 @@ class Run(RunState):
             self.injector.apply_due()
             self.injector.threats()
             self.radio.advance(self.now)
+            self._where = None
             self._agents()
             self.injector.crash_finished()
             if self.observer is not None:

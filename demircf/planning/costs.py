@@ -66,10 +66,15 @@ def relative_distances(
     other_robots = as_points(others)
     if len(other_robots) == 0:
         return own
-    nearest_other: NDArray[np.float64] = np.min(
-        [distances(other, targets) for other in other_robots], axis=0
-    )
+    nearest_other: NDArray[np.float64] = _apart(other_robots, as_points(targets)).min(axis=0)
     return own - nearest_other
+
+
+def _apart(robots: NDArray[np.float64], targets: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Distance from every robot (rows) to every target (columns), in one numpy pass."""
+    return np.hypot(
+        robots[:, None, 0] - targets[None, :, 0], robots[:, None, 1] - targets[None, :, 1]
+    )
 
 
 def rough_target_set(
@@ -98,7 +103,7 @@ def rough_target_set(
     if len(other_robots) == 0:
         return np.arange(len(target_points))
     own = distances(robot, target_points)
-    apart = np.asarray([distances(other, target_points) for other in other_robots])
+    apart = _apart(other_robots, target_points)
     nearest = apart.min(axis=0)
     tie = np.isclose(own, nearest, rtol=_TIE_RTOL, atol=1e-12)
     closer = (own < nearest) & ~tie
