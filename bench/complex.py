@@ -185,10 +185,12 @@ def run_figure(name: str, loss: float, seed: int, check: bool) -> ScenarioRow:
     )
 
 
-def figure_report(rows: Sequence[ScenarioRow]) -> list[str]:
+def figure_report(rows: Sequence[ScenarioRow], command: str) -> list[str]:
     """The Fig. 7.3/7.4 table: per scenario and loss, over the seeds."""
     lines = [
         "## Fig. 7.3 scenarios 1 and 2, Fig. 7.4's interrelated mission",
+        "",
+        f"Reproduce with `{command}`.",
         "",
         "`scenarios/fig7_3_s1.yaml`, `fig7_3_s2.yaml` (a two-robot coalition pushes the "
         "heavy box) and `fig7_4.yaml` (push, then carry, then inspect, each hard-dependent "
@@ -459,7 +461,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     text = report(rows, baseline, command) if rows else ""
     if scenario_rows:
-        text += "\n".join(figure_report(scenario_rows))
+        shown = (
+            f"python bench/complex.py --skip-sizes --figure-seeds {args.figure_seeds} "
+            f"--losses {' '.join(f'{loss:g}' for loss in args.losses)}"
+            + (" --no-check" if args.no_check else "")
+        )
+        text += "\n".join(figure_report(scenario_rows, shown))
     name = "complex.md" if rows else "complex_scenarios.md"
     (args.out / name).write_text(text, encoding="utf-8")
     if rows:
