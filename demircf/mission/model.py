@@ -437,8 +437,8 @@ class Mission:
 
         The default is the best rule measured, not the thesis's: the insertion rule is
         0.6-0.8 % above the proven MTRP optimum where the thesis's CC (Eq. 5.1/5.3) is
-        near 10 % (`docs/results/mtrp.md`); ``bid: cc`` or ``bid: fac`` brings back
-        §5.2's rules."""
+        near 10 % (`docs/results/grid300/`, `docs/results/switching/`); ``bid: cc`` or
+        ``bid: fac`` brings back §5.2's rules."""
         if self._bid is not None or self._own_costs:
             return self._bid
         return DEFAULT_BID if self.visiting else None
