@@ -82,6 +82,7 @@ class Run(RunState):
         self.injector = FaultInjector(self, self._join)
         self.observer: Callable[[Run], None] | None = None
         self.unknown: dict[str, set[str]] = {}
+        self._where: dict[str, tuple[float, float]] | None = None
         late = scenario.late()
         for robot in scenario.mission.robots:
             if robot.id not in late:
@@ -93,7 +94,13 @@ class Run(RunState):
         """Bring `robot` into the run: its body, its agent and its radio."""
         mission, known = self._join_body(robot)
         agent, planner = build_agent(
-            self.scenario, robot, mission, task_cost(self, robot.id), self._positions, self.seed
+            self.scenario,
+            robot,
+            mission,
+            task_cost(self, robot.id),
+            self._positions,
+            self.seed,
+            keeps_own=self.survey is not None,
         )
         if planner is not None:
             self.planners[robot.id] = planner
@@ -143,8 +150,16 @@ class Run(RunState):
             self.local.join(robot.id)
 
     def _positions(self) -> dict[str, tuple[float, float]]:
-        """The latest position of every live robot (what their beacons tell)."""
-        return {robot: self.world.position(robot) for robot in self.alive}
+        """The latest position of every live robot (what their beacons tell).
+
+        Robots move only when the controllers step the world, so the positions are read
+        from Box2D once per tick and kept until the next (or until a robot joins or
+        fails): every planner asks for all of them at every decision, which with 50
+        robots was a quarter of a run's time (`bench/system_speed.py --profile`)."""
+        where = self._where
+        if where is None or where.keys() != self.alive:
+            where = self._where = {robot: self.world.position(robot) for robot in self.alive}
+        return dict(where)
 
     # ---- stepping ----
 
@@ -161,6 +176,7 @@ class Run(RunState):
             self.injector.apply_due()
             self.injector.threats()
             self.radio.advance(self.now)
+            self._where = None
             self._agents()
             self.injector.crash_finished()
             if self.observer is not None:
@@ -391,12 +407,18 @@ def build_agent(
     cost: Callable[[Task], float],
     positions: Callable[[], dict[str, tuple[float, float]]],
     seed: int,
+    keeps_own: bool = False,
 ) -> tuple[RobotAgent, RoughPlanner | None]:
     """The agent of `robot` with `cost` (or, for a mission with a bid rule, the rough
-    planner over the robots' `positions`, §5.2.1), and that planner."""
-    if mission.bid is None:
+    planner over the robots' `positions`, §5.2.1), and that planner.
+
+    A survey by regions (Eq. 6.1/6.2, `keeps_own`) and a scenario whose robots discover
+    tasks as they go (§4.2) keep the simulator's own costs unless the mission names a
+    rule: the default rule is for missions known whole to visit targets (`Mission.rule`)."""
+    rule = mission.bid if keeps_own or scenario.discover else mission.rule
+    if rule is None:
         return RobotAgent(robot, mission, cost, scenario.timing, seed=seed), None
-    planner = RoughPlanner(robot.id, mission.bid, mission.objective, positions)
+    planner = RoughPlanner(robot.id, rule, mission.objective, positions)
     agent = RobotAgent(
         robot,
         mission,
