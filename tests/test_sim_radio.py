@@ -50,6 +50,33 @@ def test_range_limit_holds() -> None:
     assert [e.reason for e in air.trace if e.kind == "drop"] == ["range"]
 
 
+@pytest.mark.parametrize("range_m", [2.0, 10.0, 100.0])
+def test_range_holds_at_its_edge(range_m: float) -> None:
+    """Copies reach a receiver at or just inside the range, and none just outside it."""
+    spots = {
+        "A": (0.0, 0.0),
+        "in": (range_m - 0.01, 0.0),
+        "edge": (0.0, range_m),
+        "out": (range_m + 0.01, 0.0),
+        "diag": (range_m / math.sqrt(2) + 0.01, range_m / math.sqrt(2) + 0.01),
+    }
+    air = Radio[str](RadioConfig(range_m=range_m), spots.__getitem__, random.Random(1))
+    for robot in spots:
+        air.attach(robot)
+    air.attach("A").broadcast("hello")
+    air.advance(1.0)
+    assert {robot: delivered(air, robot) for robot in spots if robot != "A"} == {
+        "in": ["hello"],
+        "edge": ["hello"],
+        "out": [],
+        "diag": [],
+    }
+    assert sorted(e.dst for e in air.trace if e.kind == "drop" and e.reason == "range") == [
+        "diag",
+        "out",
+    ]
+
+
 def test_partition_and_blackout_block_delivery() -> None:
     cut = Partition([{"A"}, {"B", "C"}], 0.0, 10.0)
     air = radio(RadioConfig(), partitions=[cut], blackouts=[Blackout(("C",), 10.0, 20.0)])
