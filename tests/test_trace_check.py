@@ -8,6 +8,7 @@ the faulty action, naming that action.
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import pytest
@@ -246,3 +247,49 @@ def test_a_stale_bid_run_is_a_behaviour_of_the_spec(tmp_path: Path) -> None:
     _stale_bid_run(tmp_path / "trace.jsonl")
     result = check_trace(tmp_path / "trace.jsonl")
     assert result.ok, result.describe()
+
+
+# ---- a logged task state the spec does not reach (TraceDemircf `StepsMatch`) ----
+
+STEP_CLAUSE = "        /\\ tstate'[e.robot][s.task] = s.to\n"
+
+
+def _wrong_state_at(path: Path, line: int, to: str) -> None:
+    """Rewrite the first step of trace line `line` (the file's line `line`) to end in `to`."""
+    rows = path.read_text(encoding="utf-8").splitlines()
+    record = json.loads(rows[line - 1])
+    assert record["steps"][0]["to"] != to
+    record["steps"][0]["to"] = to
+    rows[line - 1] = json.dumps(record, sort_keys=True)
+    path.write_text("\n".join(rows) + "\n", encoding="utf-8")
+
+
+@needs_tlc
+def test_a_logged_task_state_the_spec_does_not_take_is_rejected_at_its_line(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """StepsMatch holds the logged `to` of each step: a close of t0's auction logged as
+    ending in self_inexec (the spec's AuctionWon row goes to awarded) is rejected at that
+    line, although the next line's `from` (awarded) is what the spec holds.
+
+    Without the clause ``tstate' = s.to`` (a copy of the spec, the mutant) the trace is
+    accepted whole: no other clause reads a step's `to`, so the clause is not redundant."""
+    path = tmp_path / "trace.jsonl"
+    _achieved_then_announced(RobotAgent, path)
+    _, lines = read_trace(path)
+    close = next(i for i, r in enumerate(lines, 2) if r["action"] == "RobotCloseAuction")
+    assert lines[close - 2]["steps"][0]["to"] == "awarded"
+    _wrong_state_at(path, close, "self_inexec")
+    record = _rejected_at(result := check_trace(path), path)
+    assert result.line == close and record["action"] == "RobotCloseAuction"
+
+    mutant = tmp_path / "mutant"
+    mutant.mkdir()
+    tracecheck.copy_spec(mutant)
+    module = mutant / f"{tracecheck.TRACE_MODULE}.tla"
+    text = module.read_text(encoding="utf-8")
+    assert text.count(STEP_CLAUSE) == 1
+    module.write_text(text.replace(STEP_CLAUSE, ""), encoding="utf-8")
+    copy = tracecheck.copy_spec
+    monkeypatch.setattr(tracecheck, "copy_spec", lambda work: copy(work, mutant))
+    assert check_trace(path).ok, "the mutant without tstate' = s.to accepts the wrong state"
