@@ -28,12 +28,15 @@ import argparse
 import gc
 import json
 import math
+import os
+import platform
 import shlex
 import statistics
+import subprocess
 import sys
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from functools import partial
 from pathlib import Path
 from typing import Any
@@ -713,7 +716,9 @@ def report(result: dict[str, Any], plan: Plan, out: Path, command: str) -> str:
     sweep = sweep_rows(result, plan)
     prec = prec_rows(result, plan)
     robots, targets = plan.decision_size
-    result["decisions"] = decision_times(plan.seed, targets, robots)
+    if "decisions" not in result:
+        result["decisions"] = decision_times(plan.seed, targets, robots)
+        result["measured"] = measured_here()
     big = write_plots(result, plan, out, on_grid, path_names, sweep, prec)
     lines = [
         *intro_section(plan, command),
@@ -724,7 +729,7 @@ def report(result: dict[str, Any], plan: Plan, out: Path, command: str) -> str:
         *runtime_section(on_grid, result["solve_times"], plan),
         *sweep_section(sweep, plan),
         *prec_section(prec),
-        *decisions_section(result["decisions"], plan),
+        *decisions_section(result["decisions"], plan, result["measured"]),
         *plots_section(big),
     ]
     text = "\n".join(lines) + "\n"
@@ -937,8 +942,11 @@ def prec_section(prec: Sequence[dict[str, Any]]) -> list[str]:
     return lines
 
 
-def decisions_section(decisions: dict[str, dict[str, float]], plan: Plan) -> list[str]:
-    """The planner calls of one run, timed (Algorithms 3-4, bids)."""
+def decisions_section(
+    decisions: dict[str, dict[str, float]], plan: Plan, measured: dict[str, str]
+) -> list[str]:
+    """The planner calls of one run, timed (Algorithms 3-4, bids), with the commit and
+    machine of the timing (a clock's figures are measured once, not replayed)."""
     robots, targets = plan.decision_size
     return [
         f"## Decisions at {targets} targets, {robots} robots (Algorithms 3-4, bids)",
@@ -949,7 +957,9 @@ def decisions_section(decisions: dict[str, dict[str, float]], plan: Plan) -> lis
         "rule a robot keeps its team plan between calls; each call folds in what changed "
         "and does a bounded slice of the work the plan owes (SSI, 2-opt/Or-opt, moves "
         "between routes, kicks: `demircf.planning.anytime`), then answers with the best "
-        "plan known.",
+        "plan known. Measured once, at commit "
+        f"{measured['commit']} on a machine of {measured['machine']} (`--decisions-json` "
+        "keeps the timings, and `--replay` reads them back).",
         "",
         *decision_table(decisions),
         "",
@@ -1083,6 +1093,20 @@ def add_output_options(parser: argparse.ArgumentParser) -> None:
         help="rebuild the report from an earlier run's --json (same other options) "
         "without running the methods again",
     )
+    parser.add_argument(
+        "--decisions-json",
+        type=Path,
+        metavar="FILE",
+        help="the timed decisions: written with the commit and machine after timing them; "
+        "with --replay, read from FILE instead of timing again",
+    )
+    parser.add_argument(
+        "--render-to",
+        type=Path,
+        metavar="DIR",
+        help="with --replay: write mtrp.md and the PNGs to DIR instead of --out (left out "
+        "of the report's command, so the report reads as the stored run's)",
+    )
 
 
 class BenchInputError(Exception):
@@ -1105,7 +1129,11 @@ def print_decisions(args: argparse.Namespace) -> None:
     """--decisions: time every planner call of one run and print the table."""
     robots, targets = (args.robots or [10])[0], (args.targets or [100])[0]
     print(f"Decisions of r{robots}-t{targets}-0, seed {args.seed}, path objective\n")
-    print("\n".join(decision_table(decision_times(args.seed, targets, robots))))
+    decisions = decision_times(args.seed, targets, robots)
+    print("\n".join(decision_table(decisions)))
+    if args.decisions_json:
+        plan = replace(plan_of(args, []), decision_size=(robots, targets))
+        save_decisions(args.decisions_json, plan, decisions)
 
 
 def plan_of(args: argparse.Namespace, names: list[str]) -> Plan:
@@ -1153,12 +1181,57 @@ def save_records(path: Path, optimum: Callable[[str], float], runs: list[MethodR
 
 
 def reproduce_command(argv: Sequence[str] | None) -> str:
-    """The command that reproduces this run, --replay left out."""
+    """The command that reproduces this run, --replay and --render-to left out."""
     given = list(argv if argv is not None else sys.argv[1:])
-    if "--replay" in given:
-        at = given.index("--replay")
-        del given[at : at + 2]
+    for option in ("--replay", "--render-to"):
+        if option in given:
+            at = given.index(option)
+            del given[at : at + 2]
     return ("python bench/mtrp.py " + shlex.join(given)).strip()
+
+
+def measured_here() -> dict[str, str]:
+    """The commit and the kind of machine a timing is made on (no host name, no path)."""
+    try:
+        commit = subprocess.run(
+            ["git", "rev-parse", "--short", "HEAD"],
+            cwd=Path(__file__).resolve().parent,
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        commit = "unknown"
+    machine = f"{os.cpu_count()} cores, {platform.machine()}, Python {platform.python_version()}"
+    return {"commit": commit, "machine": machine}
+
+
+def load_decisions(path: Path, plan: Plan) -> dict[str, Any]:
+    """A --decisions-json file: the timings, their commit and machine, for `plan`'s run."""
+    try:
+        stored = json.loads(path.read_text(encoding="utf-8"))
+        size = (stored["robots"], stored["targets"])
+        decisions, seed = stored["decisions"], stored["seed"]
+        stored["commit"], stored["machine"]
+    except (OSError, ValueError, KeyError, TypeError) as err:
+        raise BenchInputError(f"{path}: not a --decisions-json file of this bench: {err}") from None
+    if size != plan.decision_size or seed != plan.seed:
+        raise BenchInputError(
+            f"{path}: timed r{size[0]}-t{size[1]} seed {seed}, the report times "
+            f"r{plan.decision_size[0]}-t{plan.decision_size[1]} seed {plan.seed}"
+        )
+    if not isinstance(decisions, dict):
+        raise BenchInputError(f"{path}: decisions is not an object")
+    return stored
+
+
+def save_decisions(path: Path, plan: Plan, decisions: dict[str, dict[str, float]]) -> None:
+    """Write the timed decisions with the commit and machine they were timed on."""
+    robots, targets = plan.decision_size
+    record = {"robots": robots, "targets": targets, "seed": plan.seed, **measured_here()}
+    record["decisions"] = decisions
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(record, indent=1, sort_keys=True) + "\n", encoding="utf-8")
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -1172,16 +1245,27 @@ def main(argv: Sequence[str] | None = None) -> int:
         plan = plan_of(args, names)
         out = args.out or (Path("out/mtrp-quick") if args.quick else RESULTS)
         cache = load_cache(args.cache or out / "mtrp_optima.json", args.seed)
+        if args.render_to and not args.replay:
+            raise BenchInputError("--render-to needs --replay")
         replay = load_replay(args.replay) if args.replay else None
+        stored = (
+            load_decisions(args.decisions_json, plan)
+            if args.replay and args.decisions_json
+            else None
+        )
     except BenchInputError as err:
         print(f"bench/mtrp.py: {err}", file=sys.stderr)
         return 2
-    save = partial(save_records, args.json, cache.value) if args.json else None
+    save = partial(save_records, args.json, cache.value) if args.json and not replay else None
     result = run_all(plan, cache, not args.no_progress, replay, save)
     result["cache"] = cache
-    print(report(result, plan, out, reproduce_command(argv)), end="")
+    if stored is not None:
+        result["decisions"], result["measured"] = stored["decisions"], stored
+    print(report(result, plan, args.render_to or out, reproduce_command(argv)), end="")
     if save is not None:
         save(result["outcomes"])
+    if args.decisions_json and stored is None:
+        save_decisions(args.decisions_json, plan, result["decisions"])
     # NO_PREC runs that never visit every target are a finding of Fig. 5.15, not a failure.
     failed = [o for o in result["outcomes"] if not o.ok and not o.method.startswith("NO_PREC")]
     return 1 if failed else 0
