@@ -414,6 +414,13 @@ def build_parser() -> argparse.ArgumentParser:
         help="rebuild the report from an earlier run's --json (same other options) "
         "without running the cases again",
     )
+    parser.add_argument(
+        "--render-to",
+        type=Path,
+        metavar="DIR",
+        help="with --replay: write the report and the plot to DIR instead of --out, and no "
+        "--json (left out of the report's command, so the report reads as the stored run's)",
+    )
     return parser
 
 
@@ -474,6 +481,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         for layout in layouts
         for seed in range(1, seeds + 1)
     ]
+    if args.render_to and not args.replay:
+        print("bench/mcm_loss.py: --render-to needs --replay", file=sys.stderr)
+        return 2
     if args.replay:
         try:
             rows = _stored(args.replay, cases)
@@ -485,18 +495,19 @@ def main(argv: Sequence[str] | None = None) -> int:
         rows = run_all(run_case, cases, jobs=args.jobs, desc="mcm_loss", progress=progress)
     table = aggregate(rows, losses)
     given = list(argv if argv is not None else sys.argv[1:])
-    if "--replay" in given:
-        at = given.index("--replay")
-        del given[at : at + 2]
+    for option in ("--replay", "--render-to"):
+        if option in given:
+            at = given.index(option)
+            del given[at : at + 2]
     command = ("python bench/mcm_loss.py " + shlex.join(given)).strip()
     text = report(table, losses, seeds, command, shown, args.variant, args.layouts)
-    out = args.out or (Path("out/mcm-quick") if quick else RESULTS)
+    out = args.render_to or args.out or (Path("out/mcm-quick") if quick else RESULTS)
     out.mkdir(parents=True, exist_ok=True)
     stem = "mcm_loss" if args.variant == "regions" else f"mcm_loss_{args.variant}"
     stem += "_layouts" if args.layouts else ""
     (out / f"{stem}.md").write_text(text, encoding="utf-8")
     plot(table, losses, out / f"{stem}.png")
-    if args.json:
+    if args.json and not args.render_to:
         args.json.parent.mkdir(parents=True, exist_ok=True)
         payload = {"command": command, "losses": list(losses), "runs": rows, "table": table}
         args.json.write_text(json.dumps(payload, indent=1) + "\n", encoding="utf-8")
