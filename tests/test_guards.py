@@ -12,11 +12,13 @@ from collections.abc import Set
 from dataclasses import dataclass, field
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from demircf.runtime.guards import Guards, cheaper
 from demircf.runtime.messages import Message
 from generated.message_types import MsgType
-from generated.task_fsm import MessageTaskEvent, TaskState, step
+from generated.task_fsm import MessageTaskEvent, TaskGuardHooks, TaskState, step
 
 TASK = 7
 
@@ -125,3 +127,120 @@ def test_a_warning_that_the_task_is_achieved_names_no_holder() -> None:
 def test_costs_tie_break_by_robot_id(costs: dict[str, float], expected: bool) -> None:
     assert cheaper(View(costs=costs), "A", "B", TASK) is expected
     assert cheaper(View(costs=costs), "B", "A", TASK) is not expected
+
+
+# ---- every guard against TaskGuardHolds, on random bindings ----
+
+ROBOTS = ("R1", "R2", "R3", "R4")
+
+
+def cost(view: View, robot: str | None) -> tuple[float, str]:
+    """Spec `Cost[robot][t]`, distinct as the spec assumes: ties broken by robot id."""
+    assert robot is not None
+    return (view.cost(robot, TASK), robot)
+
+
+def spec_guards(view: View, s: str, m: Message | None) -> dict[str, bool]:
+    """TaskGuardHolds(g, r, t, s, m) of spec/Demircf.tla, written out for every guard
+    (a local event's m is NoMsg: no type, no arg)."""
+    r, owner, coal = view.me, view.owner(TASK), frozenset(view.coal)
+    arg = m.arg if m is not None else frozenset()
+    holder = min(arg) if arg else None
+    partners = coal - {r}
+    multi = view.reqno(TASK) > 1
+    can_bid = view.capable(TASK) and view.free()
+    s_cheaper, r_cheaper = cost(view, s) < cost(view, r), cost(view, r) < cost(view, s)
+    teammate = s in coal or (
+        m is not None
+        and m.type is MsgType.EXECUTING
+        and holder is not None
+        and owner is not None
+        and holder == owner
+    )
+    holder_cheaper = (
+        holder is not None and holder not in coal | {owner} and cost(view, holder) < cost(view, r)
+    )
+    should_join = multi and can_bid and holder is not None and cost(view, r) < cost(view, holder)
+    joiner_cheaper = (
+        owner == r
+        and multi
+        and s not in coal
+        and bool(partners)
+        and cost(view, s) < cost(view, max(partners, key=lambda x: cost(view, x)))
+    )
+    from_leader = s == owner and s != r
+    from_member = owner == r and s in partners
+    return {
+        "can_bid": can_bid,
+        "cannot_bid": not can_bid,
+        "sender_cheaper": s_cheaper,
+        "self_cheaper": r_cheaper,
+        "self_keeps": multi or r_cheaper,
+        "self_yields": not (multi or r_cheaper),
+        "sender_keeps": multi or s_cheaper,
+        "sender_yields": not (multi or s_cheaper),
+        "teammate": teammate,
+        "rival_cheaper": not teammate and s_cheaper,
+        "rival_costlier": not teammate and r_cheaper,
+        "holder_cheaper": holder_cheaper,
+        "holder_costlier": not holder_cheaper,
+        "free": view.free(),
+        "busy": not view.free(),
+        "single_robot": not multi,
+        "multi_robot": multi,
+        "sender_is_owner": s == owner,
+        "sender_not_owner": s != owner,
+        "from_leader": from_leader,
+        "from_member": from_member,
+        "from_outsider": not from_leader and not from_member,
+        "should_join": should_join,
+        "should_not_join": not should_join,
+        "joiner_cheaper": joiner_cheaper,
+        "joiner_not_cheaper": not joiner_cheaper,
+    }
+
+
+@st.composite
+def bindings(draw: st.DrawFn) -> tuple[View, str, Message | None]:
+    """A robot's beliefs, a sender and a message (or none, a local event)."""
+    me = draw(st.sampled_from(ROBOTS))
+    others = draw(st.sets(st.sampled_from(ROBOTS)))
+    owner = draw(st.none() | st.sampled_from(ROBOTS))
+    costs = {
+        robot: draw(st.sampled_from((0.0, 1.0, 2.0, math.inf)))
+        for robot in ROBOTS
+        if draw(st.booleans()) or robot == me
+    }
+    view = View(
+        me=me,
+        coal=frozenset(others | {me}),
+        owners={} if owner is None else {TASK: owner},
+        costs=costs,
+        req=draw(st.integers(1, 3)),
+        is_free=draw(st.booleans()),
+        caps=draw(st.booleans()),
+    )
+    sender = draw(st.sampled_from(ROBOTS))
+    msg = None
+    if draw(st.booleans()):
+        kind = draw(st.sampled_from((MsgType.EXECUTING, MsgType.WARNING, MsgType.LEADER_INFO)))
+        arg = draw(st.frozensets(st.sampled_from(ROBOTS), max_size=2))
+        msg = Message(kind, sender, me, TASK, arg=arg)
+    return view, sender, msg
+
+
+@settings(max_examples=300, deadline=None, derandomize=True)
+@given(bindings())
+def test_every_guard_is_the_spec_guard(binding: tuple[View, str, Message | None]) -> None:
+    """Each `Guards` method is its guard of TaskGuardHolds on any binding (r, t, s, m)."""
+    view, sender, msg = binding
+    guards = Guards(view, TASK, sender, msg)
+    expected = spec_guards(view, sender, msg)
+    assert {name: getattr(guards, name)() for name in expected} == expected
+
+
+def test_the_spec_guards_name_every_guard_hook() -> None:
+    """The reference above covers every method of the generated guard protocol."""
+    hooks = {name for name in vars(TaskGuardHooks) if not name.startswith("_")}
+    view = View(costs={"R1": 1.0, "R2": 2.0})
+    assert set(spec_guards(view, "R2", None)) == hooks
