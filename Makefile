@@ -4,7 +4,7 @@ VENV      := .venv
 VPY       := $(VENV)/bin/python
 STAMP     := $(VENV)/.installed
 
-.PHONY: help setup check check-deep generate test lint fuzz faults demo clean
+.PHONY: help setup check check-deep generate test lint fuzz faults mutate demo clean
 
 help: ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  %-10s %s\n", $$1, $$2}'
@@ -43,6 +43,9 @@ fuzz: $(STAMP) ## fuzz message orderings and faults with N examples (make fuzz N
 faults: N = 200
 faults: $(STAMP) ## random fault-injection campaign of N runs over the CI scenarios (make faults N=200)
 	$(VPY) -m demircf campaign --runs $(N) --jobs $(or $(JOBS),2) --out out/faults
+
+mutate: $(STAMP) ## mutation testing (mutmut) of the runtime's decision code: killed, survived, equivalent per module
+	$(VPY) scripts/mutate.py $(MUTATE_ARGS)
 
 demo: $(STAMP) ## run the reference scenario (MTRP 3x10, R3 fails) in the simulator
 	$(VPY) -m demircf run scenarios/reference.yaml --seed 1 --out out/demo

@@ -60,3 +60,11 @@ def tsplib_dir() -> Path:
         files = ", ".join(f"{n}.tsp" for n in missing)
         unavailable("the TSPLIB data", f"TSPLIB instances {files} not found in {TSPLIB_DIR}")
     return TSPLIB_DIR
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """Mark every test that uses the `tlc` fixture `tlc`, so that a run may leave the
+    TLC tests out by name (``-m "not tlc"``, as `make mutate` does) rather than skip them."""
+    for item in items:
+        if "tlc" in getattr(item, "fixturenames", ()):
+            item.add_marker(pytest.mark.tlc)
