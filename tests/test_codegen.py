@@ -92,6 +92,16 @@ def test_check_fails_on_a_stale_generated_file(
     assert (out / "old_fsm.py").exists(), "--check must delete nothing"
 
 
+def test_generate_makes_the_folders_of_a_new_output(tmp_path: Path) -> None:
+    """`generate --out` into a folder that does not exist yet writes every file there."""
+    out = tmp_path / "a" / "b" / "generated"
+    assert main(["generate", "--out", str(out)]) == 0
+    assert sorted(p.name for p in out.glob("*.py")) == sorted(
+        p.name for p in GENERATED.glob("*.py")
+    )
+    assert main(["generate", "--check", "--out", str(out)]) == 0
+
+
 def test_generate_removes_a_stale_generated_file_but_not_other_files(tmp_path: Path) -> None:
     out = tmp_path / "out"
     out.mkdir()

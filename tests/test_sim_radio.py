@@ -165,3 +165,149 @@ def test_a_crash_drops_the_copies_in_flight_to_and_from_the_robot() -> None:
     assert delivered(air, "C") == ["from B"]
     crashed = {(e.src, e.dst) for e in air.trace if e.reason == "crash"}
     assert crashed == {("A", "B"), ("A", "C"), ("B", "A")}
+
+
+# ---- every copy's fate, exactly (Radio.trace), and the edges of the limits ----
+
+
+class Draws:
+    """A random source that returns the given draws in turn (one per copy)."""
+
+    def __init__(self, *values: float) -> None:
+        self.values = list(values)
+
+    def random(self) -> float:
+        return self.values.pop(0)
+
+
+def scripted(config: RadioConfig, *draws: float, **cuts: Sequence[object]) -> Radio[str]:
+    air = Radio[str](config, SPOTS.__getitem__, Draws(*draws), **cuts)  # type: ignore[arg-type]
+    for robot in SPOTS:
+        air.attach(robot)
+    return air
+
+
+def test_the_trace_names_each_copy_its_fate_and_its_reason() -> None:
+    """deliver, or drop with the reason the module docstring names: absent, partition,
+    blackout, range, loss, send-buffer, receive-buffer, crash."""
+    config = RadioConfig(range_m=3.0, loss=0.5, latency=0.0, baud=math.inf, buffer_bytes=64)
+    cut = Partition([{"A"}, {"B", "C"}], 0.0, 1.0)
+    air = scripted(config, *[0.9] * 7, 0.2, 0.9, partitions=[cut])
+    air.transmit("A", [("B", "p"), ("Z", "a")])
+    air.blackouts = [Blackout(("B",), 1.0, 2.0)]
+    air.advance(1.0)
+    air.transmit("A", [("B", "b"), ("C", "r")])
+    air.blackouts = []
+    air.advance(2.0)
+    air.transmit("B", [("A", "1"), ("A", "2"), ("A", "3")])  # A's buffer holds two frames
+    air.advance(2.5)
+    air.transmit("A", [("B", "l")])  # draw 0.2 < loss 0.5
+    air.transmit("B", [("A", "x")])
+    air.detach("A")
+    assert [(e.time, e.kind, e.src, e.dst, e.payload, e.reason) for e in air.trace] == [
+        (0.0, "drop", "A", "B", "p", "partition"),
+        (0.0, "drop", "A", "Z", "a", "absent"),
+        (1.0, "drop", "A", "B", "b", "blackout"),
+        (1.0, "drop", "A", "C", "r", "range"),
+        (2.0, "deliver", "B", "A", "1", ""),
+        (2.0, "deliver", "B", "A", "2", ""),
+        (2.0, "drop", "B", "A", "3", "receive-buffer"),
+        (2.5, "drop", "A", "B", "l", "loss"),
+        (2.5, "drop", "B", "A", "x", "crash"),
+    ]
+    assert air.robots == ("B", "C")
+
+
+def test_a_copy_is_lost_only_below_the_loss_rate() -> None:
+    """One uniform draw per copy: lost when draw < loss, so a draw equal to it is kept."""
+    air = scripted(RadioConfig(loss=0.25, baud=math.inf), 0.25, 0.2499)
+    air.transmit("A", [("B", "kept"), ("C", "lost")])
+    air.advance(1.0)
+    assert delivered(air, "B") == ["kept"] and delivered(air, "C") == []
+    sure = scripted(RadioConfig(loss=1.0, baud=math.inf), 0.999999)
+    sure.transmit("A", [("B", "gone")])
+    sure.advance(1.0)
+    assert delivered(sure, "B") == []
+
+
+def test_a_frame_leaves_the_send_buffer_when_its_air_time_ends() -> None:
+    """At 320 baud a frame of 32 bytes takes 1 s: at t = 1 the first of two is gone."""
+    air = radio(RadioConfig(baud=320, frame_bytes=32, buffer_bytes=64, latency=0.0))
+    air.transmit("A", [("B", "1")])
+    air.transmit("A", [("B", "2")])
+    air.transmit("C", [("B", "c")])  # each sender has its own buffer
+    air.advance(1.0)
+    assert delivered(air, "B") == ["1", "c"]
+    air.transmit("A", [("B", "3")])
+    assert not [e for e in air.trace if e.reason == "send-buffer"]
+    air.transmit("A", [("B", "4")])
+    assert [e.payload for e in air.trace if e.reason == "send-buffer"] == ["4"]
+    assert air.in_flight_until("A") == 3.0 and air.in_flight_until("B") is None
+    air.advance(3.0)
+    assert delivered(air, "B") == ["2", "3"]
+
+
+def test_the_receive_buffer_holds_exactly_its_bytes_until_read() -> None:
+    air = radio(RadioConfig(baud=math.inf, frame_bytes=32, buffer_bytes=64, latency=0.0))
+    for payload in "123":
+        air.transmit("A", [("B", payload)])
+    air.advance(1.0)
+    assert delivered(air, "B") == ["1", "2"]
+    for payload in "456":
+        air.transmit("A", [("B", payload)])
+    air.advance(2.0)
+    assert delivered(air, "B") == ["4", "5"]
+    assert [e.payload for e in air.trace if e.reason == "receive-buffer"] == ["3", "6"]
+
+
+def test_an_envelope_names_its_link_and_its_sending_time() -> None:
+    air = radio(RadioConfig(baud=math.inf, latency=0.5))
+    air.advance(1.0)
+    air.attach("A").send("B", "one")
+    air.advance(2.0)
+    (envelope,) = air.attach("B").receive()
+    assert (envelope.src, envelope.dst, envelope.payload, envelope.sent_at) == (
+        "A",
+        "B",
+        "one",
+        1.0,
+    )
+    assert air.attach("C").receive() == []
+    air.transmit("Z", [("B", "from nowhere")])  # an unattached sender sends nothing
+    assert [e.payload for e in air.trace] == ["one"]
+
+
+def test_detaching_an_unknown_robot_is_harmless() -> None:
+    air = radio(RadioConfig())
+    air.detach("Z")
+    assert air.robots == ("A", "B", "C")
+
+
+def test_time_runs_forward() -> None:
+    air = radio(RadioConfig())
+    air.advance(2.0)
+    with pytest.raises(ValueError, match=r"time runs forward: 1.0 < 2.0"):
+        air.advance(1.0)
+
+
+@pytest.mark.parametrize(
+    ("fields", "message"),
+    [
+        ({"loss": -0.1}, r"loss is a probability in \[0, 1\], got -0.1"),
+        ({"loss": 1.01}, r"loss is a probability in \[0, 1\], got 1.01"),
+        ({"range_m": 0.0}, r"range_m and baud must be > 0, latency >= 0"),
+        ({"baud": 0.0}, r"range_m and baud must be > 0, latency >= 0"),
+        ({"latency": -0.01}, r"range_m and baud must be > 0, latency >= 0"),
+        ({"frame_bytes": 0}, r"frame_bytes must be > 0 and fit in buffer_bytes"),
+        ({"frame_bytes": 65, "buffer_bytes": 64}, r"frame_bytes must be > 0 and fit in buffer"),
+    ],
+)
+def test_a_bad_config_is_refused_with_its_reason(fields: dict[str, float], message: str) -> None:
+    with pytest.raises(ValueError, match=message):
+        RadioConfig(**fields)  # type: ignore[arg-type]
+
+
+def test_configs_at_the_edges_are_accepted() -> None:
+    edges = RadioConfig(loss=1.0, range_m=0.5, baud=0.5, latency=0.0, frame_bytes=1, buffer_bytes=1)
+    assert edges.air_time == 20.0
+    assert RadioConfig(loss=0.0, frame_bytes=64, buffer_bytes=64).frame_bytes == 64
