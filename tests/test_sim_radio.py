@@ -286,20 +286,23 @@ def test_detaching_an_unknown_robot_is_harmless() -> None:
 def test_time_runs_forward() -> None:
     air = radio(RadioConfig())
     air.advance(2.0)
-    with pytest.raises(ValueError, match=r"time runs forward: 1.0 < 2.0"):
+    with pytest.raises(ValueError, match=r"^time runs forward: 1.0 < 2.0$"):
         air.advance(1.0)
 
 
 @pytest.mark.parametrize(
     ("fields", "message"),
     [
-        ({"loss": -0.1}, r"loss is a probability in \[0, 1\], got -0.1"),
-        ({"loss": 1.01}, r"loss is a probability in \[0, 1\], got 1.01"),
-        ({"range_m": 0.0}, r"range_m and baud must be > 0, latency >= 0"),
-        ({"baud": 0.0}, r"range_m and baud must be > 0, latency >= 0"),
-        ({"latency": -0.01}, r"range_m and baud must be > 0, latency >= 0"),
-        ({"frame_bytes": 0}, r"frame_bytes must be > 0 and fit in buffer_bytes"),
-        ({"frame_bytes": 65, "buffer_bytes": 64}, r"frame_bytes must be > 0 and fit in buffer"),
+        ({"loss": -0.1}, r"^loss is a probability in \[0, 1\], got -0.1$"),
+        ({"loss": 1.01}, r"^loss is a probability in \[0, 1\], got 1.01$"),
+        ({"range_m": 0.0}, r"^range_m and baud must be > 0, latency >= 0$"),
+        ({"baud": 0.0}, r"^range_m and baud must be > 0, latency >= 0$"),
+        ({"latency": -0.01}, r"^range_m and baud must be > 0, latency >= 0$"),
+        ({"frame_bytes": 0}, r"^frame_bytes must be > 0 and fit in buffer_bytes$"),
+        (
+            {"frame_bytes": 65, "buffer_bytes": 64},
+            r"^frame_bytes must be > 0 and fit in buffer_bytes$",
+        ),
     ],
 )
 def test_a_bad_config_is_refused_with_its_reason(fields: dict[str, float], message: str) -> None:
@@ -311,3 +314,47 @@ def test_configs_at_the_edges_are_accepted() -> None:
     edges = RadioConfig(loss=1.0, range_m=0.5, baud=0.5, latency=0.0, frame_bytes=1, buffer_bytes=1)
     assert edges.air_time == 20.0
     assert RadioConfig(loss=0.0, frame_bytes=64, buffer_bytes=64).frame_bytes == 64
+
+
+def test_cuts_part_only_the_robots_they_name() -> None:
+    """A partition cuts copies between its groups, not within one; a blackout of a
+    sender cuts what it sends and what it hears, and no other pair."""
+    cut = Partition([{"A"}, {"B", "C"}], 0.0, 1.0)
+    air = radio(RadioConfig(baud=math.inf), partitions=[cut])
+    air.transmit("B", [("C", "within"), ("A", "across")])
+    air.transmit("A", [("B", "across")])
+    air.advance(0.5)
+    assert delivered(air, "C") == ["within"] and delivered(air, "A") == []
+    dark = radio(RadioConfig(baud=math.inf), blackouts=[Blackout(("A",), 0.0, 1.0)])
+    dark.transmit("A", [("B", "from A")])
+    dark.transmit("B", [("A", "to A"), ("C", "to C")])
+    dark.advance(0.5)
+    assert delivered(dark, "B") == [] and delivered(dark, "A") == []
+    assert delivered(dark, "C") == ["to C"]
+
+
+def test_a_full_send_buffer_drops_every_copy_of_the_frame_by_name() -> None:
+    air = radio(RadioConfig(baud=320, frame_bytes=32, buffer_bytes=32))
+    air.transmit("A", [("B", "1")])
+    air.transmit("A", [("B", "2"), ("C", "3")])
+    assert [(e.kind, e.src, e.dst, e.payload, e.reason) for e in air.trace] == [
+        ("drop", "A", "B", "2", "send-buffer"),
+        ("drop", "A", "C", "3", "send-buffer"),
+    ]
+
+
+def test_a_robot_attached_again_after_a_crash_has_an_empty_buffer() -> None:
+    air = radio(RadioConfig(baud=math.inf, frame_bytes=32, buffer_bytes=64))
+    air.transmit("A", [("B", "before")])
+    air.advance(1.0)
+    air.detach("B")
+    air.attach("B")
+    air.transmit("A", [("B", "1")])
+    air.transmit("A", [("B", "2")])
+    air.advance(2.0)
+    assert delivered(air, "B") == ["1", "2"]
+
+
+def test_an_unattached_robot_receives_nothing() -> None:
+    air = radio(RadioConfig())
+    assert air.take_inbox("Z") == []
