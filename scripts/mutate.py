@@ -8,9 +8,10 @@ one row per module: mutants, killed, survived, argued equivalent, and the score,
 over the mutants not argued equivalent.
 
 The equivalent mutants are argued one by one in tests/mutation/equivalent.toml; each entry
-names the mutant, the mutated line as mutmut shows it and why no test can tell the mutant
-from the code.  An entry whose mutant no longer survives, no longer exists or no longer
-shows that line is reported and fails the run, so the file cannot go stale silently.
+names the mutant, the mutated line as mutmut shows it (empty for a deletion) and why no
+test can tell the mutant from the code.  An entry whose mutant no longer survives, no
+longer exists or no longer shows that line is reported and fails the run, so the file
+cannot go stale silently.
 
     scripts/mutate.py                      # run (incremental: mutmut keeps its results)
     scripts/mutate.py --report-only        # the table of the last run
@@ -121,7 +122,9 @@ def load_equivalents(path: Path) -> list[Equivalent]:
     entries: list[Equivalent] = []
     lines = text.splitlines()
     for index, entry in enumerate(data.get("equivalent", []), 1):
-        missing = [key for key in ("mutant", "mutation", "why") if not entry.get(key)]
+        missing = [key for key in ("mutant", "why") if not entry.get(key)]
+        if not isinstance(entry.get("mutation"), str):
+            missing.append("mutation")
         name = entry.get("mutant", "")
         line = next((n for n, row in enumerate(lines, 1) if name and name in row), 0)
         if missing:
@@ -191,7 +194,8 @@ def score(
             if module in found:
                 problems.append(f"{path}:{entry.line}: {entry.mutant}: no such mutant")
             continue
-        if entry.mutation not in shown_lines(entry.mutant):
+        shown = shown_lines(entry.mutant)
+        if (entry.mutation not in shown) if entry.mutation else shown:
             problems.append(
                 f"{path}:{entry.line}: {entry.mutant}: mutmut no longer shows `{entry.mutation}`"
             )
