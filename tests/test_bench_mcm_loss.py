@@ -73,3 +73,8 @@ def test_random_layouts_keep_the_objects_and_move_them_within_the_world() -> Non
     width, height = scenario.size
     assert all(0.0 <= x <= width and 0.0 <= y <= height for x, y in (t.at for t in first))
     assert [t.at for t in first] != [t.at for t in scenario.mines]
+
+
+def test_render_to_needs_replay(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["--quick", "--render-to", str(tmp_path)]) == 2
+    assert "--render-to needs --replay" in capsys.readouterr().err

@@ -89,3 +89,17 @@ def test_a_quick_run_writes_the_report_plots_and_json(
 def test_an_unknown_method_exits_2(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["--quick", "--methods", "nope"]) == 2
     assert "unknown method" in capsys.readouterr().err
+
+
+def test_render_to_needs_replay_and_a_bad_decisions_file_exits_2(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(["--quick", "--render-to", str(tmp_path)]) == 2
+    assert "--render-to needs --replay" in capsys.readouterr().err
+    bad = tmp_path / "decisions.json"
+    bad.write_text('{"robots": 3}')
+    runs = tmp_path / "runs.json"
+    runs.write_text("[]")
+    argv = ["--quick", "--replay", str(runs), "--decisions-json", str(bad)]
+    assert main(argv) == 2
+    assert "not a --decisions-json file of this bench" in capsys.readouterr().err
