@@ -48,7 +48,7 @@ class View:
         return self.owners.get(task)
 
     def cost(self, robot: str, task: int) -> float:
-        return self.costs.get(robot, math.inf)
+        return self.costs.get(robot, math.inf) if task == TASK else math.inf
 
     def partners(self) -> frozenset[str]:
         return frozenset(self.coal) - {self.me}
@@ -110,6 +110,33 @@ def test_a_robot_does_not_yield_to_its_own_leader_named_by_a_warning() -> None:
     # The same holder when r owns the task itself is a rival and is cheaper.
     view.owners[TASK] = "R1"
     assert Guards(view, TASK, "R2", warning("R2", "L")).holder_cheaper()
+
+
+def test_a_fellow_members_executing_is_a_teammates() -> None:
+    """Teammate: an EXECUTING naming r's own leader as holder comes from a fellow member,
+    though r does not know it as a partner (§4.7); a rival's is no teammate's."""
+    view = View(me="R1", owners={TASK: "L"}, costs={"R1": 5.0, "R3": 1.0, "L": 2.0}, req=2)
+    fellow = Message(MsgType.EXECUTING, "R3", "R1", TASK, arg=frozenset({"L"}))
+    guards = Guards(view, TASK, "R3", fellow)
+    assert guards.teammate() and not guards.rival_cheaper()
+    result = step(TaskState.SELF_INEXEC, MessageTaskEvent.RECV_EXECUTING, guards)
+    assert result.state is TaskState.SELF_INEXEC
+    rival = Message(MsgType.EXECUTING, "R3", "R1", TASK, arg=frozenset({"R3"}))
+    assert Guards(view, TASK, "R3", rival).rival_cheaper()
+
+
+def test_a_joiner_is_compared_with_the_costliest_partner_for_this_task() -> None:
+    """JoinerCheaper: the outsider beats Costliest(Partners(r), t), costs of task t."""
+    view = View(
+        me="R1",
+        coal=frozenset({"R1", "R2", "R3"}),
+        owners={TASK: "R1"},
+        req=3,
+        costs={"R1": 1.0, "R2": 4.0, "R3": 2.0, "J": 3.0},
+    )
+    assert Guards(view, TASK, "J", None).joiner_cheaper()
+    view.costs["R2"] = 2.5
+    assert not Guards(view, TASK, "J", None).joiner_cheaper()
 
 
 def test_a_warning_that_the_task_is_achieved_names_no_holder() -> None:
