@@ -134,3 +134,14 @@ def test_some_task_has_zero_slack_on_a_non_empty_network(network: ActivityNetwor
     slack = rule_values(network, "MSLK")
     if network.order:
         assert min(slack.values()) == pytest.approx(0.0, abs=1e-9)
+
+
+def test_a_task_cannot_precede_itself() -> None:
+    with pytest.raises(ValueError, match=r"^arc 0 -> 0 goes against the order$"):
+        ActivityNetwork((0,), {0: 1.0}, {0: 1}, ((0, 0, H),))
+
+
+def test_an_unknown_rule_is_refused_naming_every_rule() -> None:
+    with pytest.raises(ValueError) as refused:
+        check_rule("nope")
+    assert str(refused.value) == f"unknown priority rule 'nope'; choose one of {', '.join(RULES)}"
