@@ -377,6 +377,20 @@ def test_beliefs_about_unknown_tasks_are_rejected(box: Mission) -> None:
         Beliefs(box, "R1", costs={9: 1.0})
 
 
+@pytest.mark.parametrize("field", ["states", "costs", "durations", "coalitions", "emergency"])
+def test_each_belief_about_an_unknown_task_is_named(box: Mission, field: str) -> None:
+    value: Any = (
+        frozenset({9}) if field == "emergency" else {9: "available" if field == "states" else 1.0}
+    )
+    with pytest.raises(ValueError, match=rf"^{field} names tasks not in the mission: \[9\]$"):
+        Beliefs(box, "R1", **{field: value})
+
+
+def test_an_unknown_current_task_is_rejected(box: Mission) -> None:
+    with pytest.raises(ValueError, match=r"^current task 9 is not in the mission$"):
+        Beliefs(box, "R1", current=9)
+
+
 def test_an_unknown_robot_is_rejected(box: Mission) -> None:
     with pytest.raises(KeyError, match="R9"):
         Beliefs(box, "R9")
