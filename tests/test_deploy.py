@@ -22,6 +22,7 @@ from demircf.transport.keys import KeySpace
 from demircf.transport.session import close_all, open_peer
 from demircf.transport.wire import WIRE_VERSION, Entry, encode_copy
 from generated.message_types import MsgType
+from sim.faults import Crash
 from sim.launch import Launch, Launcher
 from sim.outputs import Overrides, prepare
 from sim.remote_agent import LocalLink
@@ -59,26 +60,33 @@ def reference(tmp_path_factory: pytest.TempPathFactory) -> tuple[Launcher, Launc
     return launcher, launcher.run()
 
 
+def _crashed() -> str:
+    """The robot the reference scenario crashes (at 18 s)."""
+    (fault,) = prepare(SCENARIOS / "reference.yaml", Overrides()).faults.of(Crash)
+    return fault.robot
+
+
 def test_reference_with_its_crash_and_loss_completes(reference: tuple[Launcher, Launch]) -> None:
     launcher, result = reference
+    dead = _crashed()
     assert result.errors == [] and result.world_status == 0
-    assert result.killed == ["R3"]
-    assert result.agents["R3"] == -9, "R3's crash is a SIGKILL"
-    assert result.agents["R1"] == result.agents["R2"] == 0
+    assert result.killed == [dead]
+    assert result.agents[dead] == -9, "the crash is a SIGKILL"
+    assert all(code == 0 for robot, code in result.agents.items() if robot != dead)
     summary = _summary(result.out)
     assert summary["completed"]
     assert summary["copies"]["dropped"]["loss"] > 0
     crash = next(m for m in summary["faults"]["applied"] if m["kind"] == "crash")
-    assert crash["robot"] == "R3" and crash["t"] == pytest.approx(18.0)
+    assert crash["robot"] == dead and crash["t"] == pytest.approx(18.0)
     _no_orphans(launcher)
 
 
 def test_the_killed_agents_task_is_redone(reference: tuple[Launcher, Launch]) -> None:
     summary = _summary(reference[1].out)
     crash = next(m for m in summary["faults"]["applied"] if m["kind"] == "crash")
-    assert crash["executing"] is not None, "R3 was working on a task when killed"
+    assert crash["executing"] is not None, "the robot was working on a task when killed"
     achievers = summary["achievers"][str(crash["executing"])]
-    assert "R3" not in achievers and achievers
+    assert _crashed() not in achievers and achievers
 
 
 def test_the_merged_trace_validates(reference: tuple[Launcher, Launch], tlc: Path) -> None:
@@ -228,7 +236,8 @@ def test_which_scenarios_the_world_hosts() -> None:
     }
     assert {"naval_mcm", "naval_mcm_ci", "homeland_security"}.isdisjoint(hosted)
     assert {"reference", "heavy_box", "pickup_delivery", "walled_target"} <= hosted
-    assert len(hosted) == 11
+    assert {"fig7_3_s1", "fig7_3_s2", "fig7_4"} <= hosted
+    assert len(hosted) == len(list(SCENARIOS.glob("*.yaml"))) - 3
 
 
 def test_a_late_robot_starts_when_due_and_the_trace_validates(tmp_path: Path, tlc: Path) -> None:
