@@ -22,6 +22,10 @@ ROOT = Path(__file__).resolve().parent.parent
 RESULTS = ROOT / "docs" / "results"
 
 MEASURED_ONCE = {
+    "complex.md": "554de14",
+    "complex_scenarios.md": "2fc1adc",
+    "deploy/deploy.md": "e2fc69f",
+    "deploy/seeds/deploy.md": "86c8da8",
     "grid300/mtrp.md": "f719f4e",
     "mtrp_history.md": "e957ac8",
 }
