@@ -3,6 +3,7 @@ a `bid` field; cc, fac and dptss one field away; the runners plan by it."""
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -86,3 +87,18 @@ def test_the_headless_runner_plans_by_the_default(monkeypatch: pytest.MonkeyPatc
     rules.clear()
     run_team(_visiting(bid=BidRule.CC), seed=1, max_time=100.0)
     assert rules == [BidRule.CC, BidRule.CC]
+
+
+def test_a_mission_with_tasks_only_some_robots_can_do_keeps_its_own_costs() -> None:
+    """The rules' team plans may give a target to any robot; with a SCANNER task and
+    robots without a SCANNER the plan left it to none (a random user mission stalled)."""
+    robots = (
+        Robot("R1", frozenset({"BUMPER"}), speed=1.0, start=(0.0, 0.0)),
+        Robot("R2", frozenset({"SCANNER"}), speed=1.0, start=(1.0, 0.0)),
+    )
+    scan = Task(0, "SEARCH", frozenset({"SCANNER"}), (), 1, RelInfo(location=(2.0, 2.0)))
+    visit = Task(1, "VISIT", frozenset({"BUMPER"}), (), 1, RelInfo(location=(3.0, 1.0)))
+    mixed = Mission((scan, visit), robots)
+    assert not mixed.visiting and mixed.rule is None
+    same = Mission((visit,), (robots[0], replace(robots[1], capabilities=frozenset({"BUMPER"}))))
+    assert same.visiting and same.rule is not None

@@ -424,9 +424,14 @@ class Mission:
     @property
     def visiting(self) -> bool:
         """Whether this is a target-visiting mission (the MTRP of §5.5): every task has a
-        location, needs one robot and depends on no other task."""
+        location, needs one robot and depends on no other task, and every robot can do
+        every task (the rules' team plans give any target to any robot: with a task
+        only some robots can do, a plan that gives it to another leaves it to none)."""
         return bool(self._tasks) and all(
-            task.relinfo.location is not None and task.reqno == 1 and not task.deplist
+            task.relinfo.location is not None
+            and task.reqno == 1
+            and not task.deplist
+            and all(robot.suits(task) for robot in self._robots.values())
             for task in self._tasks.values()
         )
 
