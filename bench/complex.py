@@ -42,6 +42,7 @@ from typing import Any
 
 from tqdm import tqdm
 
+from bench.mtrp_baselines import guided_local_search
 from bench.options import positive_int
 from demircf.mission.model import Mission, Point, Robot
 from sim.outputs import run_to
@@ -240,7 +241,7 @@ def ortools_makespan(starts: Sequence[Point], items: Sequence[Point], seconds: f
     """The longest route's travel time (s) of OR-Tools' pickup-and-delivery plan: each
     robot from its start, one parcel held at a time, every parcel to `CENTRE`;
     guided local search for `seconds`. NaN when it finds no plan."""
-    from ortools.constraint_solver import pywrapcp, routing_enums_pb2
+    from ortools.constraint_solver import pywrapcp
 
     robots, count = len(starts), len(items)
     places: list[Point] = [*starts, *items, *([CENTRE] * count)]
@@ -274,14 +275,7 @@ def ortools_makespan(starts: Sequence[Point], items: Sequence[Point], seconds: f
         routing.AddPickupAndDelivery(pick, drop)
         routing.solver().Add(routing.VehicleVar(pick) == routing.VehicleVar(drop))
         routing.solver().Add(distance.CumulVar(pick) <= distance.CumulVar(drop))
-    params = pywrapcp.DefaultRoutingSearchParameters()
-    params.first_solution_strategy = (
-        routing_enums_pb2.FirstSolutionStrategy.PARALLEL_CHEAPEST_INSERTION
-    )
-    params.local_search_metaheuristic = (
-        routing_enums_pb2.LocalSearchMetaheuristic.GUIDED_LOCAL_SEARCH
-    )
-    params.time_limit.FromMilliseconds(int(seconds * 1000))
+    params = guided_local_search(seconds)
     solution = routing.SolveWithParameters(params)
     if solution is None:
         return math.nan

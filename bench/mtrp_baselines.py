@@ -16,6 +16,8 @@ Each takes an `Instance` and returns one route (target indices) per robot:
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from bench.mtrp_instances import Instance
@@ -81,9 +83,25 @@ SCALE = 1000.0
 """OR-Tools takes integer arc costs: distances in thousandths."""
 
 
+def guided_local_search(seconds: float) -> Any:
+    """OR-Tools routing parameters: parallel cheapest insertion first, then guided local
+    search for `seconds`."""
+    from ortools.constraint_solver import pywrapcp, routing_enums_pb2
+
+    params = pywrapcp.DefaultRoutingSearchParameters()
+    params.first_solution_strategy = (
+        routing_enums_pb2.FirstSolutionStrategy.PARALLEL_CHEAPEST_INSERTION
+    )
+    params.local_search_metaheuristic = (
+        routing_enums_pb2.LocalSearchMetaheuristic.GUIDED_LOCAL_SEARCH
+    )
+    params.time_limit.FromMilliseconds(int(seconds * 1000))
+    return params
+
+
 def ortools(instance: Instance, objective: Objective, seconds: float) -> Routes:
     """OR-Tools routing with guided local search for `seconds` (see the module doc)."""
-    from ortools.constraint_solver import pywrapcp, routing_enums_pb2
+    from ortools.constraint_solver import pywrapcp
 
     r, t = instance.robots, instance.targets
     apart = _apart(instance)
@@ -104,14 +122,7 @@ def ortools(instance: Instance, objective: Objective, seconds: float) -> Routes:
     if objective is Objective.TIME:
         model.AddDimension(callback, 0, 10**9, True, "length")
         model.GetDimensionOrDie("length").SetGlobalSpanCostCoefficient(100)
-    params = pywrapcp.DefaultRoutingSearchParameters()
-    params.first_solution_strategy = (
-        routing_enums_pb2.FirstSolutionStrategy.PARALLEL_CHEAPEST_INSERTION
-    )
-    params.local_search_metaheuristic = (
-        routing_enums_pb2.LocalSearchMetaheuristic.GUIDED_LOCAL_SEARCH
-    )
-    params.time_limit.FromMilliseconds(int(seconds * 1000))
+    params = guided_local_search(seconds)
     solution = model.SolveWithParameters(params)
     if solution is None:
         raise RuntimeError(f"{instance.key}: OR-Tools found no solution")

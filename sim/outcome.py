@@ -16,7 +16,7 @@ from __future__ import annotations
 from typing import Any
 
 from demircf.planning.regions import REGION_TYPE
-from generated.task_fsm import SETTLED_TASK_STATES, TaskState
+from generated.task_fsm import TaskState
 from sim.faults import Arrive, OnlineTask
 from sim.run_state import RunState
 
@@ -130,11 +130,7 @@ def _unsettled(state: RunState) -> list[dict[str, Any]]:
             uuvs = state.alive & set(state.survey.uuvs)
             if all(task not in state.agents[r].tasks for r in uuvs):
                 continue  # a region no live UUV knows is no task of the team's
-        settled = [
-            r
-            for r in sorted(state.alive)
-            if (b := state.agents[r].tasks.get(task)) is not None and b.state in SETTLED_TASK_STATES
-        ]
+        settled = [r for r in sorted(state.alive) if state.believes_settled(r, task)]
         for robot in sorted(state.alive):
             if robot in settled:
                 continue

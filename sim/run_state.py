@@ -21,6 +21,7 @@ from demircf.runtime.agent import RobotAgent
 from demircf.runtime.messages import Message
 from demircf.runtime.rough import RoughPlanner
 from demircf.runtime.trace import TraceRecorder
+from generated.task_fsm import SETTLED_TASK_STATES
 from sim.controllers import Controller, ControlOutcome
 from sim.mcm import WAYPOINT_TYPE, LocalSearch, Survey, SurveyCoverage, VisitReport
 from sim.radio import Radio
@@ -118,6 +119,11 @@ class RunState:
         self.heard[robot].add(task.id)
         self.pending[robot].append(task)
         return True
+
+    def believes_settled(self, robot: str, task: int) -> bool:
+        """`robot` believes `task` settled (achieved or unachievable)."""
+        belief = self.agents[robot].tasks.get(task)
+        return belief is not None and belief.state in SETTLED_TASK_STATES
 
     def radio_groups(self) -> dict[str, int]:
         """The live robots joined by a path of live robots that hear each other now

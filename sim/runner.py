@@ -369,7 +369,7 @@ class Run(RunState):
                 uuvs = self.alive & set(self.survey.uuvs)
                 if all(task not in self.agents[r].tasks for r in uuvs):
                     continue
-            knows = {r for r in self.alive if self._settled(r, task)}
+            knows = {r for r in self.alive if self.believes_settled(r, task)}
             if knows != self.alive:
                 groups = groups if groups is not None else self.radio_groups()
                 told = {groups[r] for r in knows}
@@ -378,11 +378,6 @@ class Run(RunState):
             if task not in self.truth and task not in self.unreachable and not self._blocked(task):
                 return False
         return True
-
-    def _settled(self, robot: str, task: int) -> bool:
-        """`robot` believes `task` settled (achieved or unachievable)."""
-        belief = self.agents[robot].tasks.get(task)
-        return belief is not None and belief.state in SETTLED_TASK_STATES
 
     def _blocked(self, task: int) -> bool:
         """Whether a hard predecessor of `task`, directly or not, is unreachable, so that
