@@ -153,8 +153,6 @@ class TraceRecorder:
                 stack[-1].costs[task_name(task)] = cost_order(costs)
             case CopySent(msg=msg) if stack and not is_geometry(msg):
                 stack[-1].line["sent"].append(copy_record(msg))
-            case _:
-                pass
 
 
 _KEYED = frozenset((str(r.from_), str(r.on)) for r in TASK_TRANSITIONS)
