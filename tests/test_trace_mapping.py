@@ -127,6 +127,9 @@ def test_each_robots_steps_go_to_its_own_open_action() -> None:
 
 
 def test_the_header_splits_hard_and_soft_predecessors_and_names_unknown_robots() -> None:
+    """`hard` and `soft` are the spec's `HardDeps` and `SoftDeps`, each task's own kind
+    only; `unknown` lists per robot the robots its agent did not know at the start
+    (TraceDemircf `InitialModels` starts it believing them failed)."""
     robots = [Robot(name, frozenset({"X"}), speed=1.0, start=(0.0, 0.0)) for name in "ABC"]
     deps = (Dependency.parse("H0"), Dependency.parse("S1"))
     tasks = [
