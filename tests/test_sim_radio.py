@@ -358,3 +358,24 @@ def test_a_robot_attached_again_after_a_crash_has_an_empty_buffer() -> None:
 def test_an_unattached_robot_receives_nothing() -> None:
     air = radio(RadioConfig())
     assert air.take_inbox("Z") == []
+
+
+def test_hears_is_range_and_no_cut_both_ways() -> None:
+    """`Radio.hears` (spec `Hears`): two attached robots in range with no cut between
+    them hear each other; out of range, across a partition while it lasts, blacked out,
+    or with one of them not attached, neither hears the other, whichever way round."""
+    spots = {**SPOTS, "Z": (0.5, 0.0)}
+    air = Radio[str](RadioConfig(range_m=2.0), spots.__getitem__, random.Random(1))
+    for robot in SPOTS:
+        air.attach(robot)
+    assert air.hears("A", "B") and air.hears("B", "A")
+    assert not air.hears("A", "C") and not air.hears("C", "A")
+    assert not air.hears("A", "Z") and not air.hears("Z", "A")
+    cut = Partition([{"A"}, {"B", "C"}], 0.0, 1.0)
+    split = radio(RadioConfig(range_m=math.inf), partitions=[cut])
+    assert not split.hears("A", "B") and not split.hears("B", "A")
+    assert split.hears("B", "C")
+    split.advance(1.5)
+    assert split.hears("A", "B") and split.hears("B", "A")
+    dark = radio(RadioConfig(range_m=math.inf), blackouts=[Blackout(("C",), 0.0, 1.0)])
+    assert not dark.hears("A", "C") and not dark.hears("C", "B") and dark.hears("A", "B")
