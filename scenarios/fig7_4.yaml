@@ -2,9 +2,14 @@
 # capabilities. Push a box (any robot: all have bumpers), then carry a cylindrical object
 # to its destination (only a robot with a gripper: a PICKUP and its DELIVER), then
 # inspect the area (only a robot with a camera): each hard-depends on the one before, as
-# in Fig. 7.5's graph. Any robot may push the box; it lies nearest the bumper-only R3,
-# which takes it on cost (DPTSS over the simulator's costs, §4.5), and the gripper robot
-# R1 and the camera robot R2 each take the tasks only they can do. Positions are ours.
+# in Fig. 7.5's graph. Every task consumes one unit of a robot's capacity (reqcs 1).
+# The allocation follows the costs and the critical task list (Algorithm 9, §7.2.1):
+# the box lies nearest the gripper robot R1, but the PICKUP and DELIVER are critical for
+# R1 (P_ct = 1/1: no other robot can do them) and its capacity of 2 is reserved for
+# them, so its own cost of the push carries the reservation penalty and it leaves the
+# box to the others; of those, the camera robot R2 (capacity 2, one unit reserved for
+# its critical INSPECT) is nearer than the bumper-only R3 and pushes the box on cost.
+# Positions and capacities are ours.
 scenario: 1
 name: fig7-4
 mission:
@@ -13,18 +18,18 @@ mission:
   world: {width: 5.0, height: 5.0}
   capabilities: [BUMPER, GRIPPER, CAMERA]
   robots:
-    - {id: R1, capabilities: [BUMPER, GRIPPER], speed: 0.1, start: [1.0, 1.5]}
-    - {id: R2, capabilities: [BUMPER, CAMERA], speed: 0.1, start: [1.0, 3.5]}
-    - {id: R3, capabilities: [BUMPER], speed: 0.1, start: [0.4, 2.5]}
+    - {id: R1, capabilities: [BUMPER, GRIPPER], speed: 0.1, start: [1.2, 2.0], capacity: 2}
+    - {id: R2, capabilities: [BUMPER, CAMERA], speed: 0.1, start: [1.0, 3.2], capacity: 2}
+    - {id: R3, capabilities: [BUMPER], speed: 0.1, start: [0.3, 2.5], capacity: 2}
   tasks:
     - {id: 0, type: MOVE, reqcap: [BUMPER],
-       relinfo: {object: box1, location: [1.5, 2.5], destination: [3.0, 2.5]}}
+       relinfo: {object: box1, location: [1.5, 2.5], destination: [3.0, 2.5], reqcs: 1}}
     - {id: 1, type: PICKUP, reqcap: [GRIPPER], deplist: [H0],
-       relinfo: {object: cyl1, location: [2.0, 1.0]}}
+       relinfo: {object: cyl1, location: [2.0, 1.0], reqcs: 1}}
     - {id: 2, type: DELIVER, reqcap: [GRIPPER], deplist: [H1],
-       relinfo: {object: cyl1, destination: [4.0, 1.5]}}
+       relinfo: {object: cyl1, destination: [4.0, 1.5], reqcs: 1}}
     - {id: 3, type: INSPECT, reqcap: [CAMERA], deplist: [H2],
-       relinfo: {location: [4.0, 4.0]}}
+       relinfo: {location: [4.0, 4.0], reqcs: 1}}
 world:
   items:
     - {id: cyl1, at: [2.0, 1.0]}

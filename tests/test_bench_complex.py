@@ -54,7 +54,9 @@ def test_fig7_3_scenario_2_pushes_the_heavy_box_with_a_coalition() -> None:
     assert {r for team in row.achievers.values() for r in team} <= {"G1", "G2", "B1", "B2"}
 
 
-def test_fig7_4_each_robot_takes_what_its_capabilities_and_costs_give_it() -> None:
+def test_fig7_4_the_allocation_follows_the_costs_and_the_critical_task_list() -> None:
+    # R1 is nearest the box, but its capacity is reserved for the PICKUP and DELIVER only
+    # it can do (Algorithm 9): R2, nearer than R3 and with a unit to spare, pushes.
     row = run_figure("fig7_4", 0.0, 1, check=False)
     assert row.completed
-    assert row.achievers == {"0": ["R3"], "1": ["R1"], "2": ["R1"], "3": ["R2"]}
+    assert row.achievers == {"0": ["R2"], "1": ["R1"], "2": ["R1"], "3": ["R2"]}

@@ -51,7 +51,7 @@ from demircf.runtime.hooks import (
     Transition,
 )
 from demircf.runtime.messages import Message, is_geometry, problem
-from demircf.runtime.selection import DptssSelector, Selector
+from demircf.runtime.selection import DptssSelector, Reservation, Selector
 from generated import robot_fsm
 from generated.message_types import MsgType
 from generated.robot_fsm import MSG_ROBOT_EVENT, RobotEvent, RobotState
@@ -206,6 +206,7 @@ class RobotAgent:
         self.timing = timing or Timing()
         self.selector: Selector = selector or DptssSelector()
         self._own_cost = cost
+        self._reservation = Reservation()
         self._rng = random.Random(f"{seed}:{robot.id}")
         self.mission = Mission(
             mission.tasks, mission.robots, mission.capabilities, **mission.options()
@@ -291,9 +292,13 @@ class RobotAgent:
         return self.tasks[task].agreed
 
     def cost(self, robot: str, task: int) -> float:
-        """Spec `Cost[robot][t]` as this robot knows it: its own, or the last one heard."""
+        """Spec `Cost[robot][t]` as this robot knows it: its own, or the last one heard.
+        Its own is raised while it shuns the task (`abandon_task`) and while the task does
+        not fit its capacity after its critical tasks (`Reservation`, Algorithm 8)."""
         if robot == self.me:
             penalty = ABANDON_PENALTY if self.shunned.get(task, -math.inf) > self.now else 0.0
+            if self.robot.capacity is not None:
+                penalty += self._reservation.penalty(self, task)
             return self._own_cost(self.specs[task]) + penalty
         return self.known_costs.get((robot, task), math.inf)
 

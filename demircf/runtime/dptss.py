@@ -46,6 +46,11 @@ from generated.task_fsm import (
 CRITICAL_THRESHOLD: Final = 0.5
 """A task is critical when P_ct = reqno / #suitable robots reaches this (Algorithm 9)."""
 
+RESERVE_PENALTY: Final = 1e6
+"""Added to a robot's own cost of a task that does not fit its capacity after its
+critical tasks are reserved (`fits`): its bids for that task lose to those of every
+robot the task fits (`demircf.runtime.selection.Reservation`)."""
+
 
 class Choice(StrEnum):
     """The four decisions of DPTSS (§4.4.2, §7.2.1.1)."""
@@ -190,12 +195,20 @@ def _doable(task: Task, team: list[Robot]) -> bool:
     return sum(1 for robot in team if robot.suits(task)) >= task.reqno
 
 
+def _team(beliefs: Beliefs) -> list[Robot]:
+    """The robots not believed failed, the deciding robot always among them."""
+    me = beliefs.robot
+    return [
+        robot
+        for robot in beliefs.mission.robots
+        if robot.id == me or robot.id not in beliefs.failed
+    ]
+
+
 def _analyse(beliefs: Beliefs) -> _Analysis:
     mission = beliefs.mission
     me = mission.robot(beliefs.robot)
-    team = [
-        robot for robot in mission.robots if robot.id == me.id or robot.id not in beliefs.failed
-    ]
+    team = _team(beliefs)
     suitable: dict[frozenset[str], int] = {}
     tasks = {task.id: task for task in mission.tasks}
     state = {task_id: beliefs.state(task) for task_id, task in tasks.items()}
@@ -280,6 +293,17 @@ def _reqcs(task: Task) -> float:
     return task.relinfo.reqcs or 0.0
 
 
+def _reserve(mission: Mission, critical: tuple[int, ...], capacity: float) -> tuple[bool, float]:
+    """Algorithm 8's achievability loop: reserve the critical tasks in turn; when they do
+    not all fit, the mission is believed unachievable and R is the whole capacity."""
+    reserve = capacity
+    for task_id in critical:
+        reserve -= _reqcs(mission.task(task_id))
+        if reserve < 0:
+            return False, capacity
+    return True, reserve
+
+
 def task_sets(beliefs: Beliefs) -> TaskSets:
     """Determine T_Ej, T_Aj ⊆ T_Ej and L_Cj (first steps of Algorithms 2 and 9)."""
     return _analyse(beliefs).sets
@@ -319,14 +343,7 @@ def rough_schedule(beliefs: Beliefs, rule: str = DEFAULT_RULE) -> RoughSchedule:
 
     mission = beliefs.mission
     capacity = _capacity(beliefs)
-    achievable = True
-    reserve = capacity
-    for task_id in sets.critical:
-        reserve -= _reqcs(mission.task(task_id))
-        if reserve < 0:
-            achievable = False
-            reserve = capacity
-            break
+    achievable, reserve = _reserve(mission, sets.critical, capacity)
 
     selected: int | None = None
     if order and order[0] in sets.active:
@@ -337,6 +354,41 @@ def rough_schedule(beliefs: Beliefs, rule: str = DEFAULT_RULE) -> RoughSchedule:
         ):
             selected = top
     return RoughSchedule(order, selected, achievable, reserve, sets)
+
+
+def criticality(beliefs: Beliefs, task_id: int) -> float:
+    """P_ct(t) = reqno / #suitable robots not believed failed (Algorithm 9), for any task
+    of the mission, also one held by others (0 when no robot suits it)."""
+    task = beliefs.mission.task(task_id)
+    count = sum(1 for robot in _team(beliefs) if robot.suits(task))
+    return task.reqno / count if count else 0.0
+
+
+def fits(beliefs: Beliefs, task_id: int) -> bool:
+    """Whether the robot may take on `task_id` within its capacity (Algorithm 8's test):
+    it is the current task, or it needs no more than the remaining capacity curcs_j and
+    is critical for the robot (P_ct >= 0.5) or fits in R, the capacity left after the
+    robot's critical tasks other than itself are reserved (the whole capacity when the
+    mission is believed unachievable, that is, when those do not all fit).
+
+    Selection applies this test to the top of the rough schedule (`rough_schedule`);
+    the agent applies it to a task another robot auctions too, whose bid it makes, so
+    that a robot keeps its capacity for its critical tasks against others' auctions as
+    against its own choice (§7.2.1: the allocation follows the costs and the critical
+    task list). Always true when capacity is not limited.
+    """
+    if beliefs.capacity is None or task_id == beliefs.current:
+        return True
+    mission = beliefs.mission
+    need = _reqcs(mission.task(task_id))
+    capacity = _capacity(beliefs)
+    if need > capacity:
+        return False
+    if criticality(beliefs, task_id) >= CRITICAL_THRESHOLD:
+        return True
+    others = tuple(t for t in task_sets(beliefs).critical if t != task_id)
+    _, reserve = _reserve(mission, others, capacity)
+    return reserve - need >= 0
 
 
 def decide(beliefs: Beliefs, rule: str = DEFAULT_RULE) -> Decision:

@@ -33,7 +33,7 @@ from dataclasses import dataclass, field, replace
 from typing import Protocol
 
 from demircf.mission.model import Mission, Robot, Task
-from demircf.runtime.dptss import Beliefs, Choice, Decision, decide
+from demircf.runtime.dptss import RESERVE_PENALTY, Beliefs, Choice, Decision, decide, fits
 from demircf.runtime.priority import DEFAULT_RULE, Rule
 
 
@@ -168,3 +168,59 @@ class DptssSelector:
                     kept[task.id] = task
             self._known = (key, Mission(kept.values(), robots))
         return self._known[1]
+
+
+@dataclass
+class Reservation:
+    """The capacity a robot keeps for its critical tasks, applied to its own cost
+    (Algorithms 8 and 9, §7.2.1; `demircf.runtime.dptss.fits`).
+
+    DPTSS reserves a robot's consumable capacity for its critical tasks when it selects a
+    task of its own (`rough_schedule`); an auction announced by another robot must meet
+    the same reservation, or a robot near a task it cannot afford wins it on cost and
+    lacks the capacity for a task only it can do. The robot's own cost of a task that
+    does not fit its capacity after that reservation is therefore raised by
+    `RESERVE_PENALTY`: its BID for it loses to every robot the task fits, and it neither
+    joins a coalition for it nor takes it over. The spec allows this narrowing: its
+    `Cost` is an abstract table of distinct values (`CostAssumption`) whose order the
+    trace takes line by line (TraceDemircf `LineCost`), and `RobotSelectTask` chooses
+    among the candidates nondeterministically; the BID itself is still sent whenever
+    `CanBid` holds.
+    """
+
+    _missions: DptssSelector = field(default_factory=DptssSelector, repr=False)
+    _memo: tuple[Mission, object, dict[int, bool]] | None = field(
+        default=None, init=False, repr=False
+    )
+
+    def penalty(self, agent: View, task: int) -> float:
+        """`RESERVE_PENALTY` when `task` does not fit the agent's capacity, else 0."""
+        return 0.0 if self.fits(agent, task) else RESERVE_PENALTY
+
+    def fits(self, agent: View, task: int) -> bool:
+        """`dptss.fits` over the agent's beliefs; True when its capacity is not limited
+        or when it does not yet know enough robots for `task`."""
+        capacity = agent.capacity_left()
+        if capacity is None:
+            return True
+        mission = self._missions.mission(agent)
+        known = [t.id for t in mission.tasks]
+        if task not in known:
+            return True
+        current = agent.current()
+        states = tuple(str(agent.state(t)) for t in known)
+        key = (states, capacity, current, agent.failed())
+        if self._memo is None or self._memo[0] is not mission or self._memo[1] != key:
+            self._memo = (mission, key, {})
+        answers = self._memo[2]
+        if task not in answers:
+            beliefs = Beliefs(
+                mission=mission,
+                robot=agent.robot.id,
+                states=dict(zip(known, states, strict=True)),
+                capacity=capacity,
+                current=current if current in known else None,
+                failed=agent.failed(),
+            )
+            answers[task] = fits(beliefs, task)
+        return answers[task]
