@@ -19,11 +19,18 @@ than a bound.
 Fig. 7.3's scenarios 1 and 2 and Fig. 7.4's interrelated mission (`scenarios/fig7_*.yaml`)
 run over `--figure-seeds` seeds at each message loss; each run's trace is checked with
 TLC against the spec, and the table gives completion, time, path, copies per achieved
-task and who took which task.
+task and who took which task. A second table says why (§7.2.1, Algorithm 9): each
+robot's costs of the tasks at the start, its critical task list L_C with P_ct, the
+capacity R left after reserving it, and which tasks do not fit (`demircf.runtime.dptss.fits`:
+its own cost of those carries `RESERVE_PENALTY`, so its bids lose).
+
+`--json FILE` stores every run; `--replay FILE --render-to DIR` writes the page again from
+them (the page names its command, without those two options).
 
     python bench/complex.py [--sizes 2 3 ...] [--placements N] [--seeds N]
                             [--figure-seeds N] [--losses L ...] [--no-check] [--skip-sizes]
                             [--ortools-seconds S] [--out DIR] [--json FILE] [--no-progress]
+                            [--replay FILE [--render-to DIR]]
 """
 
 from __future__ import annotations
@@ -32,6 +39,7 @@ import argparse
 import json
 import math
 import random
+import shlex
 import statistics
 import sys
 import tempfile
@@ -45,9 +53,11 @@ from tqdm import tqdm
 from bench.mtrp_baselines import guided_local_search
 from bench.options import positive_int
 from demircf.mission.model import Mission, Point, Robot
+from demircf.runtime.dptss import Beliefs, fits, rough_schedule
 from sim.outputs import run_to
-from sim.runner import run_scenario
+from sim.runner import Run, run_scenario
 from sim.scenario import Scenario, ScenarioError, load_scenario
+from sim.task_costs import task_cost
 
 ROOT = Path(__file__).resolve().parent.parent
 SOURCE = ROOT / "scenarios" / "pickup_delivery.yaml"
@@ -186,7 +196,100 @@ def run_figure(name: str, loss: float, seed: int, check: bool) -> ScenarioRow:
     )
 
 
-def figure_report(rows: Sequence[ScenarioRow], command: str) -> list[str]:
+@dataclass(frozen=True)
+class RobotBasis:
+    """Why a robot takes what it takes, at the start of a run (§7.2.1, Algorithm 9).
+
+    Attributes:
+        robot: the robot's id.
+        capabilities: its capabilities.
+        capacity: its consumable capacity curcs_j, None when not limited.
+        critical: its critical task list L_C as (task, P_ct), highest P_ct first.
+        reserve: R, the capacity left after reserving L_C (None when not limited).
+        achievable: whether L_C fits its capacity (Algorithm 8).
+        costs: its own cost of each task it suits, from its start (Table 7.1).
+        reserved_out: the tasks it suits that do not fit after the reservation
+            (`dptss.fits`); its own cost of each carries `RESERVE_PENALTY`.
+    """
+
+    robot: str
+    capabilities: list[str]
+    capacity: float | None
+    critical: list[tuple[int, float]]
+    reserve: float | None
+    achievable: bool
+    costs: dict[str, float]
+    reserved_out: list[int]
+
+
+def allocation_basis(name: str) -> list[RobotBasis]:
+    """Each robot's costs, critical task list and reservation at the start of
+    `scenarios/NAME.yaml`: what its DPTSS and its bids read before any task is taken."""
+    base = load_scenario(ROOT / "scenarios" / f"{name}.yaml")
+    state = Run(base, 1)  # the bodies in place, before the first tick
+    mission = base.mission
+    basis = []
+    for robot in mission.robots:
+        cost = task_cost(state, robot.id)
+        suited = [task for task in mission.tasks if robot.suits(task)]
+        beliefs = Beliefs(mission, robot.id, capacity=robot.capacity)
+        schedule = rough_schedule(beliefs)
+        sets = schedule.sets
+        limited = robot.capacity is not None
+        basis.append(
+            RobotBasis(
+                robot=robot.id,
+                capabilities=sorted(robot.capabilities),
+                capacity=robot.capacity,
+                critical=[(t, round(sets.criticality[t], 4)) for t in sets.critical],
+                reserve=schedule.reserve if limited else None,
+                achievable=schedule.achievable,
+                costs={str(task.id): round(cost(task), 3) for task in suited},
+                reserved_out=[task.id for task in suited if not fits(beliefs, task.id)],
+            )
+        )
+    return basis
+
+
+def basis_report(name: str, basis: Sequence[RobotBasis], rows: Sequence[ScenarioRow]) -> list[str]:
+    """The why-table of one scenario: per robot, its costs, L_C, R and what it took."""
+    took: dict[str, dict[str, int]] = {}
+    for row in rows:
+        for task, team in row.achievers.items():
+            for robot in team:
+                took.setdefault(robot, {})
+                took[robot][task] = took[robot].get(task, 0) + 1
+    lines = [
+        f"### {name}: who took what, and why",
+        "",
+        "| robot | capabilities | capacity | critical task list L_C (P_ct) | R after L_C "
+        "| cost of each task it suits, at the start | took (runs) |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for entry in basis:
+        capacity = "-" if entry.capacity is None else f"{entry.capacity:g}"
+        critical = ", ".join(f"{t} ({p:.2f})" for t, p in entry.critical) or "none"
+        if entry.reserve is None:
+            reserve = "-"
+        else:
+            reserve = f"{entry.reserve:g}" + ("" if entry.achievable else " (L_C does not fit)")
+        costs = ", ".join(
+            f"{t}: {c:.2f}" + (" (reserved out)" if int(t) in entry.reserved_out else "")
+            for t, c in entry.costs.items()
+        )
+        mine = took.get(entry.robot, {})
+        taken = ", ".join(f"{t} ({n})" for t, n in sorted(mine.items(), key=lambda kv: int(kv[0])))
+        lines.append(
+            f"| {entry.robot} | {'+'.join(entry.capabilities)} | {capacity} | {critical} "
+            f"| {reserve} | {costs or 'none'} | {taken or 'none'} |"
+        )
+    lines.append("")
+    return lines
+
+
+def figure_report(
+    rows: Sequence[ScenarioRow], command: str, bases: dict[str, list[RobotBasis]]
+) -> list[str]:
     """The Fig. 7.3/7.4 table: per scenario and loss, over the seeds."""
     lines = [
         "## Fig. 7.3 scenarios 1 and 2, Fig. 7.4's interrelated mission",
@@ -222,7 +325,22 @@ def figure_report(rows: Sequence[ScenarioRow], command: str) -> list[str]:
             f"| {time['mean']:.1f} ± {time['std']:.1f} | {path['mean']:.2f} ± {path['std']:.2f} "
             f"| {copies:.1f} | {who} |"
         )
-    lines.append("")
+    lines += [
+        "",
+        "Why (§7.2.1, Algorithm 9): a task is critical for a robot when P_ct = reqno / the "
+        "number of robots that suit it reaches 0.5; DPTSS reserves the robot's capacity "
+        "for its critical tasks, and a task that does not fit what is left after them "
+        "(unless they do not fit at all, when the mission is believed unachievable) is "
+        "reserved out: the robot does not select it, and its own cost of it, which its BIDs "
+        "carry, is raised by `RESERVE_PENALTY` (`demircf.runtime.dptss.fits`), so that it "
+        "goes to the cheapest robot it fits. Costs are the simulator's (Table 7.1: the way "
+        "to the object, plus the object's way for a push or a delivery), in metres from "
+        "each robot's start; later tasks are costed again when they are announced.",
+        "",
+    ]
+    for name in sorted(bases):
+        runs = [row for row in rows if row.scenario == name]
+        lines += basis_report(name, bases[name], runs)
     return lines
 
 
@@ -404,17 +522,57 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--json", type=Path, metavar="FILE", help="also write every run as JSON")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    parser.add_argument(
+        "--replay",
+        type=Path,
+        metavar="FILE",
+        help="write the page again from an earlier run's --json (same other options) "
+        "without running anything",
+    )
+    parser.add_argument(
+        "--render-to",
+        type=Path,
+        metavar="DIR",
+        help="with --replay: write the page and plots to DIR instead of --out, and no --json",
+    )
     return parser
 
 
+def _stored(
+    path: Path,
+    jobs: Sequence[tuple[int, int, int]],
+    figures: Sequence[tuple[str, float, int]],
+) -> tuple[list[RunRow], dict[int, list[float]], list[ScenarioRow], dict[str, list[RobotBasis]]]:
+    """The runs of an earlier --json for `jobs` and `figures`, in their order."""
+    stored = json.loads(path.read_text(encoding="utf-8"))
+    runs = {(r["robots"], r["placement"], r["seed"]): RunRow(**r) for r in stored["runs"]}
+    scenes = {
+        (r["scenario"], r["loss"], r["seed"]): ScenarioRow(**r) for r in stored.get("scenarios", [])
+    }
+    missing = [str(job) for job in jobs if job not in runs]
+    missing += [str(fig) for fig in figures if fig not in scenes]
+    if missing:
+        raise ValueError(f"no stored run for {missing[0]} (and {len(missing) - 1} more)")
+    baseline = {int(k): list(v) for k, v in stored["ortools_makespan_s"].items()}
+    bases = {
+        name: [RobotBasis(**{**b, "critical": [tuple(c) for c in b["critical"]]}) for b in basis]
+        for name, basis in stored.get("allocation", {}).items()
+    }
+    return [runs[j] for j in jobs], baseline, [scenes[f] for f in figures], bases
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run every team size, placement and seed; write the report, the plots, the JSON."""
+    """Run every team size, placement and seed and every figure scenario (or read them
+    back with --replay); write the report, the plots, the JSON."""
     args = build_parser().parse_args(argv)
     if args.ortools_seconds <= 0:
         print("bench/complex.py: --ortools-seconds must be positive", file=sys.stderr)
         return 2
     if args.figure_seeds < 0 or any(not 0.0 <= loss <= 1.0 for loss in args.losses):
         print("bench/complex.py: --figure-seeds >= 0, --losses in [0, 1]", file=sys.stderr)
+        return 2
+    if args.render_to and not args.replay:
+        print("bench/complex.py: --render-to needs --replay", file=sys.stderr)
         return 2
     try:
         base = load_scenario(SOURCE)
@@ -427,50 +585,57 @@ def main(argv: Sequence[str] | None = None) -> int:
         for placement in range(args.placements)
         for seed in range(1, args.seeds + 1)
     ]
-    rows: list[RunRow] = []
-    baseline: dict[int, list[float]] = {}
-    items = pickups(base)
-    for size, placement, seed in tqdm(jobs, disable=args.no_progress, desc="complex"):
-        rows.append(run(size, placement, seed, base))
-        if seed == 1:
-            starts = [robot.start for robot in scenario(size, placement, base).mission.robots]
-            baseline.setdefault(size, []).append(
-                ortools_makespan(starts, items, args.ortools_seconds)
-            )
     figures = [
         (name, loss, seed)
         for name in FIG_SCENARIOS
         for loss in args.losses
         for seed in range(1, args.figure_seeds + 1)
     ]
-    scenario_rows = [
-        run_figure(name, loss, seed, not args.no_check)
-        for name, loss, seed in tqdm(figures, disable=args.no_progress, desc="fig 7.3/7.4")
-    ]
-    args.out.mkdir(parents=True, exist_ok=True)
-    command = (
-        f"python bench/complex.py --sizes {' '.join(map(str, args.sizes))} "
-        f"--placements {args.placements} --seeds {args.seeds} "
-        f"--ortools-seconds {args.ortools_seconds:g}"
-    )
+    if args.replay:
+        try:
+            rows, baseline, scenario_rows, bases = _stored(args.replay, jobs, figures)
+        except (OSError, ValueError, KeyError, TypeError) as error:
+            print(f"bench/complex.py: {args.replay}: {error}", file=sys.stderr)
+            return 2
+    else:
+        rows, baseline = [], {}
+        items = pickups(base)
+        for size, placement, seed in tqdm(jobs, disable=args.no_progress, desc="complex"):
+            rows.append(run(size, placement, seed, base))
+            if seed == 1:
+                starts = [robot.start for robot in scenario(size, placement, base).mission.robots]
+                baseline.setdefault(size, []).append(
+                    ortools_makespan(starts, items, args.ortools_seconds)
+                )
+        scenario_rows = [
+            run_figure(name, loss, seed, not args.no_check)
+            for name, loss, seed in tqdm(figures, disable=args.no_progress, desc="fig 7.3/7.4")
+        ]
+        bases = {name: allocation_basis(name) for name in sorted({f[0] for f in figures})}
+    given = list(argv if argv is not None else sys.argv[1:])
+    for flag in ("--replay", "--render-to"):
+        if flag in given:
+            at = given.index(flag)
+            del given[at : at + 2]
+    command = ("python bench/complex.py " + shlex.join(given)).strip()
     text = report(rows, baseline, command) if rows else ""
     if scenario_rows:
-        shown = (
-            f"python bench/complex.py --skip-sizes --figure-seeds {args.figure_seeds} "
-            f"--losses {' '.join(f'{loss:g}' for loss in args.losses)}"
-            + (" --no-check" if args.no_check else "")
-        )
-        text += "\n".join(figure_report(scenario_rows, shown))
+        text += "\n".join(figure_report(scenario_rows, command, bases))
+    out = args.render_to or args.out
+    out.mkdir(parents=True, exist_ok=True)
     name = "complex.md" if rows else "complex_scenarios.md"
-    (args.out / name).write_text(text, encoding="utf-8")
+    (out / name).write_text(text, encoding="utf-8")
     if rows:
-        plot(rows, baseline, args.out)
+        plot(rows, baseline, out)
     record: dict[str, Any] = {
+        "command": command,
         "runs": [asdict(row) for row in rows],
         "ortools_makespan_s": {str(k): v for k, v in baseline.items()},
         "scenarios": [asdict(row) for row in scenario_rows],
+        "allocation": {k: [asdict(b) for b in v] for k, v in bases.items()},
     }
-    if args.json:
+    if args.json and not args.render_to:
+        args.json.parent.mkdir(parents=True, exist_ok=True)
         args.json.write_text(json.dumps(record, indent=1) + "\n", encoding="utf-8")
     print(text)
     finished = all(row.completed for row in rows) and all(r.completed for r in scenario_rows)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import pytest
 
@@ -10,6 +11,7 @@ from bench.complex import (
     CENTRE,
     SOURCE,
     SPEED,
+    allocation_basis,
     main,
     ortools_makespan,
     pickups,
@@ -60,3 +62,25 @@ def test_fig7_4_the_allocation_follows_the_costs_and_the_critical_task_list() ->
     row = run_figure("fig7_4", 0.0, 1, check=False)
     assert row.completed
     assert row.achievers == {"0": ["R2"], "1": ["R1"], "2": ["R1"], "3": ["R2"]}
+
+
+def test_fig7_4_s_why_table_names_each_robot_s_critical_list_and_reservation() -> None:
+    basis = {b.robot: b for b in allocation_basis("fig7_4")}
+    r1, r2, r3 = basis["R1"], basis["R2"], basis["R3"]
+    assert r1.critical == [(1, 1.0), (2, 1.0)] and r1.reserve == 0.0 and r1.reserved_out == [0]
+    assert r2.critical == [(3, 1.0)] and r2.reserve == 1.0 and r2.reserved_out == []
+    assert r3.critical == [] and r3.reserved_out == []
+    # R1 is the nearest to the box; R2 the nearest of those it fits.
+    assert r1.costs["0"] < r2.costs["0"] < r3.costs["0"]
+
+
+def test_render_to_needs_replay_and_a_replay_needs_its_runs(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(["--skip-sizes", "--render-to", str(tmp_path)]) == 2
+    assert "--render-to needs --replay" in capsys.readouterr().err
+    stored = tmp_path / "runs.json"
+    stored.write_text('{"runs": [], "ortools_makespan_s": {}, "scenarios": []}', encoding="utf-8")
+    args = ["--skip-sizes", "--figure-seeds", "1", "--replay", str(stored)]
+    assert main([*args, "--render-to", str(tmp_path)]) == 2
+    assert "no stored run for ('fig7_3_s1', 0.0, 1)" in capsys.readouterr().err
