@@ -577,11 +577,20 @@ class RobotAgent:
     def _check_silence(self) -> None:
         """Table 4.5 row 1 (spec `RobotSuspectRobot`, `FailureEvent`): a robot silent
         past the threshold is believed failed.  A partner that is alive but no longer
-        works on the coalition's task is §4.7's business, the CoalitionTimeout's."""
+        works on the coalition's task is §4.7's business, the CoalitionTimeout's; so is a
+        silent partner until that timer's length has passed too: the failure belief does
+        not cut a joint execution shorter than the coalition's own lost-partner timer
+        (under a loss of 0.5 a 10 s silence of a partner heard every 2 s came in most
+        long pushes of Fig. 7.3's scenario 2 and broke the coalition; spec
+        `RobotSuspectRobot` may fire at any time, so a later one is a behaviour too)."""
+        partners = self.partners()
         for other, belief in sorted(self.robots.items()):
             if belief.state is RobotState.FAILED:
                 continue
-            if self.now - belief.heard > self.timing.silence:
+            limit = self.timing.silence
+            if other in partners:
+                limit = max(limit, self.timing.coalition_timeout)
+            if self.now - belief.heard > limit:
                 self.suspect(other)
 
     def suspect(self, other: str) -> None:
