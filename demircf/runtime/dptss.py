@@ -25,6 +25,13 @@ Readings of the thesis made here, where its text leaves the choice open:
   successors are not left open for ever.
 * The number of suitable robots counts the team members not believed failed; a task is
   executable when that number reaches its reqno.
+* Algorithm 8's capacity test (`fits`: the capacity left after the critical tasks) holds
+  for a task another robot auctions as for the robot's own choice: the agent raises its
+  own cost of a task that does not fit by `RESERVE_PENALTY`, which its BIDs carry
+  (`demircf.runtime.selection.Reservation`). The spec leaves both choices open:
+  `RobotSelectTask` picks any candidate, and `Cost` is an abstract table of distinct
+  values (`CostAssumption`) whose order a trace takes line by line, so this narrowing is
+  one of its behaviours.
 """
 
 from __future__ import annotations
