@@ -16,14 +16,13 @@ from pathlib import Path
 
 import pytest
 
+from bench import complex as chapter7
 from bench import mcm_loss, mtrp, user_missions
 
 ROOT = Path(__file__).resolve().parent.parent
 RESULTS = ROOT / "docs" / "results"
 
 MEASURED_ONCE = {
-    "complex.md": "554de14",
-    "complex_scenarios.md": "2fc1adc",
     "deploy/deploy.md": "e2fc69f",
     "deploy/seeds/deploy.md": "86c8da8",
     "grid300/mtrp.md": "f719f4e",
@@ -34,7 +33,7 @@ MEASURED_ONCE = {
 COMMAND = re.compile(r"^Reproduce(?: with|:) `(python (?:-m bench\.|bench/)(\w+)(?:\.py)? [^`]*)`")
 
 Bench = Callable[[Sequence[str] | None], int]
-BENCHES: dict[str, Bench] = {"mtrp": mtrp.main, "mcm_loss": mcm_loss.main}
+BENCHES: dict[str, Bench] = {"mtrp": mtrp.main, "mcm_loss": mcm_loss.main, "complex": chapter7.main}
 
 
 def pages() -> list[str]:
