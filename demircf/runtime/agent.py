@@ -51,7 +51,7 @@ from demircf.runtime.hooks import (
     Transition,
 )
 from demircf.runtime.messages import Message, is_geometry, problem
-from demircf.runtime.selection import DptssSelector, Selector
+from demircf.runtime.selection import DptssSelector, Reservation, Selector
 from generated import robot_fsm
 from generated.message_types import MsgType
 from generated.robot_fsm import MSG_ROBOT_EVENT, RobotEvent, RobotState
@@ -206,6 +206,7 @@ class RobotAgent:
         self.timing = timing or Timing()
         self.selector: Selector = selector or DptssSelector()
         self._own_cost = cost
+        self._reservation = Reservation()
         self._rng = random.Random(f"{seed}:{robot.id}")
         self.mission = Mission(
             mission.tasks, mission.robots, mission.capabilities, **mission.options()
@@ -291,9 +292,13 @@ class RobotAgent:
         return self.tasks[task].agreed
 
     def cost(self, robot: str, task: int) -> float:
-        """Spec `Cost[robot][t]` as this robot knows it: its own, or the last one heard."""
+        """Spec `Cost[robot][t]` as this robot knows it: its own, or the last one heard.
+        Its own is raised while it shuns the task (`abandon_task`) and while the task does
+        not fit its capacity after its critical tasks (`Reservation`, Algorithm 8)."""
         if robot == self.me:
             penalty = ABANDON_PENALTY if self.shunned.get(task, -math.inf) > self.now else 0.0
+            if self.robot.capacity is not None:
+                penalty += self._reservation.penalty(self, task)
             return self._own_cost(self.specs[task]) + penalty
         return self.known_costs.get((robot, task), math.inf)
 
@@ -572,11 +577,20 @@ class RobotAgent:
     def _check_silence(self) -> None:
         """Table 4.5 row 1 (spec `RobotSuspectRobot`, `FailureEvent`): a robot silent
         past the threshold is believed failed.  A partner that is alive but no longer
-        works on the coalition's task is §4.7's business, the CoalitionTimeout's."""
+        works on the coalition's task is §4.7's business, the CoalitionTimeout's; so is a
+        silent partner until that timer's length has passed too: the failure belief does
+        not cut a joint execution shorter than the coalition's own lost-partner timer
+        (under a loss of 0.5 a 10 s silence of a partner heard every 2 s came in most
+        long pushes of Fig. 7.3's scenario 2 and broke the coalition; spec
+        `RobotSuspectRobot` may fire at any time, so a later one is a behaviour too)."""
+        partners = self.partners()
         for other, belief in sorted(self.robots.items()):
             if belief.state is RobotState.FAILED:
                 continue
-            if self.now - belief.heard > self.timing.silence:
+            limit = self.timing.silence
+            if other in partners:
+                limit = max(limit, self.timing.coalition_timeout)
+            if self.now - belief.heard > limit:
                 self.suspect(other)
 
     def suspect(self, other: str) -> None:
