@@ -42,6 +42,15 @@ SyncBeforeJointExecution ==
         tstate[r][t] = "self_inexec" =>
             IF owner[r][t] = r THEN Partners(r) \subseteq synced[r] ELSE owner[r][t] \in coal[r]
 
+\* INV: a robot committed to a task (awarded, waiting or executing) for another robot has
+\* that holder in its coalition (AdoptAward, AdoptTeam and AdoptJoin put it there, and
+\* ClearCoalition comes only with leaving the execution states).  So HolderRival's
+\* `owner[r][t]` adds nothing to `coal[r]` wherever HolderCheaper is read, and the mutant
+\* that drops it is equivalent (spec/README.md, "Equivalent mutants").
+HolderInCoalition ==
+    \A r \in Robots, t \in Tasks :
+        tstate[r][t] \in ExecutionTaskStates /\ owner[r][t] # r => owner[r][t] \in coal[r]
+
 \* INV: copies about a single-robot task are of no coalition type (TypesAbout).
 CopiesOfTheirTaskTypes == \A m \in InFlight : m.type \in TaskMsgTypes[m.task]
 

@@ -81,6 +81,41 @@ def test_every_check_is_violated_by_some_mutant() -> None:
     assert unkilled(manifest()) == set()
 
 
+def unheld(m: dict) -> list[str]:
+    """The equivalent mutants of `m` whose argument rests on an invariant that some model
+    of Demircf does not check, or that no mutant is seen to violate, or whose edit does
+    not apply to the spec exactly once (spec/README.md, "Equivalent mutants")."""
+    killed = {mu["violates"] for mu in m["mutants"]}
+    demircf = [x["cfg"] for x in m["models"] if "module" not in x]
+    bad = []
+    for eq in m.get("equivalent_mutants", []):
+        for cfg in demircf:
+            if eq["held_by"] not in cfg_entries(parse_cfg((SPEC / cfg).read_text()), "INVARIANTS"):
+                bad.append(f"{eq['name']}: {cfg} does not check {eq['held_by']}")
+        if eq["held_by"] not in killed:
+            bad.append(f"{eq['name']}: no mutant violates {eq['held_by']}")
+        for edit in eq["edits"]:
+            if (SPEC / edit["file"]).read_text().count(edit["find"]) != 1:
+                bad.append(f"{eq['name']}: its edit does not match spec/{edit['file']} once")
+    return bad
+
+
+def test_every_equivalent_mutant_is_held_by_an_invariant_every_model_checks() -> None:
+    m = manifest()
+    assert m["equivalent_mutants"], "the manifest argues no equivalent mutant"
+    assert unheld(m) == []
+
+
+def test_an_equivalent_mutant_a_model_does_not_hold_is_seen() -> None:
+    m = manifest()
+    m["mutants"] = [mu for mu in m["mutants"] if mu["violates"] != "HolderInCoalition"]
+    m["models"] = [*m["models"], {"name": "x", "cfg": "models/brigade_loss.cfg"}]
+    assert unheld(m) == [
+        "holder_rival_ignores_leader: models/brigade_loss.cfg does not check HolderInCoalition",
+        "holder_rival_ignores_leader: no mutant violates HolderInCoalition",
+    ]
+
+
 def test_a_check_without_its_mutant_is_seen() -> None:
     m = manifest()
     m["mutants"] = [mu for mu in m["mutants"] if mu["violates"] != "TeammatesAreNotRivals"]

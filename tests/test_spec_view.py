@@ -185,6 +185,7 @@ FREEZE_SAFE = {
     "ExecutorsCapable", "JointAchievement", "SyncBeforeJointExecution",
     "CopiesOfTheirTaskTypes", "CopiesBetweenLiveRobots", "AchievedIsAbsorbing",
     "CostlierExecutorYields", "TeammatesAreNotRivals", "CrashedRobotsFrozen",
+    "HolderInCoalition",
 }  # fmt: skip
 
 
