@@ -26,6 +26,15 @@ NeverTakenOverAchieved ==
     ~(faults.takeovers > 0 /\ \E t \in Tasks : done[t] /\ achievers[t] = {Cheapest(Robots, t)})
 NeverMissionComplete == ~\A t \in Tasks : done[t] \/ ~Achievable(t)
 
+\* A robot in an execution state is delivered a WARNING that names, as the holder, a
+\* partner of its coalition that is cheaper than it and not its leader: the one case
+\* where HolderRival's coal[r] alone keeps the coalition (model f_joiner_rival).
+NeverWarnedOfCheaperPartner ==
+    ~\E m \in AllHeads :
+        /\ m.type = "WARNING" /\ m.arg # {} /\ tstate[m.dst][m.task] \in ExecutionTaskStates
+        /\ Holder(m) \in Partners(m.dst) \ {owner[m.dst][m.task]}
+        /\ Cost[Holder(m)][m.task] < Cost[m.dst][m.task]
+
 NeverLeaderStartsAlone ==
     ~\E r \in Robots, t \in Tasks : ReqNo[t] > 1 /\ owner[r][t] = r /\ tstate[r][t] = "self_inexec"
 
@@ -131,6 +140,31 @@ GuideCrashRecovery ==
     /\ ~alive["r2"] => tstate["r2"]["t1"] = "awarded"
     /\ alive["r2"] => ~done["t1"]
     /\ GuideOneAuctioneer
+
+\* Model f with two early timeouts (costs r3 1, r1 2, r2 3), steered to a coalition that
+\* r3 joins and then leaves while its leader r1 still counts it in: the one place where
+\* HolderRival's coal[r] keeps a coalition (spec/README.md, "A guided model"; the mutant
+\* holder_rival_ignores_coalition).  A guide only prunes: every behaviour it keeps is one
+\* of the unguided model's.  The story it keeps:
+\*  - nobody but r1 auctions or times out to uncertain until r3 is in r1's coalition, and
+\*    r2 never does (r1 leads r2, r3 joins in r2's place, then may auction t1 itself);
+\*  - the first early timeout is the close of r1's auction (r1 then has a coalition and
+\*    stays in it, as its leader, or is driven out to others_inexec), the second the
+\*    close of r3's with r2 (r3 then leads r2);
+\*  - r2 works only for r1, r3 only as the leader of its own award, short of starting;
+\*  - t1 is not achieved.
+GuideJoinerRival ==
+    /\ ~done["t1"]
+    /\ tstate["r1"]["t1"] # "uncertain"
+    /\ tstate["r2"]["t1"] \notin {"self_auctioned", "uncertain"}
+    /\ tstate["r3"]["t1"] \in {"self_auctioned", "uncertain"} => "r3" \in coal["r1"]
+    /\ faults.early = 1 => coal["r1"] # {}
+    /\ faults.early = 2 => coal["r3"] = {"r2", "r3"}
+    /\ faults.early > 0 => tstate["r1"]["t1"] \in ExecutionTaskStates \cup {"others_inexec"}
+    /\ coal["r1"] # {} => tstate["r1"]["t1"] \in ExecutionTaskStates /\ owner["r1"]["t1"] = "r1"
+    /\ tstate["r2"]["t1"] \in ExecutionTaskStates => owner["r2"]["t1"] = "r1"
+    /\ tstate["r3"]["t1"] \in ExecutionTaskStates =>
+          tstate["r3"]["t1"] = "awarded" /\ owner["r3"]["t1"] = "r3"
 
 \* ---- model a: 2 robots, 3 single-robot tasks, t3 hard-depends on t1, t2 soft on t1; loss ----
 MC_a_Robots == {"r1", "r2"}
