@@ -18,6 +18,12 @@ take (demircf/verify/spec_coverage.py); a full run fails when an action or a row
 reached in any model but the deep ones unless the manifest's `coverage` lists it with a
 reason.
 
+The manifest's `equivalent_mutants` are not run: each is a spec mutant no model can catch,
+argued, and held by an invariant (`held_by`) that every model of Demircf checks and a
+mutant of its own violates, which tests/test_spec_manifest.py checks (spec/README.md,
+"Equivalent mutants").  A model may steer its search with a guide, a state constraint in
+its cfg that only prunes (spec/README.md, "A guided model"); its jobs keep the guide.
+
 Jobs the manifest marks `deep` (models and liveness checks too large for make check on a
 2-core machine, and models `subsumed_by` a larger-budget model that make check runs,
 which demircf.verify.subsumption.check_subsumed verifies) run only with --deep (make
@@ -50,7 +56,10 @@ def build_parser() -> argparse.ArgumentParser:
     """The command line of the runner."""
     parser = argparse.ArgumentParser(
         description=(__doc__ or "").split("\n\n")[0],
-        epilog="Kinds: " + ", ".join(KINDS) + ".  TLC is found through TLA2TOOLS_JAR.",
+        epilog="Kinds: "
+        + ", ".join(KINDS)
+        + ".  The manifest's equivalent_mutants are argued, not run (spec/README.md,"
+        + ' "Equivalent mutants").  TLC is found through TLA2TOOLS_JAR.',
     )
     parser.add_argument(
         "--manifest", type=Path, default=SPEC_DIR / "manifest.json", help="the job manifest"
