@@ -18,7 +18,8 @@ active, it forms its rough schedule T_Rj and costs targets under one of three bi
   the length the robot has driven when the runner tells it (`driven`).
 
 Either way the planner is also the robot's `Selector`, Algorithm 4: it announces the top
-of T_Rj and stays idle when T_Rj is empty; and its responder (`cancels`), Algorithm 5
+of T_Rj and stays idle when T_Rj is empty (but for orphaned targets, below); and its
+responder (`cancels`), Algorithm 5
 or 6: an AUCTION of a target cheaper than the robot's own makes it cancel its own
 auction or execution, so that it bids.
 
@@ -28,6 +29,21 @@ positions come from a callable (the robots' location beacons; the stand-in's tru
 headless run). Each robot keeps its team plan from one decision to the next
 (`demircf.planning.anytime`): a decision folds in what changed and does a bounded slice of the
 work the plan owes (construction, repair), so that no decision makes a plan in one go.
+
+Orphaned targets (issue 29). Eq. 5.1's sets cover every unvisited target only when the
+robots share one view of the team: of the positions, of who is active, of which targets
+are open. Views differ in a real team (beacons lag, copies are lost, a robot is believed
+failed by some): robot A may place B nearer to t while B places A nearer, and neither puts
+t in its set; the insertion rule's team plans can likewise give t to B in A's plan and to
+A in B's. Then, by Algorithm 3, no robot ever selects t. So a robot also takes the open
+targets it knows once the team has been quiet for `orphan_after` seconds in its view: no
+task held by anyone (auctioned or executed, by it or by a robot it believes active) and
+the same set of unvisited targets all that time (`RoughPlanner.orphans`). Those targets
+follow its rule's own T_Rj in its schedule, nearest first, and the auction of one goes to
+its cheapest bidder as any other. While the views agree the rule is the thesis's: every
+open target lies in one free robot's set, which announces within its back-off (Timing's
+`retry` and `auction_deadline`, seconds), so the team is never quiet that long while a
+target is open and the extension never acts.
 """
 
 from __future__ import annotations
@@ -57,6 +73,12 @@ Positions = Callable[[], Mapping[str, Point]]
 Odometry = Callable[[], Mapping[str, float]]
 """The length every robot has driven so far."""
 
+ORPHAN_AFTER = 60.0
+"""Seconds of a quiet team (no task held by anyone, the same unvisited targets) after which
+a robot takes the open targets no rough set of its team took (issue 29). Well above the
+longest pause of a team whose views agree: a failed auction's back-off (Timing's `retry`,
+8 s) plus an auction's deadline (3 s)."""
+
 
 class PlannerView(Protocol):
     """What the planner reads of its robot's agent (`demircf.runtime.agent.RobotAgent`)."""
@@ -64,6 +86,11 @@ class PlannerView(Protocol):
     @property
     def me(self) -> str:
         """The robot's id."""
+        ...
+
+    @property
+    def now(self) -> float:
+        """The robot's clock, in seconds."""
         ...
 
     @property
@@ -102,6 +129,8 @@ class RoughPlanner:
         driven: the length every robot has driven so far, for the time objective: a
             route then counts from it, so that the plan evens out whole routes (the
             makespan of robots that never wait); without it, routes count from now.
+        orphan_after: seconds of a quiet team after which the robot also takes the open
+            targets no rough set took (`orphans`); math.inf for the thesis's rule alone.
     """
 
     def __init__(
@@ -111,14 +140,19 @@ class RoughPlanner:
         objective: Objective,
         positions: Positions,
         driven: Odometry | None = None,
+        orphan_after: float = ORPHAN_AFTER,
     ):
+        if not orphan_after > 0:
+            raise ValueError(f"orphan_after must be > 0 seconds, got {orphan_after}")
         self.me = me
         self.rule = BidRule(rule)
         self.objective = Objective(objective)
         self.positions = positions
         self.driven = driven
+        self.orphan_after = orphan_after
         self.agent: PlannerView | None = None
         self._kept: AnytimePlan | None = None
+        self._quiet: tuple[float, tuple[int, ...]] | None = None
 
     def bind(self, agent: PlannerView) -> None:
         """Read `agent`'s beliefs from now on (the agent is built with this planner)."""
@@ -132,12 +166,14 @@ class RoughPlanner:
         Under the insertion rule the robot also stays idle while its plan still owes the
         work of its last change (`AnytimePlan.ready`): it commits to a target only from a
         plan as good as one made in one go, and answers bids meanwhile from the best
-        plan known."""
+        plan known. Once the team has been quiet for `orphan_after`, the open targets
+        follow T_Rj (`orphans`)."""
         beliefs = self._beliefs()
+        self._watch()
         allowed = set(beliefs.candidates())
         if self.rule is BidRule.INSERTION and not self._plan().ready:
             return None
-        return next((task for task in self.schedule() if task in allowed), None)
+        return next((task for task in self.schedule() + self.orphans() if task in allowed), None)
 
     def think(self, budget: int = TICK_OPS) -> None:
         """Between decisions (a runner's tick): `budget` operations of the work the
@@ -243,6 +279,46 @@ class RoughPlanner:
         else:
             costs = farthest_addition_cost(here, points)
         order = np.lexsort((np.asarray(region), costs))
+        return [region[i] for i in order]
+
+    # ---- orphaned targets (issue 29) ----
+
+    def _watch(self) -> None:
+        """Note, at the robot's clock, whether the team is quiet in its view: no task held
+        by anyone (auctioned or executed, by this robot or another), and since when the
+        unvisited targets T_U are the ones they are now."""
+        beliefs = self._beliefs()
+        busy = any(
+            getattr(b, "state", None) in HELD_BY_OTHERS_TASK_STATES | EXCLUSIVE_TASK_STATES
+            for b in beliefs.tasks.values()
+        )
+        if busy:
+            self._quiet = None
+            return
+        unvisited = tuple(self._unvisited())
+        if self._quiet is None or self._quiet[1] != unvisited:
+            self._quiet = (beliefs.now, unvisited)
+
+    def orphans(self) -> list[int]:
+        """The open targets this robot takes beyond T_Rj: once the team has been quiet for
+        `orphan_after` seconds (`_watch`, at each decision), every unvisited target,
+        nearest first (ties by id); else none.
+
+        Eq. 5.1 (§5.2.1) covers T_U only under one shared view of the team; a quiet team
+        with a target open is one whose views left that target in no set (or no plan),
+        since a robot holding an open target in its set announces it within its back-off.
+        Every robot that sees the team quiet takes the target, so it lies in some live
+        robot's schedule whatever the views; its auction goes to the cheapest bidder.
+        """
+        quiet = self._quiet
+        if quiet is None or self._beliefs().now - quiet[0] < self.orphan_after:
+            return []
+        region = list(quiet[1])
+        if not region:
+            return []
+        here = np.asarray(self.positions()[self.me])
+        points = np.asarray([self._location(t) for t in region])
+        order = np.lexsort((np.asarray(region), np.hypot(*(points - here).T)))
         return [region[i] for i in order]
 
     def _region(self) -> list[int]:
