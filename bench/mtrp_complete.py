@@ -261,6 +261,9 @@ def build_parser() -> argparse.ArgumentParser:
         "mtrp_complete_optima.json)",
     )
     parser.add_argument("--out", type=Path, default=RESULTS, help="folder of the page")
+    parser.add_argument(
+        "--page", default=PAGE, help=f"file name of the page in --out (default {PAGE})"
+    )
     parser.add_argument("--json", type=Path, metavar="FILE", help="also write every run as JSON")
     parser.add_argument("--replay", type=Path, metavar="FILE", help="render a stored --json")
     parser.add_argument("--render-to", type=Path, metavar="DIR", help="with --replay: the folder")
@@ -297,6 +300,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         if args.render_to and not args.replay:
             raise ValueError("--render-to needs --replay")
+        if Path(args.page).name != args.page or not args.page.endswith(".md"):
+            raise ValueError(f"--page {args.page!r} is not a file name ending in .md")
         if args.replay:
             stored = load(args.replay)
         else:
@@ -334,7 +339,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     page = render(stored)
     out = args.render_to or args.out
     out.mkdir(parents=True, exist_ok=True)
-    (out / PAGE).write_text(page, encoding="utf-8")
+    (out / args.page).write_text(page, encoding="utf-8")
     print(page, end="")
     finished = all(r["finished"] for r in stored["runs"]) and all(
         q["finished"] for q in stored.get("quality") or []

@@ -59,6 +59,8 @@ def test_bad_input_is_a_clear_error(tmp_path: Path, capsys: pytest.CaptureFixtur
     assert "none.json: not a --json file" in capsys.readouterr().err
     assert mtrp_complete.main(["--render-to", str(tmp_path)]) == 2
     assert "--render-to needs --replay" in capsys.readouterr().err
+    assert mtrp_complete.main(["--page", "../x.md", "--out", str(tmp_path)]) == 2
+    assert "is not a file name ending in .md" in capsys.readouterr().err
     with pytest.raises(SystemExit) as exit_:
         mtrp_complete.main(["--families", "nowhere"])
     assert exit_.value.code == 2
