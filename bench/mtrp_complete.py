@@ -210,7 +210,10 @@ def render(stored: dict[str, Any]) -> str:
         ]
         for r in sorted({q["robots"] for q in quality}):
             row = sorted((q for q in quality if q["robots"] == r), key=lambda q: q["targets"])
-            lines.append(f"| {r} | " + " | ".join(f"{above(q):.2f}" for q in row) + " |")
+            # round first: a path equal to the optimum within HiGHS's tolerance is 0.00, not -0.00
+            lines.append(
+                f"| {r} | " + " | ".join(f"{round(above(q), 2) + 0.0:.2f}" for q in row) + " |"
+            )
     return "\n".join(lines) + "\n"
 
 
