@@ -74,7 +74,7 @@ def family_instance(family: str, robots: int, targets: int, index: int, seed: in
 
 
 @dataclass(frozen=True)
-class Run:
+class RuleRun:
     """One rule on one instance: whether it finished, its time and path."""
 
     family: str
@@ -96,7 +96,7 @@ def run_completion(
     sim: int,
     seed: int,
     progress: bool,
-) -> list[Run]:
+) -> list[RuleRun]:
     """Every rule on every instance headless, and on `sim` per cell in Box2D."""
     jobs: list[tuple[Instance, BidRule, str]] = []
     for family in families:
@@ -112,7 +112,7 @@ def run_completion(
         solve = headless(rule, Objective.PATH) if mode == "headless" else simulated(rule)
         done = measure(instance, f"{mode} {rule}", solve, seed)
         runs.append(
-            Run(
+            RuleRun(
                 instance.family,
                 instance.key,
                 instance.robots,
@@ -155,7 +155,7 @@ def above(row: dict[str, Any]) -> float:
 
 def render(stored: dict[str, Any]) -> str:
     """The page: finished/all per family, team size, rule and mode; the quality table."""
-    runs = [Run(**r) for r in stored["runs"]]
+    runs = [RuleRun(**r) for r in stored["runs"]]
     lines = [
         "# Every bid rule finishes every MTRP run (issue 29, item 5)",
         "",
@@ -289,7 +289,7 @@ def load(path: Path) -> dict[str, Any]:
     try:
         stored = json.loads(path.read_text(encoding="utf-8"))
         for run in stored["runs"]:
-            Run(**run)
+            RuleRun(**run)
         stored["command"], stored["families"], stored["seed"]
     except (OSError, ValueError, KeyError, TypeError) as err:
         raise ValueError(f"{path}: not a --json file of bench/mtrp_complete.py: {err}") from None
