@@ -95,7 +95,11 @@ def _searching(state: RunState) -> list[str]:
 def _assign(state: RunState, name: str) -> None:
     """Start, keep or drop the controller of the task the agent executes."""
     agent = state.agents[name]
-    executing = [t for t, b in sorted(agent.tasks.items()) if b.state is TaskState.SELF_INEXEC]
+    index = getattr(agent, "index", None)  # a RobotAgent's TaskIndex; a mirror has none
+    if index is not None:
+        executing = sorted(index.by_state[TaskState.SELF_INEXEC])
+    else:
+        executing = [t for t, b in sorted(agent.tasks.items()) if b.state is TaskState.SELF_INEXEC]
     job = state.jobs.get(name)
     if job is not None and job.task in executing:
         return

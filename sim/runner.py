@@ -31,8 +31,9 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
+from types import MappingProxyType
 from typing import Any
 
 from tqdm import tqdm
@@ -83,6 +84,7 @@ class Run(RunState):
         self.observer: Callable[[Run], None] | None = None
         self.unknown: dict[str, set[str]] = {}
         self._where: dict[str, tuple[float, float]] | None = None
+        self._view: Mapping[str, tuple[float, float]] = MappingProxyType({})
         late = scenario.late()
         for robot in scenario.mission.robots:
             if robot.id not in late:
@@ -149,17 +151,21 @@ class Run(RunState):
         if self.local is not None:
             self.local.join(robot.id)
 
-    def _positions(self) -> dict[str, tuple[float, float]]:
+    def _positions(self) -> Mapping[str, tuple[float, float]]:
         """The latest position of every live robot (what their beacons tell).
 
         Robots move only when the controllers step the world, so the positions are read
         from Box2D once per tick and kept until the next (or until a robot joins or
         fails): every planner asks for all of them at every decision, which with 50
-        robots was a quarter of a run's time (`bench/system_speed.py --profile`)."""
+        robots was a quarter of a run's time (`bench/system_speed.py --profile`). The
+        view is read-only and each tick reads into a new dict, so a planner that keeps
+        one keeps that tick's positions, as a copy would, without copying 50 entries at
+        every cost call."""
         where = self._where
         if where is None or where.keys() != self.alive:
-            where = self._where = {robot: self.world.position(robot) for robot in self.alive}
-        return dict(where)
+            self._where = {robot: self.world.position(robot) for robot in self.alive}
+            self._view = MappingProxyType(self._where)
+        return self._view
 
     # ---- stepping ----
 
@@ -236,7 +242,8 @@ class Run(RunState):
                 new_tasks=tuple(self.pending[name]),
             )
             self.pending[name] = []
-            before = {t for t, b in agent.tasks.items() if b.state is TaskState.ACHIEVED}
+            finishing = done and job is not None
+            before = achieved_tasks(agent) if finishing else frozenset()
             out += agent.tick(self.now, seen)
             if name in self.planners:
                 self.planners[name].think()  # the anytime plan's work between decisions
@@ -246,10 +253,13 @@ class Run(RunState):
             self._announce(name, news)
             self._announce_searched(name)
             self._report(name)
-            if done and job and job.task in agent.tasks:
-                newly = {t for t, b in agent.tasks.items() if b.state is TaskState.ACHIEVED}
-                if job.task in newly - before:
-                    self.injector.count_achieved(name)
+            if (
+                finishing
+                and job is not None
+                and job.task in agent.tasks
+                and job.task in achieved_tasks(agent) - before
+            ):
+                self.injector.count_achieved(name)
 
     def _job_outcome(self, name: str) -> tuple[Job | None, bool, bool, bool]:
         """`name`'s job and what its controller came to since the last tick: achieved
@@ -386,6 +396,15 @@ class Run(RunState):
         return any(h in self.unreachable or self._blocked(h) for h in hard)
 
 
+def achieved_tasks(agent: Any) -> frozenset[int]:
+    """The tasks `agent` believes achieved: from its `TaskIndex` when it has one (a
+    `RobotAgent`), else by reading every task model (a stand-in)."""
+    index = getattr(agent, "index", None)
+    if index is not None:
+        return frozenset(index.by_state[TaskState.ACHIEVED])
+    return frozenset(t for t, b in agent.tasks.items() if b.state is TaskState.ACHIEVED)
+
+
 def team_mission(scenario: Scenario, tasks: Sequence[Task], robots: Sequence[Robot]) -> Mission:
     """The mission an agent of `scenario` starts with: `tasks` and `robots`, with the
     scenario's capabilities and options; raises MissionError when infeasible."""
@@ -400,7 +419,7 @@ def build_agent(
     robot: Robot,
     mission: Mission,
     cost: Callable[[Task], float],
-    positions: Callable[[], dict[str, tuple[float, float]]],
+    positions: Callable[[], Mapping[str, tuple[float, float]]],
     seed: int,
     keeps_own: bool = False,
 ) -> tuple[RobotAgent, RoughPlanner | None]:

@@ -136,16 +136,111 @@ class Perception:
     new_tasks: tuple[Task, ...] = ()
 
 
-@dataclass
-class TaskBelief:
-    """The robot's task model of one task: FSM state, believed holder, armed timer."""
+class TaskIndex:
+    """The tasks of one agent by task-model state and by armed timer, kept as the
+    beliefs change, so that a tick reads the few tasks a rule can apply to instead of
+    scanning every task (bench/system_speed.py: with 250 targets the scans of every
+    task at every tick were a third of an agent's time). Read in the order the agent
+    learnt the tasks, the order of `RobotAgent.tasks`, so that the rules step tasks in
+    the order a scan would."""
 
-    state: TaskState = INITIAL_TASK_STATE
-    owner: str | None = None
-    timer: TaskTimer | None = None
-    expires: float = math.inf
-    agreed: frozenset[str] = frozenset()
-    """Robots known to believe the task achieved, itself included (DemircfBrigade)."""
+    def __init__(self) -> None:
+        self.by_state: dict[TaskState, set[int]] = {state: set() for state in TaskState}
+        self.timed: set[int] = set()
+        self.rank: dict[int, int] = {}
+
+    def add(self, task: int, belief: TaskBelief) -> None:
+        """Index `belief`, the model of `task`, from now on."""
+        self.rank.setdefault(task, len(self.rank))
+        belief._index, belief._task = self, task
+        self.by_state[belief.state].add(task)
+        if belief.timer is not None:
+            self.timed.add(task)
+
+    def ordered(self, tasks: Set[int]) -> list[int]:
+        """`tasks` in the order the agent learnt them."""
+        return sorted(tasks, key=self.rank.__getitem__)
+
+    def where(self, states: Set[TaskState]) -> list[int]:
+        """The tasks in any of `states`, in the order the agent learnt them."""
+        found: set[int] = set()
+        for state in states:
+            found |= self.by_state[state]
+        return self.ordered(found)
+
+    def any_in(self, states: Set[TaskState]) -> bool:
+        """Whether some task is in one of `states`."""
+        by_state = self.by_state
+        return any(by_state[state] for state in states)
+
+
+class TaskBelief:
+    """The robot's task model of one task: FSM state, believed holder, armed timer.
+
+    Setting `state` or `timer` keeps the agent's `TaskIndex` up to date."""
+
+    __slots__ = ("_index", "_state", "_task", "_timer", "agreed", "expires", "owner")
+
+    def __init__(
+        self,
+        state: TaskState = INITIAL_TASK_STATE,
+        owner: str | None = None,
+        timer: TaskTimer | None = None,
+        expires: float = math.inf,
+        agreed: frozenset[str] = frozenset(),
+    ) -> None:
+        self._index: TaskIndex | None = None
+        self._task = -1
+        self._state = state
+        self.owner = owner
+        self._timer = timer
+        self.expires = expires
+        self.agreed = agreed
+        """Robots known to believe the task achieved, itself included (DemircfBrigade)."""
+
+    @property
+    def state(self) -> TaskState:
+        """The task-model state (spec `tstate[r][t]`)."""
+        return self._state
+
+    @state.setter
+    def state(self, value: TaskState) -> None:
+        index = self._index
+        if index is not None and value is not self._state:
+            index.by_state[self._state].discard(self._task)
+            index.by_state[value].add(self._task)
+        self._state = value
+
+    @property
+    def timer(self) -> TaskTimer | None:
+        """The armed timer, None for none (spec `TaskTimers`)."""
+        return self._timer
+
+    @timer.setter
+    def timer(self, value: TaskTimer | None) -> None:
+        index = self._index
+        if index is not None:
+            if value is None:
+                index.timed.discard(self._task)
+            else:
+                index.timed.add(self._task)
+        self._timer = value
+
+    def _fields(self) -> tuple[object, ...]:
+        return (self._state, self.owner, self._timer, self.expires, self.agreed)
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, TaskBelief):
+            return NotImplemented
+        return self._fields() == other._fields()
+
+    __hash__ = None  # type: ignore[assignment]  # mutable, as the dataclass it was
+
+    def __repr__(self) -> str:
+        return (
+            f"TaskBelief(state={self._state!r}, owner={self.owner!r}, timer={self._timer!r}, "
+            f"expires={self.expires!r}, agreed={self.agreed!r})"
+        )
 
 
 @dataclass
@@ -213,6 +308,9 @@ class RobotAgent:
         self.specs: dict[int, Task] = {}
         self.revisions: dict[int, int] = {}
         self.tasks: dict[int, TaskBelief] = {}
+        self.index = TaskIndex()
+        self._hard_dependents: list[int] = []
+        """The tasks with a hard predecessor, by id (`_give_up_dependents`)."""
         for task_id in mission.topological_order():
             self._learn(mission.task(task_id))
         self.robots: dict[str, RobotBelief] = {
@@ -272,7 +370,7 @@ class RobotAgent:
 
     def free(self) -> bool:
         """Spec `Free(r)`: no task in an exclusive state."""
-        return not any(b.state in EXCLUSIVE_TASK_STATES for b in self.tasks.values())
+        return not self.index.any_in(EXCLUSIVE_TASK_STATES)
 
     def reqno(self, task: int) -> int:
         """The task's reqno."""
@@ -327,15 +425,12 @@ class RobotAgent:
         """
         if not self.free() or self.now < self.quiet_until:
             return ()
-        if any(
-            b.state is TaskState.OTHERS_AUCTIONED and self.capable(t) for t, b in self.tasks.items()
-        ):
+        if any(self.capable(t) for t in self.index.by_state[TaskState.OTHERS_AUCTIONED]):
             return ()
         return [
             task
-            for task, belief in self.tasks.items()
-            if belief.state in OPEN_TASK_STATES
-            and self.capable(task)
+            for task in self.index.where(OPEN_TASK_STATES)
+            if self.capable(task)
             and self.deps_believed_achieved(task)
             and self.shunned.get(task, -math.inf) <= self.now
         ]
@@ -350,7 +445,7 @@ class RobotAgent:
 
     def current(self) -> int | None:
         """The task in an exclusive state (at most one, spec `OneExclusiveRole`), if any."""
-        return next((t for t, b in self.tasks.items() if b.state in EXCLUSIVE_TASK_STATES), None)
+        return next(iter(self.index.where(EXCLUSIVE_TASK_STATES)), None)
 
     def capacity_left(self) -> float | None:
         """curcs_j of Algorithm 1: the robot's capacity less the reqcs of the tasks it
@@ -593,7 +688,8 @@ class RobotAgent:
             self._robot_step(other, RobotEvent.SILENCE)
 
     def _fire_timers(self) -> None:
-        for task, belief in list(self.tasks.items()):
+        for task in self.index.ordered(self.index.timed):
+            belief = self.tasks[task]
             if belief.timer is None or self.now < self._timer_due(task, belief):
                 continue
             self.fire_timer(task)
@@ -633,7 +729,8 @@ class RobotAgent:
         other = msg.task
         if not self.capable(other):
             return
-        for task, belief in list(self.tasks.items()):
+        for task in self.index.where(EXCLUSIVE_TASK_STATES):
+            belief = self.tasks[task]
             if task == other:
                 continue
             single = self.reqno(other) == 1 and self.reqno(task) == 1
@@ -660,7 +757,9 @@ class RobotAgent:
         return start + self._rng.uniform(0.0, self.timing.retry)
 
     def _advance_tasks(self) -> None:
-        for task, belief in list(self.tasks.items()):
+        waiting = {TaskState.AWARDED, TaskState.SELF_INEXEC_WAIT_SYNC}
+        for task in self.index.where(waiting):
+            belief = self.tasks[task]
             if belief.state is TaskState.AWARDED and self.deps_believed_achieved(task):
                 with self._action("RobotStartTask", task):
                     self._local(task, LocalTaskEvent.START_EXEC)
@@ -676,10 +775,13 @@ class RobotAgent:
         """Spec `RobotGiveUpDependent` (DepUnachievable, beyond the thesis): an available
         task one of whose hard predecessors the robot believes unachievable can never
         start, so the robot believes it unachievable too, down the chain of dependencies."""
+        if not self.index.by_state[TaskState.UNACHIEVABLE]:
+            return  # nothing is believed unachievable: no rule can apply
         changed = True
         while changed:
             changed = False
-            for task, belief in sorted(self.tasks.items()):
+            for task in self._hard_dependents:
+                belief = self.tasks[task]
                 hard = self.specs[task].predecessors(DepKind.HARD)
                 if belief.state is TaskState.AVAILABLE and any(
                     h in self.tasks and self.tasks[h].state is TaskState.UNACHIEVABLE for h in hard
@@ -714,7 +816,8 @@ class RobotAgent:
         if margin is None or not self.free() or self.now < self.quiet_until:
             return
         best, saving = None, 0.0
-        for task, belief in self.tasks.items():
+        for task in self.index.where({TaskState.OTHERS_INEXEC}):
+            belief = self.tasks[task]
             holder = belief.owner
             if (
                 belief.state is not TaskState.OTHERS_INEXEC
@@ -740,7 +843,8 @@ class RobotAgent:
         timing = self.timing
         if self.now >= self._due.heartbeat:
             self._due.heartbeat = self.now + timing.heartbeat
-            for task, belief in self.tasks.items():
+            for task in self.index.where(SELF_INEXEC_TASK_STATES):
+                belief = self.tasks[task]
                 if belief.state in SELF_INEXEC_TASK_STATES:
                     with self._action("RobotBroadcastExecuting", task):
                         self._broadcast(MsgType.EXECUTING, task, skip=self.failed())
@@ -750,16 +854,16 @@ class RobotAgent:
         if self.now >= self._due.rebroadcast:
             self._due.rebroadcast = self.now + timing.rebroadcast
             failed = self.failed()
-            for task, belief in self.tasks.items():
-                if belief.state is not TaskState.ACHIEVED:
-                    continue
+            for task in self.index.where({TaskState.ACHIEVED}):
+                belief = self.tasks[task]
                 known = belief.agreed | failed
                 if set(self.robots) - known:
                     with self._action("RobotRebroadcastAchieved", task):
                         self._broadcast(MsgType.ACHIEVED, task, skip=known)
         if self.now >= self._due.query:
             self._due.query = self.now + timing.query
-            for task, belief in self.tasks.items():
+            for task in self.index.where({TaskState.SELF_INEXEC_WAIT_SYNC}):
+                belief = self.tasks[task]
                 if belief.state is TaskState.SELF_INEXEC_WAIT_SYNC and belief.owner not in (
                     self.me,
                     None,
@@ -812,8 +916,7 @@ class RobotAgent:
         (spec/README.md, "Periodic messages"); the receivers' FSMs ignore the rest.
         The hooks get the costs the costliest member is chosen by (`CostsRead`)."""
         if self._hooks:
-            costs = {robot: self.cost(robot, task) for robot in (self.me, *self.robots)}
-            self._notify(CostsRead(task, costs))
+            self._notify(CostsRead(task, self._costs(task)))
         arg = operators.arg_of(self, MsgType.LEADER_INFO, task, self.me)
         for dst in sorted(set(self.robots) - self.book.coal):
             self._emit(self._copy(MsgType.LEADER_INFO, dst, task, arg))
@@ -851,9 +954,18 @@ class RobotAgent:
     ) -> None:
         if not self._hooks:
             return
-        costs = {robot: self.cost(robot, task) for robot in (self.me, *self.robots)}
         guard = None if result.row is None else str(result.row.guard)
+        costs = self._costs(task)
         self._notify(TaskStepped(task, event, belief.state, result.state, guard, owner, costs))
+
+    def _costs(self, task: int) -> dict[str, float]:
+        """`cost(robot, task)` of this robot and every robot it knows, for the hooks: its
+        own cost once, the others' as last heard (one dict lookup each, not a call)."""
+        known = self.known_costs
+        costs = {self.me: self.cost(self.me, task)}
+        for robot in self.robots:
+            costs[robot] = known.get((robot, task), math.inf)
+        return costs
 
     def _robot_step(self, other: str, event: RobotEvent) -> None:
         """One step of the robot model of `other` (spec `RobotStep`)."""
@@ -1023,4 +1135,7 @@ class RobotAgent:
 
     def _learn(self, task: Task) -> None:
         self.specs[task.id] = task
-        self.tasks[task.id] = TaskBelief()
+        belief = self.tasks[task.id] = TaskBelief()
+        self.index.add(task.id, belief)
+        if task.predecessors(DepKind.HARD):
+            self._hard_dependents = sorted({*self._hard_dependents, task.id})

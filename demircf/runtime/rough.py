@@ -137,6 +137,8 @@ class RoughPlanner:
         allowed = set(beliefs.candidates())
         if self.rule is BidRule.INSERTION and not self._plan().ready:
             return None
+        if not allowed and self.rule is not BidRule.INSERTION:
+            return None  # CC and FAC schedules have no side effect: none to compute
         return next((task for task in self.schedule() if task in allowed), None)
 
     def think(self, budget: int = TICK_OPS) -> None:
