@@ -123,7 +123,9 @@ class Radio(Generic[M]):
         self._held: dict[str, int] = {}
         self._queue: dict[str, deque[float]] = {}
         self._busy: dict[str, float] = {}
-        self._due: list[_Flight[M]] = []
+        self._due: list[tuple[float, int, _Flight[M]]] = []
+        """The copies in flight as a heap of (due, send order, flight): tuples compare
+        in C, where the dataclass's ordering was a Python call per comparison."""
         self._last_due: dict[tuple[str, str], float] = {}
         self._seq = 0
         self.trace: list[RadioEvent] = []
@@ -150,17 +152,18 @@ class Radio(Generic[M]):
         self._inboxes.pop(robot, None)
         self._held.pop(robot, None)
         kept = []
-        for flight in self._due:
+        for entry in self._due:
+            flight = entry[2]
             if robot in (flight.envelope.src, flight.dst):
                 self._log("drop", flight.envelope.src, flight.dst, flight.envelope.payload, "crash")
             else:
-                kept.append(flight)
+                kept.append(entry)
         heapq.heapify(kept)
         self._due = kept
 
     def in_flight_until(self, robot: str) -> float | None:
         """When the last copy now in flight from `robot` arrives; None when none is."""
-        dues = [flight.due for flight in self._due if flight.envelope.src == robot]
+        dues = [due for due, _, flight in self._due if flight.envelope.src == robot]
         return max(dues, default=None)
 
     def loss_at(self, time: float) -> float:
@@ -193,7 +196,7 @@ class Radio(Generic[M]):
             envelope = Envelope(src, dst, payload, self._now)
             due = max(end + config.latency, self._last_due.get((src, dst), -math.inf))
             self._last_due[(src, dst)] = due
-            heapq.heappush(self._due, _Flight(due, self._seq, dst, envelope))
+            heapq.heappush(self._due, (due, self._seq, _Flight(due, self._seq, dst, envelope)))
             self._seq += 1
 
     def _cut(self, src: str, dst: str, draw: float, loss: float) -> str:
@@ -227,8 +230,8 @@ class Radio(Generic[M]):
         in send order, so each link first in, first out)."""
         if now < self._now:
             raise ValueError(f"time runs forward: {now} < {self._now}")
-        while self._due and self._due[0].due <= now:
-            flight = heapq.heappop(self._due)
+        while self._due and self._due[0][0] <= now:
+            flight = heapq.heappop(self._due)[2]
             self._now = max(self._now, flight.due)
             self._arrive(flight)
         self._now = now

@@ -11,7 +11,7 @@ from __future__ import annotations
 import random
 from collections import Counter
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import Any
 
 from demircf.harness.windows import Blackout, LossWindow, Partition
@@ -149,20 +149,37 @@ class RunState:
     def send(self, src: str, out: list[Message]) -> None:
         """Put `src`'s messages on the air: copies that differ only by addressee are one
         frame."""
-        frames: dict[Message, list[tuple[str, Message]]] = {}
+        frames: dict[tuple[object, ...], list[tuple[str, Message]]] = {}
         for msg in out:
             self.messages[str(msg.type)] += 1
-            frames.setdefault(replace(msg, dst=""), []).append((msg.dst, msg))
+            frames.setdefault(_frame_key(msg), []).append((msg.dst, msg))
             self.log(
                 {"ev": "send", "src": src, "dst": msg.dst, "type": str(msg.type), "task": msg.task}
             )
-        for frame, copies in frames.items():
-            self.transmit(src, str(frame.type), copies)
+        for copies in frames.values():
+            self.transmit(src, str(copies[0][1].type), copies)
 
     def transmit(self, src: str, kind: str, copies: Sequence[tuple[str, Payload]]) -> None:
         """One frame of type `kind` on the air."""
         self.on_air[kind] += 1
         self.radio.transmit(src, copies)
+
+
+def _frame_key(msg: Message) -> tuple[object, ...]:
+    """What makes copies one frame: every field of the copy but its addressee (the
+    fields of `replace(msg, dst="")`, compared alike, without building that copy)."""
+    return (
+        msg.type,
+        msg.src,
+        msg.task,
+        msg.arg,
+        msg.cost,
+        msg.costs,
+        msg.sent_at,
+        msg.caps,
+        msg.info,
+        msg.revision,
+    )
 
 
 def build_world(scenario: Scenario, seed: int) -> World:

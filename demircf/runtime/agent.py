@@ -309,6 +309,8 @@ class RobotAgent:
         self.revisions: dict[int, int] = {}
         self.tasks: dict[int, TaskBelief] = {}
         self.index = TaskIndex()
+        self._hard: dict[int, Set[int]] = {}
+        self._failed: frozenset[str] | None = None
         self._hard_dependents: list[int] = []
         """The tasks with a hard predecessor, by id (`_give_up_dependents`)."""
         for task_id in mission.topological_order():
@@ -401,8 +403,11 @@ class RobotAgent:
 
     def deps_believed_achieved(self, task: int) -> bool:
         """Spec `DepsBelievedAchieved(r, t)`."""
-        hard = self.specs[task].predecessors(DepKind.HARD)
-        return all(self.tasks[h].state is TaskState.ACHIEVED for h in hard)
+        hard = self._hard.get(task)
+        if hard is None:  # the deplist of a task never changes (`_revise`, `update_task`)
+            hard = self._hard[task] = self.specs[task].predecessors(DepKind.HARD)
+        tasks = self.tasks
+        return all(tasks[h].state is TaskState.ACHIEVED for h in hard)
 
     def sole_candidate(self, task: int) -> bool:
         """Spec `SoleCandidate(r, t)`: every other capable robot is believed failed (§6.4)."""
@@ -440,8 +445,14 @@ class RobotAgent:
         return {other: belief.caps for other, belief in self.robots.items()}
 
     def failed(self) -> frozenset[str]:
-        """Robots believed failed (robot-model state `failed`, Table 4.5 row 1)."""
-        return frozenset(r for r, b in self.robots.items() if b.state is RobotState.FAILED)
+        """Robots believed failed (robot-model state `failed`, Table 4.5 row 1); kept
+        until a robot model steps to another state (`_robot_step`) or a robot is met."""
+        failed = self._failed
+        if failed is None:
+            failed = self._failed = frozenset(
+                r for r, b in self.robots.items() if b.state is RobotState.FAILED
+            )
+        return failed
 
     def current(self) -> int | None:
         """The task in an exclusive state (at most one, spec `OneExclusiveRole`), if any."""
@@ -972,6 +983,8 @@ class RobotAgent:
         belief = self.robots[other]
         before = belief.state
         belief.state = robot_fsm.step(before, event).state
+        if belief.state is not before:
+            self._failed = None
         if self._hooks:
             self._notify(RobotStepped(other, event, before, belief.state))
 
@@ -1083,6 +1096,7 @@ class RobotAgent:
         belief = self.robots.get(msg.src)
         if belief is None:
             belief = self.robots[msg.src] = RobotBelief(caps=msg.caps)
+            self._failed = None
         belief.heard = self.now
         if not is_geometry(msg):
             # A beacon or a task revision names a task but says nothing of work on it:

@@ -74,7 +74,9 @@ class _Open:
     """A line being built: the action is still running."""
 
     line: Line
-    costs: dict[str, dict[str, int]] = field(default_factory=dict)
+    costs: dict[str, Mapping[str, float]] = field(default_factory=dict)
+    """The costs each task's latest step or read saw, ranked (`cost_order`) only when
+    the line is kept: most receives are no-ops that `_finish` drops."""
 
 
 class TraceRecorder:
@@ -120,13 +122,15 @@ class TraceRecorder:
                 stack.append(_Open(line))
             case ActionEnded(bids=bids, coal=coal, synced=synced):
                 done = stack.pop()
-                done.line["costs"] = done.costs
+                done.line["costs"] = done.costs  # ranked once the line is kept
                 done.line["own"] = {
                     "bids": sorted(bids),
                     "coal": sorted(coal),
                     "synced": sorted(synced),
                 }
-                self.lines.extend(_finish(done.line))
+                for kept in _finish(done.line):
+                    kept["costs"] = {t: cost_order(c) for t, c in done.costs.items()}
+                    self.lines.append(kept)
             case TaskStepped() if stack:
                 top = stack[-1]
                 top.line["steps"].append(
@@ -139,7 +143,7 @@ class TraceRecorder:
                         "owner": transition.owner or NO_ROBOT,
                     }
                 )
-                top.costs[task_name(transition.task)] = cost_order(transition.costs)
+                top.costs[task_name(transition.task)] = transition.costs
             case RobotStepped() if stack:
                 stack[-1].line["heard"].append(
                     {
@@ -150,7 +154,7 @@ class TraceRecorder:
                     }
                 )
             case CostsRead(task=task, costs=costs) if stack:
-                stack[-1].costs[task_name(task)] = cost_order(costs)
+                stack[-1].costs[task_name(task)] = costs
             case CopySent(msg=msg) if stack and not is_geometry(msg):
                 stack[-1].line["sent"].append(copy_record(msg))
             case _:
