@@ -23,7 +23,7 @@ from __future__ import annotations
 import contextlib
 import math
 import random
-from collections.abc import Callable, Iterator, Sequence, Set
+from collections.abc import Callable, Iterable, Sequence, Set
 from dataclasses import dataclass, field
 
 from demircf.mission.model import (
@@ -81,6 +81,29 @@ robot cancel its own auction or execution of its task, e.g.
 ABANDON_PENALTY = 1e6
 """Added to the robot's own cost of a task it abandoned, during the back-off: its bids
 lose to any other robot's, so that another takes the task over (`abandon_task`)."""
+
+
+class _Bracket:
+    """The end of one spec action for the hooks (`RobotAgent._action`): `ActionEnded`
+    with the robot's sets as the action leaves them; none when the action raised, as
+    the generator it replaces did not."""
+
+    __slots__ = ("_agent", "_name")
+
+    def __init__(self, agent: RobotAgent, name: str) -> None:
+        self._agent, self._name = agent, name
+
+    def __enter__(self) -> None:
+        return None
+
+    def __exit__(self, kind: object, error: object, traceback: object) -> None:
+        if kind is None:
+            book = self._agent.book
+            self._agent._notify(ActionEnded(self._name, book.bids, book.coal, book.synced))
+
+
+_UNWATCHED = contextlib.nullcontext()
+"""The bracket of an action when no hook listens."""
 
 
 @dataclass(frozen=True)
@@ -321,7 +344,10 @@ class RobotAgent:
             if other.id != robot.id
         }
         self.book = Bookkeeping()
-        self.known_costs: dict[tuple[str, int], float] = {}
+        self.known_costs: dict[int, dict[str, float]] = {}
+        """Per task, the cost last heard of each other robot (spec `Cost`, as known)."""
+        self._unheard: dict[str, float] = {}
+        """Every robot known, at an infinite cost, in `robots` order (`_costs`)."""
         self.leader_costs: dict[int, float] = {}
         self.consumed = 0.0
         self.heard_about: dict[tuple[str, int], float] = {}
@@ -395,7 +421,8 @@ class RobotAgent:
         if robot == self.me:
             penalty = ABANDON_PENALTY if self.shunned.get(task, -math.inf) > self.now else 0.0
             return self._own_cost(self.specs[task]) + penalty
-        return self.known_costs.get((robot, task), math.inf)
+        heard = self.known_costs.get(task)
+        return math.inf if heard is None else heard.get(robot, math.inf)
 
     def costliest(self, robots: Set[str], task: int) -> str:
         """Spec `Costliest(S, t)`."""
@@ -639,8 +666,7 @@ class RobotAgent:
         except (MissionError, TypeError, ValueError, AttributeError) as error:
             self.counters.rejected.append(f"task {task}: {error}")  # malformed: as if lost
             return
-        for dst in sorted(set(self.robots) - {msg.src}):
-            self._emit(self._copy(MsgType.MY_LOCATION, dst, task))
+        self._send_each(MsgType.MY_LOCATION, sorted(set(self.robots) - {msg.src}), task)
 
     def _adopt(self, task: Task, revision: int) -> None:
         """Make `task` the agent's description of its id, checked on its mission copy."""
@@ -893,10 +919,12 @@ class RobotAgent:
         silence threshold, so that a robot wrongly believed failed, or one beyond a
         healed partition, still hears of this one without the radio feeding the dead."""
         failed = self.failed()
+        due = []
         for dst in sorted(self.robots):
             wait = max(period, self.timing.silence) if dst in failed else period
             if self.now - self._last_sent.get(dst, -math.inf) >= wait - 1e-9:
-                self._emit(self._copy(MsgType.MY_LOCATION, dst, about))
+                due.append(dst)
+        self._send_each(MsgType.MY_LOCATION, due, about)
 
     def _answer_achieved(self, msg: Message) -> None:
         """DemircfBrigade `Reply`: an ACHIEVED that told less than the robot now knows
@@ -929,8 +957,7 @@ class RobotAgent:
         if self._hooks:
             self._notify(CostsRead(task, self._costs(task)))
         arg = operators.arg_of(self, MsgType.LEADER_INFO, task, self.me)
-        for dst in sorted(set(self.robots) - self.book.coal):
-            self._emit(self._copy(MsgType.LEADER_INFO, dst, task, arg))
+        self._send_each(MsgType.LEADER_INFO, sorted(set(self.robots) - self.book.coal), task, arg)
 
     # ---- the transition hook (demircf.runtime.hooks) ----
 
@@ -943,22 +970,18 @@ class RobotAgent:
         for hook in self._hooks:
             hook(transition)
 
-    @contextlib.contextmanager
     def _action(
         self,
         name: str,
         task: int | None = None,
         other: str | None = None,
         msg: Message | None = None,
-    ) -> Iterator[None]:
+    ) -> contextlib.AbstractContextManager[None]:
         """Bracket one spec action (`ActionBegun` ... `ActionEnded`) for the hooks."""
         if not self._hooks:
-            yield
-            return
+            return _UNWATCHED
         self._notify(ActionBegun(name, self.me, self.now, task, other, msg))
-        yield
-        book = self.book
-        self._notify(ActionEnded(name, book.bids, book.coal, book.synced))
+        return _Bracket(self, name)
 
     def _notify_step(
         self, task: int, event: TaskEvent, belief: TaskBelief, result: TaskStep, owner: str | None
@@ -972,10 +995,18 @@ class RobotAgent:
     def _costs(self, task: int) -> dict[str, float]:
         """`cost(robot, task)` of this robot and every robot it knows, for the hooks: its
         own cost once, the others' as last heard (one dict lookup each, not a call)."""
-        known = self.known_costs
-        costs = {self.me: self.cost(self.me, task)}
-        for robot in self.robots:
-            costs[robot] = known.get((robot, task), math.inf)
+        robots = self.robots
+        if len(self._unheard) != len(robots):  # robots are only ever added
+            self._unheard = dict.fromkeys(robots, math.inf)
+        own = self.cost(self.me, task)
+        costs = {self.me: own}
+        costs.update(self._unheard)
+        heard = self.known_costs.get(task)
+        if heard:
+            costs.update(heard)
+            costs[self.me] = own
+            if len(costs) != len(robots) + 1:  # costs heard of robots not met yet
+                costs = {robot: costs[robot] for robot in (self.me, *robots)}
         return costs
 
     def _robot_step(self, other: str, event: RobotEvent) -> None:
@@ -1009,8 +1040,8 @@ class RobotAgent:
         new_owner = operators.new_owner(self, result.owner, task, sender, msg)
         for emit in result.emit:
             arg = operators.arg_of(self, emit.msg_type, task, new_owner)
-            for dst in operators.recipients_of(self, emit.to, event, task, sender):
-                self._emit(self._copy(emit.msg_type, dst, task, arg))
+            dsts = operators.recipients_of(self, emit.to, event, task, sender)
+            self._send_each(emit.msg_type, dsts, task, arg)
         if TaskEffect.OPEN_AUCTION in result.do:
             self._auction_opened[task] = self.now
             self.announced[task] = self.cost(self.me, task)
@@ -1103,10 +1134,13 @@ class RobotAgent:
             # it must not keep a coalition partner that left looking busy (§4.7).
             self.heard_about[msg.src, msg.task] = self.now
         self._robot_step(msg.src, MSG_ROBOT_EVENT.get(msg.type, RobotEvent.HEARD_OTHER))
-        self.known_costs[msg.src, msg.task] = msg.cost
+        heard = self.known_costs.get(msg.task)
+        if heard is None:
+            heard = self.known_costs[msg.task] = {}
+        heard[msg.src] = msg.cost
         for robot, value in msg.costs:
             if robot != self.me:
-                self.known_costs[robot, msg.task] = value
+                heard[robot] = value
         if msg.type is MsgType.LEADER_INFO:
             # §4.7: the leader announces its coalition's maximum member cost.
             holder = msg.holder()
@@ -1116,6 +1150,19 @@ class RobotAgent:
                 self.leader_costs[msg.task] = msg.arg_cost(holder)
 
     # ---- output ----
+
+    def _send_each(
+        self,
+        msg_type: MsgType,
+        dsts: Iterable[str],
+        task: int,
+        arg: frozenset[str] = frozenset(),
+    ) -> None:
+        """One copy to each of `dsts`, in order, each made by `_copy`: a cost may do
+        work (the insertion rule's planner advances its plan at each call), so each
+        copy reads its costs itself."""
+        for dst in dsts:
+            self._emit(self._copy(msg_type, dst, task, arg))
 
     def _copy(
         self, msg_type: MsgType, dst: str, task: int, arg: frozenset[str] = frozenset()
@@ -1139,8 +1186,7 @@ class RobotAgent:
     def _broadcast(self, msg_type: MsgType, task: int, skip: Set[str] = frozenset()) -> None:
         """One copy to every robot known but those in `skip`."""
         arg = operators.arg_of(self, msg_type, task, self.tasks[task].owner)
-        for dst in sorted(set(self.robots) - set(skip)):
-            self._emit(self._copy(msg_type, dst, task, arg))
+        self._send_each(msg_type, sorted(set(self.robots) - set(skip)), task, arg)
 
     def _flush(self) -> list[Message]:
         out, self._out = self._out, []

@@ -65,8 +65,8 @@ def _key(copy: Mapping[str, Any]) -> str:
 def cost_order(costs: Mapping[str, float]) -> dict[str, int]:
     """Ranks 1, 2, ... of the robots by (cost, id): distinct naturals that decide every
     comparison the guards make as the runtime does (`demircf.runtime.guards.cheaper`)."""
-    ranked = sorted(costs, key=lambda robot: (costs[robot], robot))
-    return {robot: rank for rank, robot in enumerate(ranked, 1)}
+    ranked = sorted(zip(costs.values(), costs, strict=True))  # by (cost, id), in C
+    return {robot: rank for rank, (_, robot) in enumerate(ranked, 1)}
 
 
 @dataclass
@@ -109,33 +109,17 @@ class TraceRecorder:
         )
 
     def _on(self, robot: str, stack: list[_Open], transition: Transition) -> None:
-        match transition:
-            case ActionBegun(name=name, now=now, task=task, other=other, msg=msg):
-                line: Line = {"t": round(now, 6), "robot": robot, "action": name}
-                if task is not None:
-                    line["task"] = task_name(task)
-                if other is not None:
-                    line["other"] = other
-                if msg is not None:
-                    line["msg"] = copy_record(msg)
-                line.update(steps=[], heard=[], sent=[])
-                stack.append(_Open(line))
-            case ActionEnded(bids=bids, coal=coal, synced=synced):
-                done = stack.pop()
-                done.line["costs"] = done.costs  # ranked once the line is kept
-                done.line["own"] = {
-                    "bids": sorted(bids),
-                    "coal": sorted(coal),
-                    "synced": sorted(synced),
-                }
-                for kept in _finish(done.line):
-                    kept["costs"] = {t: cost_order(c) for t, c in done.costs.items()}
-                    self.lines.append(kept)
-            case TaskStepped() if stack:
+        # By type, most frequent first: this runs for every copy every agent sends.
+        if isinstance(transition, CopySent):
+            if stack and not is_geometry(transition.msg):
+                stack[-1].line["sent"].append(copy_record(transition.msg))
+        elif isinstance(transition, TaskStepped):
+            if stack:
                 top = stack[-1]
+                name = task_name(transition.task)
                 top.line["steps"].append(
                     {
-                        "task": task_name(transition.task),
+                        "task": name,
                         "on": str(transition.event),
                         "from": str(transition.before),
                         "guard": transition.guard or NO_ROW,
@@ -143,8 +127,30 @@ class TraceRecorder:
                         "owner": transition.owner or NO_ROBOT,
                     }
                 )
-                top.costs[task_name(transition.task)] = transition.costs
-            case RobotStepped() if stack:
+                top.costs[name] = transition.costs
+        elif isinstance(transition, ActionBegun):
+            line: Line = {"t": round(transition.now, 6), "robot": robot, "action": transition.name}
+            if transition.task is not None:
+                line["task"] = task_name(transition.task)
+            if transition.other is not None:
+                line["other"] = transition.other
+            if transition.msg is not None:
+                line["msg"] = copy_record(transition.msg)
+            line.update(steps=[], heard=[], sent=[])
+            stack.append(_Open(line))
+        elif isinstance(transition, ActionEnded):
+            done = stack.pop()
+            for kept in _finish(done.line):
+                # Ranked and sorted only for a line kept: most receives are no-ops.
+                kept["costs"] = {t: cost_order(c) for t, c in done.costs.items()}
+                kept["own"] = {
+                    "bids": sorted(transition.bids),
+                    "coal": sorted(transition.coal),
+                    "synced": sorted(transition.synced),
+                }
+                self.lines.append(kept)
+        elif isinstance(transition, RobotStepped):
+            if stack:
                 stack[-1].line["heard"].append(
                     {
                         "about": transition.about,
@@ -153,12 +159,8 @@ class TraceRecorder:
                         "to": str(transition.after),
                     }
                 )
-            case CostsRead(task=task, costs=costs) if stack:
-                stack[-1].costs[task_name(task)] = costs
-            case CopySent(msg=msg) if stack and not is_geometry(msg):
-                stack[-1].line["sent"].append(copy_record(msg))
-            case _:
-                pass
+        elif isinstance(transition, CostsRead) and stack:
+            stack[-1].costs[task_name(transition.task)] = transition.costs
 
 
 _KEYED = frozenset((str(r.from_), str(r.on)) for r in TASK_TRANSITIONS)
