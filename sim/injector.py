@@ -140,6 +140,7 @@ class FaultInjector:
         state.world.robot_crash(robot)
         state.radio.detach(robot)
         state.alive.discard(robot)
+        state.positions_stale()
         state.recorder.crash(robot, state.now)
         job = state.jobs.pop(robot, None)
         executing = job.task if job and job.outcome is ControlOutcome.RUNNING else None

@@ -65,6 +65,9 @@ class RunState:
         )
         self.agents: dict[str, RobotAgent] = {}
         self.alive: set[str] = set()
+        self._where: dict[str, tuple[float, float]] | None = None
+        """The live robots' positions read this tick; None once a robot moved, joined or
+        crashed (`positions_stale`)."""
         self.jobs: dict[str, Job] = {}
         self.meetings: dict[str, Job] = {}
         self.truth: set[int] = set()
@@ -141,6 +144,10 @@ class RunState:
                         group[other] = index
                         frontier.append(other)
         return group
+
+    def positions_stale(self) -> None:
+        """Forget the positions read this tick: the robots moved, or one joined or crashed."""
+        self._where = None
 
     def log(self, record: Record) -> None:
         """Add `record` to the run's events, stamped with the time."""

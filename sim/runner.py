@@ -83,7 +83,6 @@ class Run(RunState):
         self.injector = FaultInjector(self, self._join)
         self.observer: Callable[[Run], None] | None = None
         self.unknown: dict[str, set[str]] = {}
-        self._where: dict[str, tuple[float, float]] | None = None
         self._view: Mapping[str, tuple[float, float]] = MappingProxyType({})
         late = scenario.late()
         for robot in scenario.mission.robots:
@@ -143,6 +142,7 @@ class Run(RunState):
         """Count `robot`'s agent (or its stand-in) among the live ones, with its radio."""
         self.agents[robot.id] = agent
         self.alive.add(robot.id)
+        self.positions_stale()
         self.radio.attach(robot.id)
         self.pending[robot.id] = []
         self.heard[robot.id] = set(known)
@@ -162,7 +162,7 @@ class Run(RunState):
         one keeps that tick's positions, as a copy would, without copying 50 entries at
         every cost call."""
         where = self._where
-        if where is None or where.keys() != self.alive:
+        if where is None or len(where) != len(self.alive):
             self._where = {robot: self.world.position(robot) for robot in self.alive}
             self._view = MappingProxyType(self._where)
         return self._view
@@ -182,7 +182,7 @@ class Run(RunState):
             self.injector.apply_due()
             self.injector.threats()
             self.radio.advance(self.now)
-            self._where = None
+            self.positions_stale()
             self._agents()
             self.injector.crash_finished()
             if self.observer is not None:

@@ -182,6 +182,8 @@ class TaskIndex:
 
     def ordered(self, tasks: Set[int]) -> list[int]:
         """`tasks` in the order the agent learnt them."""
+        if len(tasks) < 2:
+            return list(tasks)
         return sorted(tasks, key=self.rank.__getitem__)
 
     def where(self, states: Set[TaskState]) -> list[int]:
@@ -347,6 +349,8 @@ class RobotAgent:
         self.known_costs: dict[int, dict[str, float]] = {}
         """Per task, the cost last heard of each other robot (spec `Cost`, as known)."""
         self._unheard: dict[str, float] = {}
+        self._robot_order: list[str] = []
+        """The robots known, by id (`_check_silence`)."""
         """Every robot known, at an infinite cost, in `robots` order (`_costs`)."""
         self.leader_costs: dict[int, float] = {}
         self.consumed = 0.0
@@ -705,10 +709,15 @@ class RobotAgent:
         """Table 4.5 row 1 (spec `RobotSuspectRobot`, `FailureEvent`): a robot silent
         past the threshold is believed failed.  A partner that is alive but no longer
         works on the coalition's task is §4.7's business, the CoalitionTimeout's."""
-        for other, belief in sorted(self.robots.items()):
+        robots = self.robots
+        if len(self._robot_order) != len(robots):  # robots are only ever added
+            self._robot_order = sorted(robots)
+        silence = self.timing.silence
+        for other in self._robot_order:
+            belief = robots[other]
             if belief.state is RobotState.FAILED:
                 continue
-            if self.now - belief.heard > self.timing.silence:
+            if self.now - belief.heard > silence:
                 self.suspect(other)
 
     def suspect(self, other: str) -> None:
