@@ -9,14 +9,21 @@ controllers and the physics. Reported per team size, each in a fresh process:
 * simulated seconds per wall second and per CPU second of the process, over the run (to
   completion or `--sim-seconds`; on a shared machine the CPU figure is the one to read);
 * copies sent per achieved task;
-* decision time: the wall time of each agent's step (`RobotAgent.tick`: perception,
+* decision time: the CPU time of each agent's step (`RobotAgent.tick`: perception,
   timers, selection, planning) and of each anytime-plan slice between decisions
   (`RoughPlanner.think`), median and 99th percentile in milliseconds;
 * peak memory (the process's maximum resident set);
+* where the CPU time goes, timed around each part (`PARTS`): the agents handling copies
+  (`RobotAgent.receive`), their ticks, the planners' slices between decisions, the
+  radio, the controllers and the physics, and the runner's own work (the rest);
+* what the copies alone bound it to: the copies the agents handle per simulated second
+  times the mean CPU time to handle one is the CPU time a simulated second needs even
+  if nothing else took any (`copy_bound`, simulated seconds per CPU second);
 * with `--profile`, the functions that take the most time, by cProfile.
 
     python bench/system_speed.py [--robots 10 25 50] [--bid insertion] [--sim-seconds S]
-                                 [--seed S] [--profile N] [--json FILE]
+                                 [--seed S] [--profile N] [--json FILE] [--markdown FILE]
+    python bench/system_speed.py --replay FILE [--markdown FILE]
 """
 
 from __future__ import annotations
@@ -33,7 +40,7 @@ import statistics
 import sys
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import asdict, dataclass, replace
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -43,7 +50,10 @@ from bench.options import positive_int
 from demircf.mission.model import BidRule
 from demircf.runtime.agent import RobotAgent
 from demircf.runtime.rough import RoughPlanner
+from sim import runner as sim_runner
+from sim.radio import Radio
 from sim.runner import Run
+from sim.world import World
 
 ROBOTS = (10, 25, 50)
 TARGETS_PER_ROBOT = 5
@@ -72,6 +82,15 @@ class SystemSpeed:
     think_median_ms: float
     think_p99_ms: float
     peak_rss_mb: float
+    handled: int = 0
+    """Copies the agents handled (`RobotAgent.receive` calls)."""
+    handled_per_sim_s: float = 0.0
+    receive_mean_us: float = 0.0
+    copy_bound: float = 0.0
+    """Simulated seconds per wall second the copies alone allow: 1 / (copies handled
+    per simulated second x mean wall time to handle one)."""
+    shares: dict[str, float] = field(default_factory=dict)
+    """Share of the run's wall time per part (`PARTS`, then "runner" for the rest)."""
     profile: str = ""
 
 
@@ -83,24 +102,54 @@ def _percentile(values: Sequence[float], q: float) -> float:
 
 
 def _timed(record: list[float], method: Callable[..., Any]) -> Callable[..., Any]:
+    """`method`, appending the CPU time of each call to `record` (on a shared machine
+    the wall time of a call counts the other processes' turns too)."""
+    clock = time.process_time
+
     def wrapper(*args: Any, **kwargs: Any) -> Any:
-        started = time.perf_counter()
+        started = clock()
         try:
             return method(*args, **kwargs)
         finally:
-            record.append(time.perf_counter() - started)
+            record.append(clock() - started)
 
     return wrapper
+
+
+PARTS = ("receive", "tick", "think", "radio", "controllers", "physics")
+"""The parts of a run timed apart, in the order of the shares."""
+
+
+def _instrument() -> dict[str, list[float]]:
+    """Wrap the parts of `PARTS` with timers (in this process only: each team size runs
+    in a fresh one). The controllers' time is `step_controllers` less the physics."""
+    times: dict[str, list[float]] = {part: [] for part in PARTS}
+    times["steps"] = []
+    RobotAgent.receive = _timed(times["receive"], RobotAgent.receive)  # type: ignore[method-assign]
+    RobotAgent.tick = _timed(times["tick"], RobotAgent.tick)  # type: ignore[method-assign]
+    RoughPlanner.think = _timed(times["think"], RoughPlanner.think)  # type: ignore[method-assign]
+    for name in ("transmit", "advance", "take_inbox"):
+        setattr(Radio, name, _timed(times["radio"], getattr(Radio, name)))
+    World.step = _timed(times["physics"], World.step)  # type: ignore[method-assign]
+    sim_runner.step_controllers = _timed(times["steps"], sim_runner.step_controllers)
+    return times
+
+
+def _shares(times: dict[str, list[float]], cpu: float) -> dict[str, float]:
+    """Each part's share of the run's `cpu` time; the controllers without the physics
+    they step; the runner's own work is the rest."""
+    spent = {part: sum(times[part]) for part in PARTS}
+    spent["controllers"] = sum(times["steps"]) - spent["physics"]
+    spent["runner"] = cpu - sum(spent.values())
+    return {part: round(value / cpu, 4) if cpu > 0 else 0.0 for part, value in spent.items()}
 
 
 def measure(robots: int, bid: str, sim_seconds: float, seed: int, profile: int) -> SystemSpeed:
     """Run one team in this process and measure it."""
     instance = generate(robots, TARGETS_PER_ROBOT * robots, 0, seed)
     world = replace(scenario(instance, BidRule(bid)), time_limit=sim_seconds)
-    decisions: list[float] = []
-    thinks: list[float] = []
-    RobotAgent.tick = _timed(decisions, RobotAgent.tick)  # type: ignore[method-assign]
-    RoughPlanner.think = _timed(thinks, RoughPlanner.think)  # type: ignore[method-assign]
+    times = _instrument()
+    decisions, thinks, receives = times["tick"], times["think"], times["receive"]
     run = Run(world, seed)
     profiler = cProfile.Profile() if profile else None
     started, cpu_started = time.perf_counter(), time.process_time()
@@ -120,6 +169,9 @@ def measure(robots: int, bid: str, sim_seconds: float, seed: int, profile: int) 
     achieved = int(summary["tasks_achieved"])
     copies = int(summary["copies"]["sent"])
     sim = float(summary["sim_time_s"])
+    handled = len(receives)
+    receive_mean = statistics.fmean(receives) if receives else 0.0
+    per_sim_s = handled / sim if sim > 0 else 0.0
     return SystemSpeed(
         robots=robots,
         targets=instance.targets,
@@ -138,6 +190,11 @@ def measure(robots: int, bid: str, sim_seconds: float, seed: int, profile: int) 
         think_median_ms=1000 * statistics.median(thinks) if thinks else 0.0,
         think_p99_ms=1000 * _percentile(thinks, 0.99),
         peak_rss_mb=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
+        handled=handled,
+        handled_per_sim_s=per_sim_s,
+        receive_mean_us=1e6 * receive_mean,
+        copy_bound=1.0 / (per_sim_s * receive_mean) if per_sim_s * receive_mean > 0 else 0.0,
+        shares=_shares(times, cpu),
         profile=text,
     )
 
@@ -151,8 +208,9 @@ def render(rows: Sequence[SystemSpeed]) -> str:
     lines = [
         "| robots | targets | bid | completed | achieved | sim s | wall s | CPU s "
         "| sim s per wall s | sim s per CPU s "
-        "| copies per task | decision median / p99 ms | plan slice median / p99 ms | peak MB |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "| copies per task | decision median / p99 ms | plan slice median / p99 ms | peak MB "
+        "| copies handled per sim s | µs per copy | copies' bound, sim s per CPU s |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         lines.append(
@@ -160,9 +218,53 @@ def render(rows: Sequence[SystemSpeed]) -> str:
             f"| {r.sim_s:.0f} | {r.wall_s:.1f} | {r.cpu_s:.1f} | {r.speedup:.1f} "
             f"| {r.cpu_speedup:.1f} | {r.copies_per_task:.1f} "
             f"| {r.decision_median_ms:.2f} / {r.decision_p99_ms:.1f} "
-            f"| {r.think_median_ms:.2f} / {r.think_p99_ms:.1f} | {r.peak_rss_mb:.0f} |"
+            f"| {r.think_median_ms:.2f} / {r.think_p99_ms:.1f} | {r.peak_rss_mb:.0f} "
+            f"| {r.handled_per_sim_s:.0f} | {r.receive_mean_us:.0f} | {r.copy_bound:.1f} |"
         )
     return "\n".join(lines)
+
+
+def render_shares(rows: Sequence[SystemSpeed]) -> str:
+    """Where each run's CPU time went, in per cent, part by part (`PARTS`, the rest)."""
+    parts = [*PARTS, "runner"]
+    lines = [
+        "| robots | bid | " + " | ".join(parts) + " |",
+        "|---|---|" + "---|" * len(parts),
+    ]
+    for r in rows:
+        cells = " | ".join(f"{100 * r.shares.get(part, 0.0):.0f}" for part in parts)
+        lines.append(f"| {r.robots} | {r.bid} | {cells} |")
+    return "\n".join(lines)
+
+
+def page(rows: Sequence[SystemSpeed]) -> str:
+    """The markdown page of `--markdown`: both tables, from the rows alone."""
+    return (
+        "# Whole-system speed\n\n"
+        "Written by `bench/system_speed.py` (again from its JSON: `--replay FILE "
+        "--markdown FILE`).\n\n"
+        f"{render(rows)}\n\nShare of each run's CPU time, per cent:\n\n"
+        f"{render_shares(rows)}\n"
+    )
+
+
+def _load(path: Path) -> list[SystemSpeed]:
+    """The rows a `--json` file holds; ValueError names what is wrong with it."""
+    try:
+        data = json.loads(path.read_text())
+    except OSError as error:
+        raise ValueError(f"{path}: {error.strerror or error}") from None
+    except json.JSONDecodeError as error:
+        raise ValueError(f"{path}:{error.lineno}: not JSON: {error.msg}") from None
+    if not isinstance(data, list):
+        raise ValueError(f"{path}: expected a list of rows")
+    rows = []
+    for number, item in enumerate(data):
+        try:
+            rows.append(SystemSpeed(**item))
+        except TypeError as error:
+            raise ValueError(f"{path}: row {number}: {error}") from None
+    return rows
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -195,6 +297,15 @@ def build_parser() -> argparse.ArgumentParser:
         help="print the N functions with the most own time of each run (cProfile)",
     )
     parser.add_argument("--json", type=Path, metavar="FILE", help="also write the rows as JSON")
+    parser.add_argument(
+        "--markdown", type=Path, metavar="FILE", help="also write both tables as a page"
+    )
+    parser.add_argument(
+        "--replay",
+        type=Path,
+        metavar="FILE",
+        help="run nothing: print (and with --markdown write) the tables of a --json file",
+    )
     return parser
 
 
@@ -204,6 +315,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.sim_seconds <= 0 or args.profile < 0:
         print("bench/system_speed.py: --sim-seconds must be > 0, --profile >= 0", file=sys.stderr)
         return 2
+    if args.replay is not None:
+        try:
+            rows = _load(args.replay)
+        except ValueError as error:
+            print(f"bench/system_speed.py: {error}", file=sys.stderr)
+            return 2
+        print(render(rows) + "\n\n" + render_shares(rows))
+        if args.markdown:
+            args.markdown.write_text(page(rows))
+        return 0
     context = multiprocessing.get_context("spawn")
     rows: list[SystemSpeed] = []
     for robots in args.robots:
@@ -215,9 +336,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         if row.profile:
             print(row.profile, flush=True)
     print(f"\n{platform.processor() or platform.machine()}, Python {platform.python_version()}")
-    print(render(rows))
+    print(render(rows) + "\n\n" + render_shares(rows))
     if args.json:
         args.json.write_text(json.dumps([asdict(r) for r in rows], indent=1) + "\n")
+    if args.markdown:
+        args.markdown.write_text(page(rows))
     return 0
 
 
