@@ -125,13 +125,14 @@ def _blockers(state: RunState) -> list[str]:
 def _unsettled(state: RunState) -> list[dict[str, Any]]:
     """Each live robot's belief about each task it does not believe settled."""
     rows = []
+    alive = sorted(state.alive)
     for task in sorted(state.released):
         if state.survey is not None and state.specs[task].type == REGION_TYPE:
             uuvs = state.alive & set(state.survey.uuvs)
             if all(task not in state.agents[r].tasks for r in uuvs):
                 continue  # a region no live UUV knows is no task of the team's
-        settled = [r for r in sorted(state.alive) if state.believes_settled(r, task)]
-        for robot in sorted(state.alive):
+        settled = [r for r in alive if state.believes_settled(r, task)]
+        for robot in alive:
             if robot in settled:
                 continue
             row = _belief(state, robot, task)

@@ -216,8 +216,9 @@ class Radio(Generic[M]):
             return "partition"
         if any(cut.cuts(src, dst, now) for cut in self.blackouts):
             return "blackout"
-        if math.dist(self._position(src), self._position(dst)) > self.config.range_m:
-            return "range"
+        reach = self.config.range_m
+        if reach != math.inf and math.dist(self._position(src), self._position(dst)) > reach:
+            return "range"  # no position read for a radio of unlimited range
         return ""
 
     def hears(self, a: str, b: str) -> bool:
