@@ -89,6 +89,9 @@ class SystemSpeed:
     copy_bound: float = 0.0
     """Simulated seconds per wall second the copies alone allow: 1 / (copies handled
     per simulated second x mean wall time to handle one)."""
+    sim_limit: float = 0.0
+    """The `--sim-seconds` the run had."""
+    seed: int = 0
     shares: dict[str, float] = field(default_factory=dict)
     """Share of the run's wall time per part (`PARTS`, then "runner" for the rest)."""
     profile: str = ""
@@ -194,6 +197,8 @@ def measure(robots: int, bid: str, sim_seconds: float, seed: int, profile: int) 
         handled_per_sim_s=per_sim_s,
         receive_mean_us=1e6 * receive_mean,
         copy_bound=1.0 / (per_sim_s * receive_mean) if per_sim_s * receive_mean > 0 else 0.0,
+        sim_limit=sim_seconds,
+        seed=seed,
         shares=_shares(times, cpu),
         profile=text,
     )
@@ -237,12 +242,33 @@ def render_shares(rows: Sequence[SystemSpeed]) -> str:
     return "\n".join(lines)
 
 
-def page(rows: Sequence[SystemSpeed]) -> str:
-    """The markdown page of `--markdown`: both tables, from the rows alone."""
+PAGE = "system_speed.md"
+"""The page `--render-to DIR` writes."""
+
+
+def command(rows: Sequence[SystemSpeed], json_file: str) -> str:
+    """The command that measures `rows` again and stores them in `json_file`."""
+    first = rows[0] if rows else None
+    bid = first.bid if first else BidRule.INSERTION.value
+    limit = max((r.sim_limit for r in rows), default=600.0)
+    seed = first.seed if first else 0
+    robots = " ".join(str(r.robots) for r in rows)
     return (
-        "# Whole-system speed\n\n"
-        "Written by `bench/system_speed.py` (again from its JSON: `--replay FILE "
-        "--markdown FILE`).\n\n"
+        f"python bench/system_speed.py --bid {bid} --robots {robots} --sim-seconds {limit:g} "
+        f"--seed {seed} --json {json_file} --render-to {Path(json_file).parent}"
+    )
+
+
+def page(rows: Sequence[SystemSpeed], json_file: str = "docs/results/system_speed.json") -> str:
+    """The markdown page of `--markdown` and `--render-to`: both tables, from the rows
+    alone (`--replay FILE` writes it again byte for byte)."""
+    return (
+        "# Whole-system speed: teams of 10, 25 and 50\n\n"
+        f"Reproduce with `{command(rows, json_file)}`\n\n"
+        "MTRP missions of R robots and 5R targets through agents, radio and Box2D "
+        '(README, "Whole-system speed"). CPU figures are of the run\'s process; '
+        '"copies\' bound" is 1 / (copies handled per simulated second x mean CPU time '
+        "to handle one).\n\n"
         f"{render(rows)}\n\nShare of each run's CPU time, per cent:\n\n"
         f"{render_shares(rows)}\n"
     )
@@ -301,6 +327,12 @@ def build_parser() -> argparse.ArgumentParser:
         "--markdown", type=Path, metavar="FILE", help="also write both tables as a page"
     )
     parser.add_argument(
+        "--render-to",
+        type=Path,
+        metavar="DIR",
+        help=f"also write the page as DIR/{PAGE}",
+    )
+    parser.add_argument(
         "--replay",
         type=Path,
         metavar="FILE",
@@ -322,8 +354,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             print(f"bench/system_speed.py: {error}", file=sys.stderr)
             return 2
         print(render(rows) + "\n\n" + render_shares(rows))
-        if args.markdown:
-            args.markdown.write_text(page(rows))
+        _write_pages(args, rows, str(args.json or args.replay))  # --json: the file named
         return 0
     context = multiprocessing.get_context("spawn")
     rows: list[SystemSpeed] = []
@@ -339,9 +370,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     print(render(rows) + "\n\n" + render_shares(rows))
     if args.json:
         args.json.write_text(json.dumps([asdict(r) for r in rows], indent=1) + "\n")
-    if args.markdown:
-        args.markdown.write_text(page(rows))
+    _write_pages(args, rows, str(args.json or "docs/results/system_speed.json"))
     return 0
+
+
+def _write_pages(args: argparse.Namespace, rows: Sequence[SystemSpeed], json_file: str) -> None:
+    """The page, to `--markdown` and into `--render-to`."""
+    text = page(rows, json_file)
+    if args.markdown:
+        args.markdown.write_text(text)
+    if args.render_to:
+        args.render_to.mkdir(parents=True, exist_ok=True)
+        (args.render_to / PAGE).write_text(text)
 
 
 if __name__ == "__main__":
