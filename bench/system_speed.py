@@ -349,12 +349,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     if args.replay is not None:
         try:
-            rows = _load(args.replay)
+            stored = _load(args.replay)
         except ValueError as error:
             print(f"bench/system_speed.py: {error}", file=sys.stderr)
             return 2
-        print(render(rows) + "\n\n" + render_shares(rows))
-        _write_pages(args, rows, str(args.json or args.replay))  # --json: the file named
+        print(render(stored) + "\n\n" + render_shares(stored))
+        _write_pages(args, stored, str(args.json or args.replay))  # --json: the file named
         return 0
     context = multiprocessing.get_context("spawn")
     rows: list[SystemSpeed] = []
