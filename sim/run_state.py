@@ -11,7 +11,7 @@ from __future__ import annotations
 import random
 from collections import Counter
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import Any
 
 from demircf.harness.windows import Blackout, LossWindow, Partition
@@ -65,6 +65,9 @@ class RunState:
         )
         self.agents: dict[str, RobotAgent] = {}
         self.alive: set[str] = set()
+        self._where: dict[str, tuple[float, float]] | None = None
+        """The live robots' positions read this tick; None once a robot moved, joined or
+        crashed (`positions_stale`)."""
         self.jobs: dict[str, Job] = {}
         self.meetings: dict[str, Job] = {}
         self.truth: set[int] = set()
@@ -142,6 +145,10 @@ class RunState:
                         frontier.append(other)
         return group
 
+    def positions_stale(self) -> None:
+        """Forget the positions read this tick: the robots moved, or one joined or crashed."""
+        self._where = None
+
     def log(self, record: Record) -> None:
         """Add `record` to the run's events, stamped with the time."""
         self.trace.append({"t": self.now, **record})
@@ -149,20 +156,37 @@ class RunState:
     def send(self, src: str, out: list[Message]) -> None:
         """Put `src`'s messages on the air: copies that differ only by addressee are one
         frame."""
-        frames: dict[Message, list[tuple[str, Message]]] = {}
+        frames: dict[tuple[object, ...], list[tuple[str, Message]]] = {}
         for msg in out:
             self.messages[str(msg.type)] += 1
-            frames.setdefault(replace(msg, dst=""), []).append((msg.dst, msg))
+            frames.setdefault(_frame_key(msg), []).append((msg.dst, msg))
             self.log(
                 {"ev": "send", "src": src, "dst": msg.dst, "type": str(msg.type), "task": msg.task}
             )
-        for frame, copies in frames.items():
-            self.transmit(src, str(frame.type), copies)
+        for copies in frames.values():
+            self.transmit(src, str(copies[0][1].type), copies)
 
     def transmit(self, src: str, kind: str, copies: Sequence[tuple[str, Payload]]) -> None:
         """One frame of type `kind` on the air."""
         self.on_air[kind] += 1
         self.radio.transmit(src, copies)
+
+
+def _frame_key(msg: Message) -> tuple[object, ...]:
+    """What makes copies one frame: every field of the copy but its addressee (the
+    fields of `replace(msg, dst="")`, compared alike, without building that copy)."""
+    return (
+        msg.type,
+        msg.src,
+        msg.task,
+        msg.arg,
+        msg.cost,
+        msg.costs,
+        msg.sent_at,
+        msg.caps,
+        msg.info,
+        msg.revision,
+    )
 
 
 def build_world(scenario: Scenario, seed: int) -> World:

@@ -17,7 +17,7 @@ from pathlib import Path
 import pytest
 
 from bench import complex as chapter7
-from bench import mcm_loss, mtrp, mtrp_complete, user_missions
+from bench import mcm_loss, mtrp, mtrp_complete, system_speed, user_missions
 
 ROOT = Path(__file__).resolve().parent.parent
 RESULTS = ROOT / "docs" / "results"
@@ -38,6 +38,7 @@ BENCHES: dict[str, Bench] = {
     "mcm_loss": mcm_loss.main,
     "mtrp_complete": mtrp_complete.main,
     "complex": chapter7.main,
+    "system_speed": system_speed.main,
 }
 
 

@@ -23,7 +23,7 @@ from __future__ import annotations
 import contextlib
 import math
 import random
-from collections.abc import Callable, Iterator, Sequence, Set
+from collections.abc import Callable, Iterable, Sequence, Set
 from dataclasses import dataclass, field
 
 from demircf.mission.model import (
@@ -83,6 +83,29 @@ ABANDON_PENALTY = 1e6
 lose to any other robot's, so that another takes the task over (`abandon_task`)."""
 
 
+class _Bracket:
+    """The end of one spec action for the hooks (`RobotAgent._action`): `ActionEnded`
+    with the robot's sets as the action leaves them; none when the action raised, as
+    the generator it replaces did not."""
+
+    __slots__ = ("_agent", "_name")
+
+    def __init__(self, agent: RobotAgent, name: str) -> None:
+        self._agent, self._name = agent, name
+
+    def __enter__(self) -> None:
+        return None
+
+    def __exit__(self, kind: object, error: object, traceback: object) -> None:
+        if kind is None:
+            book = self._agent.book
+            self._agent._notify(ActionEnded(self._name, book.bids, book.coal, book.synced))
+
+
+_UNWATCHED = contextlib.nullcontext()
+"""The bracket of an action when no hook listens."""
+
+
 @dataclass(frozen=True)
 class Timing:
     """Timer lengths and periods, in the units of `now` (Table 4.5, §4.6.1, §4.8.2).
@@ -136,16 +159,113 @@ class Perception:
     new_tasks: tuple[Task, ...] = ()
 
 
-@dataclass
-class TaskBelief:
-    """The robot's task model of one task: FSM state, believed holder, armed timer."""
+class TaskIndex:
+    """The tasks of one agent by task-model state and by armed timer, kept as the
+    beliefs change, so that a tick reads the few tasks a rule can apply to instead of
+    scanning every task (bench/system_speed.py: with 250 targets the scans of every
+    task at every tick were a third of an agent's time). Read in the order the agent
+    learnt the tasks, the order of `RobotAgent.tasks`, so that the rules step tasks in
+    the order a scan would."""
 
-    state: TaskState = INITIAL_TASK_STATE
-    owner: str | None = None
-    timer: TaskTimer | None = None
-    expires: float = math.inf
-    agreed: frozenset[str] = frozenset()
-    """Robots known to believe the task achieved, itself included (DemircfBrigade)."""
+    def __init__(self) -> None:
+        self.by_state: dict[TaskState, set[int]] = {state: set() for state in TaskState}
+        self.timed: set[int] = set()
+        self.rank: dict[int, int] = {}
+
+    def add(self, task: int, belief: TaskBelief) -> None:
+        """Index `belief`, the model of `task`, from now on."""
+        self.rank.setdefault(task, len(self.rank))
+        belief._index, belief._task = self, task
+        self.by_state[belief.state].add(task)
+        if belief.timer is not None:
+            self.timed.add(task)
+
+    def ordered(self, tasks: Set[int]) -> list[int]:
+        """`tasks` in the order the agent learnt them."""
+        if len(tasks) < 2:
+            return list(tasks)
+        return sorted(tasks, key=self.rank.__getitem__)
+
+    def where(self, states: Set[TaskState]) -> list[int]:
+        """The tasks in any of `states`, in the order the agent learnt them."""
+        found: set[int] = set()
+        for state in states:
+            found |= self.by_state[state]
+        return self.ordered(found)
+
+    def any_in(self, states: Set[TaskState]) -> bool:
+        """Whether some task is in one of `states`."""
+        by_state = self.by_state
+        return any(by_state[state] for state in states)
+
+
+class TaskBelief:
+    """The robot's task model of one task: FSM state, believed holder, armed timer.
+
+    Setting `state` or `timer` keeps the agent's `TaskIndex` up to date."""
+
+    __slots__ = ("_index", "_state", "_task", "_timer", "agreed", "expires", "owner")
+
+    def __init__(
+        self,
+        state: TaskState = INITIAL_TASK_STATE,
+        owner: str | None = None,
+        timer: TaskTimer | None = None,
+        expires: float = math.inf,
+        agreed: frozenset[str] = frozenset(),
+    ) -> None:
+        self._index: TaskIndex | None = None
+        self._task = -1
+        self._state = state
+        self.owner = owner
+        self._timer = timer
+        self.expires = expires
+        self.agreed = agreed
+        """Robots known to believe the task achieved, itself included (DemircfBrigade)."""
+
+    @property
+    def state(self) -> TaskState:
+        """The task-model state (spec `tstate[r][t]`)."""
+        return self._state
+
+    @state.setter
+    def state(self, value: TaskState) -> None:
+        index = self._index
+        if index is not None and value is not self._state:
+            index.by_state[self._state].discard(self._task)
+            index.by_state[value].add(self._task)
+        self._state = value
+
+    @property
+    def timer(self) -> TaskTimer | None:
+        """The armed timer, None for none (spec `TaskTimers`)."""
+        return self._timer
+
+    @timer.setter
+    def timer(self, value: TaskTimer | None) -> None:
+        index = self._index
+        if index is not None:
+            if value is None:
+                index.timed.discard(self._task)
+            else:
+                index.timed.add(self._task)
+        self._timer = value
+
+    def _fields(self) -> tuple[object, ...]:
+        return (self._state, self.owner, self._timer, self.expires, self.agreed)
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, TaskBelief):
+            return NotImplemented
+        return self._fields() == other._fields()
+
+    __hash__ = None  # type: ignore[assignment]  # mutable, as the dataclass it was
+
+    def __repr__(self) -> str:
+        return (
+            f"TaskBelief(state={self._state!r}, owner={self.owner!r}, timer={self._timer!r}, "
+            f"expires={self.expires!r}, agreed={self.agreed!r})"
+        )
 
 
 @dataclass
@@ -214,6 +334,11 @@ class RobotAgent:
         self.specs: dict[int, Task] = {}
         self.revisions: dict[int, int] = {}
         self.tasks: dict[int, TaskBelief] = {}
+        self.index = TaskIndex()
+        self._hard: dict[int, Set[int]] = {}
+        self._failed: frozenset[str] | None = None
+        self._hard_dependents: list[int] = []
+        """The tasks with a hard predecessor, by id (`_give_up_dependents`)."""
         for task_id in mission.topological_order():
             self._learn(mission.task(task_id))
         self.robots: dict[str, RobotBelief] = {
@@ -222,7 +347,12 @@ class RobotAgent:
             if other.id != robot.id
         }
         self.book = Bookkeeping()
-        self.known_costs: dict[tuple[str, int], float] = {}
+        self.known_costs: dict[int, dict[str, float]] = {}
+        """Per task, the cost last heard of each other robot (spec `Cost`, as known)."""
+        self._unheard: dict[str, float] = {}
+        self._robot_order: list[str] = []
+        """The robots known, by id (`_check_silence`)."""
+        """Every robot known, at an infinite cost, in `robots` order (`_costs`)."""
         self.leader_costs: dict[int, float] = {}
         self.consumed = 0.0
         self.heard_about: dict[tuple[str, int], float] = {}
@@ -273,7 +403,7 @@ class RobotAgent:
 
     def free(self) -> bool:
         """Spec `Free(r)`: no task in an exclusive state."""
-        return not any(b.state in EXCLUSIVE_TASK_STATES for b in self.tasks.values())
+        return not self.index.any_in(EXCLUSIVE_TASK_STATES)
 
     def reqno(self, task: int) -> int:
         """The task's reqno."""
@@ -300,7 +430,8 @@ class RobotAgent:
             if self.robot.capacity is not None:
                 penalty += self._reservation.penalty(self, task)
             return self._own_cost(self.specs[task]) + penalty
-        return self.known_costs.get((robot, task), math.inf)
+        heard = self.known_costs.get(task)
+        return math.inf if heard is None else heard.get(robot, math.inf)
 
     def costliest(self, robots: Set[str], task: int) -> str:
         """Spec `Costliest(S, t)`."""
@@ -308,8 +439,11 @@ class RobotAgent:
 
     def deps_believed_achieved(self, task: int) -> bool:
         """Spec `DepsBelievedAchieved(r, t)`."""
-        hard = self.specs[task].predecessors(DepKind.HARD)
-        return all(self.tasks[h].state is TaskState.ACHIEVED for h in hard)
+        hard = self._hard.get(task)
+        if hard is None:  # the deplist of a task never changes (`_revise`, `update_task`)
+            hard = self._hard[task] = self.specs[task].predecessors(DepKind.HARD)
+        tasks = self.tasks
+        return all(tasks[h].state is TaskState.ACHIEVED for h in hard)
 
     def sole_candidate(self, task: int) -> bool:
         """Spec `SoleCandidate(r, t)`: every other capable robot is believed failed (§6.4)."""
@@ -332,15 +466,12 @@ class RobotAgent:
         """
         if not self.free() or self.now < self.quiet_until:
             return ()
-        if any(
-            b.state is TaskState.OTHERS_AUCTIONED and self.capable(t) for t, b in self.tasks.items()
-        ):
+        if any(self.capable(t) for t in self.index.by_state[TaskState.OTHERS_AUCTIONED]):
             return ()
         return [
             task
-            for task, belief in self.tasks.items()
-            if belief.state in OPEN_TASK_STATES
-            and self.capable(task)
+            for task in self.index.where(OPEN_TASK_STATES)
+            if self.capable(task)
             and self.deps_believed_achieved(task)
             and self.shunned.get(task, -math.inf) <= self.now
         ]
@@ -350,12 +481,18 @@ class RobotAgent:
         return {other: belief.caps for other, belief in self.robots.items()}
 
     def failed(self) -> frozenset[str]:
-        """Robots believed failed (robot-model state `failed`, Table 4.5 row 1)."""
-        return frozenset(r for r, b in self.robots.items() if b.state is RobotState.FAILED)
+        """Robots believed failed (robot-model state `failed`, Table 4.5 row 1); kept
+        until a robot model steps to another state (`_robot_step`) or a robot is met."""
+        failed = self._failed
+        if failed is None:
+            failed = self._failed = frozenset(
+                r for r, b in self.robots.items() if b.state is RobotState.FAILED
+            )
+        return failed
 
     def current(self) -> int | None:
         """The task in an exclusive state (at most one, spec `OneExclusiveRole`), if any."""
-        return next((t for t, b in self.tasks.items() if b.state in EXCLUSIVE_TASK_STATES), None)
+        return next(iter(self.index.where(EXCLUSIVE_TASK_STATES)), None)
 
     def capacity_left(self) -> float | None:
         """curcs_j of Algorithm 1: the robot's capacity less the reqcs of the tasks it
@@ -538,8 +675,7 @@ class RobotAgent:
         except (MissionError, TypeError, ValueError, AttributeError) as error:
             self.counters.rejected.append(f"task {task}: {error}")  # malformed: as if lost
             return
-        for dst in sorted(set(self.robots) - {msg.src}):
-            self._emit(self._copy(MsgType.MY_LOCATION, dst, task))
+        self._send_each(MsgType.MY_LOCATION, sorted(set(self.robots) - {msg.src}), task)
 
     def _adopt(self, task: Task, revision: int) -> None:
         """Make `task` the agent's description of its id, checked on its mission copy."""
@@ -583,11 +719,16 @@ class RobotAgent:
         (under a loss of 0.5 a 10 s silence of a partner heard every 2 s came in most
         long pushes of Fig. 7.3's scenario 2 and broke the coalition; spec
         `RobotSuspectRobot` may fire at any time, so a later one is a behaviour too)."""
+        robots = self.robots
+        if len(self._robot_order) != len(robots):  # robots are only ever added
+            self._robot_order = sorted(robots)
         partners = self.partners()
-        for other, belief in sorted(self.robots.items()):
+        silence = self.timing.silence
+        for other in self._robot_order:
+            belief = robots[other]
             if belief.state is RobotState.FAILED:
                 continue
-            limit = self.timing.silence
+            limit = silence
             if other in partners:
                 limit = max(limit, self.timing.coalition_timeout)
             if self.now - belief.heard > limit:
@@ -607,7 +748,8 @@ class RobotAgent:
             self._robot_step(other, RobotEvent.SILENCE)
 
     def _fire_timers(self) -> None:
-        for task, belief in list(self.tasks.items()):
+        for task in self.index.ordered(self.index.timed):
+            belief = self.tasks[task]
             if belief.timer is None or self.now < self._timer_due(task, belief):
                 continue
             self.fire_timer(task)
@@ -647,7 +789,8 @@ class RobotAgent:
         other = msg.task
         if not self.capable(other):
             return
-        for task, belief in list(self.tasks.items()):
+        for task in self.index.where(EXCLUSIVE_TASK_STATES):
+            belief = self.tasks[task]
             if task == other:
                 continue
             single = self.reqno(other) == 1 and self.reqno(task) == 1
@@ -674,7 +817,9 @@ class RobotAgent:
         return start + self._rng.uniform(0.0, self.timing.retry)
 
     def _advance_tasks(self) -> None:
-        for task, belief in list(self.tasks.items()):
+        waiting = {TaskState.AWARDED, TaskState.SELF_INEXEC_WAIT_SYNC}
+        for task in self.index.where(waiting):
+            belief = self.tasks[task]
             if belief.state is TaskState.AWARDED and self.deps_believed_achieved(task):
                 with self._action("RobotStartTask", task):
                     self._local(task, LocalTaskEvent.START_EXEC)
@@ -690,10 +835,13 @@ class RobotAgent:
         """Spec `RobotGiveUpDependent` (DepUnachievable, beyond the thesis): an available
         task one of whose hard predecessors the robot believes unachievable can never
         start, so the robot believes it unachievable too, down the chain of dependencies."""
+        if not self.index.by_state[TaskState.UNACHIEVABLE]:
+            return  # nothing is believed unachievable: no rule can apply
         changed = True
         while changed:
             changed = False
-            for task, belief in sorted(self.tasks.items()):
+            for task in self._hard_dependents:
+                belief = self.tasks[task]
                 hard = self.specs[task].predecessors(DepKind.HARD)
                 if belief.state is TaskState.AVAILABLE and any(
                     h in self.tasks and self.tasks[h].state is TaskState.UNACHIEVABLE for h in hard
@@ -728,7 +876,8 @@ class RobotAgent:
         if margin is None or not self.free() or self.now < self.quiet_until:
             return
         best, saving = None, 0.0
-        for task, belief in self.tasks.items():
+        for task in self.index.where({TaskState.OTHERS_INEXEC}):
+            belief = self.tasks[task]
             holder = belief.owner
             if (
                 belief.state is not TaskState.OTHERS_INEXEC
@@ -754,7 +903,8 @@ class RobotAgent:
         timing = self.timing
         if self.now >= self._due.heartbeat:
             self._due.heartbeat = self.now + timing.heartbeat
-            for task, belief in self.tasks.items():
+            for task in self.index.where(SELF_INEXEC_TASK_STATES):
+                belief = self.tasks[task]
                 if belief.state in SELF_INEXEC_TASK_STATES:
                     with self._action("RobotBroadcastExecuting", task):
                         self._broadcast(MsgType.EXECUTING, task, skip=self.failed())
@@ -764,16 +914,16 @@ class RobotAgent:
         if self.now >= self._due.rebroadcast:
             self._due.rebroadcast = self.now + timing.rebroadcast
             failed = self.failed()
-            for task, belief in self.tasks.items():
-                if belief.state is not TaskState.ACHIEVED:
-                    continue
+            for task in self.index.where({TaskState.ACHIEVED}):
+                belief = self.tasks[task]
                 known = belief.agreed | failed
                 if set(self.robots) - known:
                     with self._action("RobotRebroadcastAchieved", task):
                         self._broadcast(MsgType.ACHIEVED, task, skip=known)
         if self.now >= self._due.query:
             self._due.query = self.now + timing.query
-            for task, belief in self.tasks.items():
+            for task in self.index.where({TaskState.SELF_INEXEC_WAIT_SYNC}):
+                belief = self.tasks[task]
                 if belief.state is TaskState.SELF_INEXEC_WAIT_SYNC and belief.owner not in (
                     self.me,
                     None,
@@ -792,10 +942,12 @@ class RobotAgent:
         silence threshold, so that a robot wrongly believed failed, or one beyond a
         healed partition, still hears of this one without the radio feeding the dead."""
         failed = self.failed()
+        due = []
         for dst in sorted(self.robots):
             wait = max(period, self.timing.silence) if dst in failed else period
             if self.now - self._last_sent.get(dst, -math.inf) >= wait - 1e-9:
-                self._emit(self._copy(MsgType.MY_LOCATION, dst, about))
+                due.append(dst)
+        self._send_each(MsgType.MY_LOCATION, due, about)
 
     def _answer_achieved(self, msg: Message) -> None:
         """DemircfBrigade `Reply`: an ACHIEVED that told less than the robot now knows
@@ -826,11 +978,9 @@ class RobotAgent:
         (spec/README.md, "Periodic messages"); the receivers' FSMs ignore the rest.
         The hooks get the costs the costliest member is chosen by (`CostsRead`)."""
         if self._hooks:
-            costs = {robot: self.cost(robot, task) for robot in (self.me, *self.robots)}
-            self._notify(CostsRead(task, costs))
+            self._notify(CostsRead(task, self._costs(task)))
         arg = operators.arg_of(self, MsgType.LEADER_INFO, task, self.me)
-        for dst in sorted(set(self.robots) - self.book.coal):
-            self._emit(self._copy(MsgType.LEADER_INFO, dst, task, arg))
+        self._send_each(MsgType.LEADER_INFO, sorted(set(self.robots) - self.book.coal), task, arg)
 
     # ---- the transition hook (demircf.runtime.hooks) ----
 
@@ -843,37 +993,52 @@ class RobotAgent:
         for hook in self._hooks:
             hook(transition)
 
-    @contextlib.contextmanager
     def _action(
         self,
         name: str,
         task: int | None = None,
         other: str | None = None,
         msg: Message | None = None,
-    ) -> Iterator[None]:
+    ) -> contextlib.AbstractContextManager[None]:
         """Bracket one spec action (`ActionBegun` ... `ActionEnded`) for the hooks."""
         if not self._hooks:
-            yield
-            return
+            return _UNWATCHED
         self._notify(ActionBegun(name, self.me, self.now, task, other, msg))
-        yield
-        book = self.book
-        self._notify(ActionEnded(name, book.bids, book.coal, book.synced))
+        return _Bracket(self, name)
 
     def _notify_step(
         self, task: int, event: TaskEvent, belief: TaskBelief, result: TaskStep, owner: str | None
     ) -> None:
         if not self._hooks:
             return
-        costs = {robot: self.cost(robot, task) for robot in (self.me, *self.robots)}
         guard = None if result.row is None else str(result.row.guard)
+        costs = self._costs(task)
         self._notify(TaskStepped(task, event, belief.state, result.state, guard, owner, costs))
+
+    def _costs(self, task: int) -> dict[str, float]:
+        """`cost(robot, task)` of this robot and every robot it knows, for the hooks: its
+        own cost once, the others' as last heard (one dict lookup each, not a call)."""
+        robots = self.robots
+        if len(self._unheard) != len(robots):  # robots are only ever added
+            self._unheard = dict.fromkeys(robots, math.inf)
+        own = self.cost(self.me, task)
+        costs = {self.me: own}
+        costs.update(self._unheard)
+        heard = self.known_costs.get(task)
+        if heard:
+            costs.update(heard)
+            costs[self.me] = own
+            if len(costs) != len(robots) + 1:  # costs heard of robots not met yet
+                costs = {robot: costs[robot] for robot in (self.me, *robots)}
+        return costs
 
     def _robot_step(self, other: str, event: RobotEvent) -> None:
         """One step of the robot model of `other` (spec `RobotStep`)."""
         belief = self.robots[other]
         before = belief.state
         belief.state = robot_fsm.step(before, event).state
+        if belief.state is not before:
+            self._failed = None
         if self._hooks:
             self._notify(RobotStepped(other, event, before, belief.state))
 
@@ -898,8 +1063,8 @@ class RobotAgent:
         new_owner = operators.new_owner(self, result.owner, task, sender, msg)
         for emit in result.emit:
             arg = operators.arg_of(self, emit.msg_type, task, new_owner)
-            for dst in operators.recipients_of(self, emit.to, event, task, sender):
-                self._emit(self._copy(emit.msg_type, dst, task, arg))
+            dsts = operators.recipients_of(self, emit.to, event, task, sender)
+            self._send_each(emit.msg_type, dsts, task, arg)
         if TaskEffect.OPEN_AUCTION in result.do:
             self._auction_opened[task] = self.now
             self.announced[task] = self.cost(self.me, task)
@@ -985,16 +1150,20 @@ class RobotAgent:
         belief = self.robots.get(msg.src)
         if belief is None:
             belief = self.robots[msg.src] = RobotBelief(caps=msg.caps)
+            self._failed = None
         belief.heard = self.now
         if not is_geometry(msg):
             # A beacon or a task revision names a task but says nothing of work on it:
             # it must not keep a coalition partner that left looking busy (§4.7).
             self.heard_about[msg.src, msg.task] = self.now
         self._robot_step(msg.src, MSG_ROBOT_EVENT.get(msg.type, RobotEvent.HEARD_OTHER))
-        self.known_costs[msg.src, msg.task] = msg.cost
+        heard = self.known_costs.get(msg.task)
+        if heard is None:
+            heard = self.known_costs[msg.task] = {}
+        heard[msg.src] = msg.cost
         for robot, value in msg.costs:
             if robot != self.me:
-                self.known_costs[robot, msg.task] = value
+                heard[robot] = value
         if msg.type is MsgType.LEADER_INFO:
             # §4.7: the leader announces its coalition's maximum member cost.
             holder = msg.holder()
@@ -1004,6 +1173,19 @@ class RobotAgent:
                 self.leader_costs[msg.task] = msg.arg_cost(holder)
 
     # ---- output ----
+
+    def _send_each(
+        self,
+        msg_type: MsgType,
+        dsts: Iterable[str],
+        task: int,
+        arg: frozenset[str] = frozenset(),
+    ) -> None:
+        """One copy to each of `dsts`, in order, each made by `_copy`: a cost may do
+        work (the insertion rule's planner advances its plan at each call), so each
+        copy reads its costs itself."""
+        for dst in dsts:
+            self._emit(self._copy(msg_type, dst, task, arg))
 
     def _copy(
         self, msg_type: MsgType, dst: str, task: int, arg: frozenset[str] = frozenset()
@@ -1027,8 +1209,7 @@ class RobotAgent:
     def _broadcast(self, msg_type: MsgType, task: int, skip: Set[str] = frozenset()) -> None:
         """One copy to every robot known but those in `skip`."""
         arg = operators.arg_of(self, msg_type, task, self.tasks[task].owner)
-        for dst in sorted(set(self.robots) - set(skip)):
-            self._emit(self._copy(msg_type, dst, task, arg))
+        self._send_each(msg_type, sorted(set(self.robots) - set(skip)), task, arg)
 
     def _flush(self) -> list[Message]:
         out, self._out = self._out, []
@@ -1037,4 +1218,7 @@ class RobotAgent:
 
     def _learn(self, task: Task) -> None:
         self.specs[task.id] = task
-        self.tasks[task.id] = TaskBelief()
+        belief = self.tasks[task.id] = TaskBelief()
+        self.index.add(task.id, belief)
+        if task.predecessors(DepKind.HARD):
+            self._hard_dependents = sorted({*self._hard_dependents, task.id})
