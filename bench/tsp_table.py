@@ -27,8 +27,10 @@ from demircf.planning.routing import construct_route, improve, route_length
 from demircf.planning.tsplib import load_tsplib
 
 DEFAULT_DATA = Path(__file__).resolve().parents[2] / "shared" / "data" / "tsplib"
-REPAIR_KICKS = 800
-"""Double-bridge kicks of the iterated repair (`demircf tsp --improve`'s default)."""
+REPAIR_KICKS = ils.KICKS
+"""Most double-bridge kicks of the iterated repair (`demircf tsp --improve`'s default)."""
+REPAIR_SECONDS = ils.SECONDS
+"""Wall-clock budget of the iterated repair (`demircf tsp --improve`'s default)."""
 REPAIR_TARGET = 0.5
 """The repaired route's largest accepted deviation from the optimum, in percent."""
 TOLERANCE_PERCENT = 0.5
@@ -89,7 +91,7 @@ def measure(data: Path) -> list[TourLengths]:
         points = load_tsplib(data / f"{name}.tsp").points
         fac_route = construct_route(points, "fac", FAC_ALPHA)
         started = time.perf_counter()
-        repaired = ils.improve(points, fac_route, kicks=REPAIR_KICKS, seed=0)
+        repaired = ils.repair(points, fac_route, REPAIR_KICKS, 0, REPAIR_SECONDS).route
         seconds = time.perf_counter() - started
         rows.append(
             TourLengths(
@@ -144,9 +146,9 @@ def render(rows: Sequence[TourLengths]) -> str:
         "thesis FAC and optimum: Table 5.1 (which truncates its deviations to 6.5, 7.37, "
         "10.94, 15.24).",
         "our FAC+improve: our FAC route repaired by 2-opt and Or-opt to a local optimum.",
-        f"our FAC+repair: demircf tsp --improve, an iterated local search (2-opt and "
-        f"Or-opt over nearest neighbours) from {REPAIR_KICKS} segment-local double-bridge "
-        "kicks, seed 0; repair s: its wall time.",
+        "our FAC+repair: demircf tsp --improve, an iterated local search (2-opt, Or-opt "
+        f"and Or-3opt over nearest neighbours) from at most {REPAIR_KICKS} segment-local "
+        f"double-bridge kicks within {REPAIR_SECONDS:g} s, seed 0; repair s: its wall time.",
     ]
     return "\n".join(lines)
 

@@ -150,7 +150,7 @@ def test_the_tsp_command_prints_the_json_record(
     path.write_text(GOOD_TSP, encoding="utf-8")
     assert main(["tsp", str(path), "--heuristic", "cc", "--json"]) == 0
     record = json.loads(capsys.readouterr().out)
-    assert list(record) == ["instance", "n", "heuristic", "alpha", "length", "route"]
+    assert list(record) == ["instance", "n", "heuristic", "alpha", "length", "route", "repair"]
     assert record == {
         "instance": "tiny",
         "n": 4,
@@ -158,6 +158,7 @@ def test_the_tsp_command_prints_the_json_record(
         "alpha": None,
         "length": pytest.approx(3.0),
         "route": [1, 3, 4, 2],
+        "repair": None,
     }
 
 

@@ -12,9 +12,10 @@ from demircf.planning.costs import FAC_ALPHA
 from demircf.planning.routing import HEURISTICS, construct_route, improve, route_length
 from demircf.planning.tsplib import load_tsplib
 
-DEFAULT_KICKS = 800
-"""Kicks of `demircf tsp --improve` (`demircf.planning.ils`): within 0.5 % of the optimum
-on Table 5.1's instances, in about 2 s on a loaded 2-core machine."""
+DEFAULT_KICKS = ils.KICKS
+"""Most kicks of `demircf tsp --improve` (`demircf.planning.ils`)."""
+DEFAULT_SECONDS = ils.SECONDS
+"""Wall-clock budget of `demircf tsp --improve`, in seconds."""
 
 
 def _alpha(text: str) -> float:
@@ -36,6 +37,17 @@ def _count(text: str) -> int:
         raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
     if value < 0:
         raise argparse.ArgumentTypeError(f"must not be negative, got {text}")
+    return value
+
+
+def _seconds(text: str) -> float:
+    """argparse type for --seconds: a positive number of seconds."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not value > 0.0 or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"must be a positive number of seconds, got {text}")
     return value
 
 
@@ -77,8 +89,18 @@ def register(sub: Any) -> None:
         type=_count,
         default=DEFAULT_KICKS,
         help=(
-            "with --improve: double-bridge kicks of the iterated search, 0 for plain "
-            f"2-opt/Or-opt to a local optimum; default {DEFAULT_KICKS}"
+            "with --improve: most double-bridge kicks of the iterated search, 0 for "
+            f"plain 2-opt/Or-opt to a local optimum; default {DEFAULT_KICKS}"
+        ),
+    )
+    parser.add_argument(
+        "--seconds",
+        type=_seconds,
+        default=DEFAULT_SECONDS,
+        help=(
+            "with --improve: wall-clock budget of the iterated search, which stops at "
+            "the kick count or the budget, whichever comes first (the route depends on "
+            f"the machine's speed only when the budget ends it); default {DEFAULT_SECONDS}"
         ),
     )
     parser.add_argument(
@@ -87,7 +109,10 @@ def register(sub: Any) -> None:
     parser.add_argument(
         "--json",
         action="store_true",
-        help="print {instance, n, heuristic, alpha, length, route} as JSON (route: node ids)",
+        help=(
+            "print {instance, n, heuristic, alpha, length, route, repair} as JSON (route: "
+            "node ids; repair: kicks made, seconds, out_of_time, or null without --improve)"
+        ),
     )
     parser.set_defaults(run=run)
 
@@ -104,9 +129,16 @@ def run(args: argparse.Namespace) -> int:
         return 2
     alpha = FAC_ALPHA if args.alpha is None else args.alpha
     route = construct_route(instance.points, args.heuristic, alpha)
+    account: dict[str, Any] | None = None
     if args.improve:
         if args.kicks:
-            route = ils.improve(instance.points, route, kicks=args.kicks, seed=args.seed)
+            done = ils.repair(instance.points, route, args.kicks, args.seed, args.seconds)
+            route = done.route
+            account = {
+                "kicks": done.kicks,
+                "seconds": round(done.seconds, 3),
+                "out_of_time": done.out_of_time,
+            }
         else:
             route = improve(instance.points, route)
     length = route_length(instance.points, route)
@@ -118,13 +150,17 @@ def run(args: argparse.Namespace) -> int:
             "alpha": alpha if args.heuristic == "fac" else None,
             "length": length,
             "route": [index + 1 for index in route],
+            "repair": account,
         }
         print(json.dumps(record))
     else:
         method = "CC" if args.heuristic == "cc" else f"FAC (alpha = {alpha:g})"
         repair = ""
         if args.improve:
-            kicks = f" with {args.kicks} kicks" if args.kicks else ""
+            kicks = ""
+            if account is not None:
+                stop = ", out of time" if account["out_of_time"] else ""
+                kicks = f" with {account['kicks']} kicks in {account['seconds']:.2f} s{stop}"
             repair = f", improved by 2-opt/Or-opt{kicks}"
         print(
             f"{instance.name}: {instance.n} nodes, {method}{repair}: open-loop length {length:.2f}"
