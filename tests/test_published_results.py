@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 
-from bench import mcm_loss, mtrp, user_missions
+from bench import mcm_loss, mtrp, tsp_routes, user_missions
 
 ROOT = Path(__file__).resolve().parent.parent
 RESULTS = ROOT / "docs" / "results"
@@ -34,7 +34,11 @@ MEASURED_ONCE = {
 COMMAND = re.compile(r"^Reproduce(?: with|:) `(python (?:-m bench\.|bench/)(\w+)(?:\.py)? [^`]*)`")
 
 Bench = Callable[[Sequence[str] | None], int]
-BENCHES: dict[str, Bench] = {"mtrp": mtrp.main, "mcm_loss": mcm_loss.main}
+BENCHES: dict[str, Bench] = {
+    "mtrp": mtrp.main,
+    "mcm_loss": mcm_loss.main,
+    "tsp_routes": tsp_routes.main,
+}
 
 
 def pages() -> list[str]:

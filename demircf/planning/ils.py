@@ -154,12 +154,18 @@ class _Path:
         head_limit, tail_limit = da[p[i - 1]], da[p[i + 1]]
         top = max(head_limit, tail_limit)
         # (s, e, prev, nxt, other end, limit, what removing p[s..e] saves, a is first)
+        closest = da[near[0]]
+        if closest >= top:
+            return None
+        heads, tails = closest < head_limit, closest < tail_limit
         segments = []
         for size in range(1, SEGMENT + 1):
             for s in (i,) if size == 1 else (i, i - size + 1):
                 e = s + size - 1
                 if s < 1 or e > n - 1:
                     continue
+                if size > 1 and not (heads if s == i else tails):
+                    continue  # no neighbour is closer than the edge the move removes
                 prev, nxt, first, last = p[s - 1], p[e + 1], p[s], p[e]
                 saved = d[prev][first] + d[last][nxt] - d[prev][nxt]
                 if size == 1:
