@@ -9,8 +9,8 @@ kick count and wall-clock budget) with its wall and CPU time, and OR-Tools' rout
 guided local search under a 2 s budget for comparison (`bench.mtrp_baselines`). Exit 1
 when a repaired route is more than 0.5 % above its optimum.
 
-    python -m bench.tsp_routes [--data DIR]... [--json FILE] [--md FILE]
-    python -m bench.tsp_routes --replay FILE --render-to DIR   (the page from stored rows)
+    python bench/tsp_routes.py [--data DIR]... [--json FILE] [--md FILE]
+    python bench/tsp_routes.py --replay FILE --render-to DIR   (the page from stored rows)
 """
 
 from __future__ import annotations
@@ -223,7 +223,7 @@ def _command(argv: Sequence[str]) -> str:
             skip = True
         elif arg != "--no-progress":
             kept.append(arg)
-    return " ".join(["python -m bench.tsp_routes", *kept])
+    return " ".join(["python bench/tsp_routes.py", *kept])
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -235,7 +235,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             result = json.loads(args.replay.read_text(encoding="utf-8"))
             text = render(result)
         except (OSError, ValueError, KeyError, TypeError) as err:
-            print(f"bench.tsp_routes: {args.replay}: not a stored result ({err})", file=sys.stderr)
+            print(
+                f"bench/tsp_routes.py: {args.replay}: not a stored result ({err})", file=sys.stderr
+            )
             return 2
         if args.render_to is not None:
             args.render_to.mkdir(parents=True, exist_ok=True)
@@ -245,21 +247,22 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 0
     if args.kicks < 0 or not args.seconds > 0 or args.ortools_seconds < 0:
         print(
-            "bench.tsp_routes: --kicks >= 0, --seconds > 0, --ortools-seconds >= 0", file=sys.stderr
+            "bench/tsp_routes.py: --kicks >= 0, --seconds > 0, --ortools-seconds >= 0",
+            file=sys.stderr,
         )
         return 2
     try:
         cache = OptimaCache(args.optima)
         instances = tsplib_instances(args.data or [DEFAULT_DATA])
     except ValueError as err:
-        print(f"bench.tsp_routes: {err}", file=sys.stderr)
+        print(f"bench/tsp_routes.py: {err}", file=sys.stderr)
         return 2
     if not args.no_random:
         instances += random_instances(args.random_seed)
     if args.only_cached:
         instances = [instance for instance in instances if cache.has(instance)]
     if not instances:
-        print("bench.tsp_routes: no instance to measure", file=sys.stderr)
+        print("bench/tsp_routes.py: no instance to measure", file=sys.stderr)
         return 2
     load = f"{os.getloadavg()[0]:.1f}" if hasattr(os, "getloadavg") else "unknown"
     rows = []

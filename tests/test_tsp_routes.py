@@ -86,7 +86,7 @@ def test_the_bench_measures_writes_and_renders_its_page_again(
         assert row["optimum"] <= row["ours"] + 1e-9 and row["ours"] <= row["fac"] + 1e-9
         assert row["ours_pct"] <= tsp_routes.TARGET
         assert row["optimum"] <= row["ortools"] + 1e-6
-    assert result["command"].startswith("python -m bench.tsp_routes --data")
+    assert result["command"].startswith("python bench/tsp_routes.py --data")
     again = tmp_path / "again"
     assert tsp_routes.main([*args, "--replay", str(stored), "--render-to", str(again)]) == 0
     assert (again / "tsp_routes.md").read_text() == page.read_text()
