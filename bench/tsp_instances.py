@@ -68,6 +68,8 @@ def tsplib_instances(
     `TsplibError` (a ValueError naming the file and line)."""
     found: dict[str, RouteInstance] = {}
     for folder in folders:
+        if not Path(folder).is_dir():
+            raise ValueError(f"{folder}: not a folder of TSPLIB files")
         for path in sorted(Path(folder).glob("*.tsp")):
             if path.stem in found:
                 continue

@@ -99,6 +99,8 @@ def test_bad_input_exits_2_with_the_file_named(
     (tmp_path / "bad.tsp").write_text("NAME : bad\nDIMENSION : two\nNODE_COORD_SECTION\nEOF\n")
     assert tsp_routes.main(["--data", str(tmp_path), "--no-random", "--no-progress"]) == 2
     assert "bad.tsp:2" in capsys.readouterr().err
+    assert tsp_routes.main(["--data", str(tmp_path / "none"), "--no-progress"]) == 2
+    assert "none: not a folder" in capsys.readouterr().err
     assert tsp_routes.main(["--replay", str(tmp_path / "bad.tsp")]) == 2
     assert "not a stored result" in capsys.readouterr().err
 
