@@ -17,7 +17,7 @@ from pathlib import Path
 import pytest
 
 from bench import complex as chapter7
-from bench import mcm_loss, mtrp, mtrp_complete, system_speed, user_missions
+from bench import mcm_loss, mtrp, mtrp_complete, system_speed, tsp_routes, user_missions
 
 ROOT = Path(__file__).resolve().parent.parent
 RESULTS = ROOT / "docs" / "results"
@@ -39,6 +39,7 @@ BENCHES: dict[str, Bench] = {
     "mtrp_complete": mtrp_complete.main,
     "complex": chapter7.main,
     "system_speed": system_speed.main,
+    "tsp_routes": tsp_routes.main,
 }
 
 
