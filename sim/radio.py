@@ -28,7 +28,7 @@ import math
 import random
 from collections import deque
 from collections.abc import Callable, Iterable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Generic, TypeVar
 
 from demircf.harness.windows import Blackout, LossWindow, Partition, loss_at
@@ -84,12 +84,14 @@ class RadioEvent:
     reason: str = ""
 
 
-@dataclass(order=True)
+@dataclass
 class _Flight(Generic[M]):
+    """A copy in the air, due at `dst` at `due` (the heap orders flights by due time,
+    then send order)."""
+
     due: float
-    seq: int
-    dst: str = field(compare=False)
-    envelope: Envelope[M] = field(compare=False)
+    dst: str
+    envelope: Envelope[M]
 
 
 class Radio(Generic[M]):
@@ -196,7 +198,7 @@ class Radio(Generic[M]):
             envelope = Envelope(src, dst, payload, self._now)
             due = max(end + config.latency, self._last_due.get((src, dst), -math.inf))
             self._last_due[(src, dst)] = due
-            heapq.heappush(self._due, (due, self._seq, _Flight(due, self._seq, dst, envelope)))
+            heapq.heappush(self._due, (due, self._seq, _Flight(due, dst, envelope)))
             self._seq += 1
 
     def _cut(self, src: str, dst: str, draw: float, loss: float) -> str:

@@ -140,3 +140,20 @@ def test_the_reservation_is_not_asked_for_a_robot_without_capacity(fig7_4: Missi
     agent = agents(mission, COSTS)["G"]
     assert agent.cost("G", 0) == COSTS["G"][0]
     assert Reservation().fits(agent, 0)
+
+
+def test_a_task_no_live_robot_suits_is_not_critical(fig7_4: Mission) -> None:
+    """P_ct (Algorithm 9) of a task whose every suitable robot is believed failed is 0,
+    not a division by zero: it goes in nobody's critical task list."""
+    lost_gripper = Beliefs(fig7_4, "C", failed=frozenset({"G"}))
+    assert criticality(lost_gripper, 1) == 0.0
+    assert criticality(lost_gripper, 3) == 1.0
+
+
+def test_a_task_at_the_critical_threshold_is_critical(fig7_4: Mission) -> None:
+    """P_ct >= 0.5 puts a task in L_C (Algorithm 9): with one of the three robots
+    believed failed, the push (reqno 1) has P_ct = 1/2 and fits the gripper robot
+    although its other critical tasks take all its capacity."""
+    two_left = Beliefs(fig7_4, "G", failed=frozenset({"B"}), capacity=2.0)
+    assert criticality(two_left, 0) == 0.5
+    assert fits(two_left, 0)

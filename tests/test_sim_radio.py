@@ -379,3 +379,19 @@ def test_hears_is_range_and_no_cut_both_ways() -> None:
     assert split.hears("A", "B") and split.hears("B", "A")
     dark = radio(RadioConfig(range_m=math.inf), blackouts=[Blackout(("C",), 0.0, 1.0)])
     assert not dark.hears("A", "C") and not dark.hears("C", "B") and dark.hears("A", "B")
+
+
+def test_a_frame_goes_out_only_from_an_attached_robot_with_copies() -> None:
+    """`Radio.transmit`: a robot that is not attached sends nothing, and a frame without
+    copies takes no air time (the next frame goes out at once, not after it)."""
+    spots = {**SPOTS, "Z": (0.5, 0.0)}
+    air = Radio[str](
+        RadioConfig(baud=320, frame_bytes=32, latency=0.0), spots.__getitem__, random.Random(1)
+    )
+    for robot in SPOTS:
+        air.attach(robot)
+    air.transmit("Z", [("A", "ghost")])
+    air.transmit("A", [])
+    air.transmit("A", [("B", "first")])
+    air.advance(air.config.air_time)
+    assert delivered(air, "A") == [] and delivered(air, "B") == ["first"]

@@ -54,7 +54,7 @@ def copy_record(msg: Message) -> dict[str, Any]:
         "src": msg.src,
         "dst": msg.dst,
         "task": task_name(msg.task),
-        "arg": sorted(msg.arg) if msg.arg else [],
+        "arg": sorted(msg.arg),
     }
 
 
