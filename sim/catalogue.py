@@ -23,9 +23,12 @@ TRACE_SCENARIOS = (
     "naval_mcm_ci",
     "pickup_delivery",
     "homeland_security",
+    "meeting_box",
 )
 """Every scenario at CI size (naval_mcm_ci stands for naval_mcm): each one's seed-1 trace
-is checked to be a behaviour of the spec by TLC (spec/TraceDemircf.tla)."""
+is checked to be a behaviour of the spec by TLC (spec/TraceDemircf.tla). In meeting_box
+the radio's range cuts every pair at the start, so its trace takes the links down and
+up again (`NetworkChangeLink`)."""
 
 CAMPAIGN_SCENARIOS = (
     "reference",

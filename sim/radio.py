@@ -223,6 +223,16 @@ class Radio(Generic[M]):
             return "range"  # no position read for a radio of unlimited range
         return ""
 
+    @property
+    def cuts(self) -> bool:
+        """Whether range, a partition or a blackout can ever cut a pair."""
+        return self.config.range_m != math.inf or bool(self.partitions or self.blackouts)
+
+    def reaches(self, src: str, dst: str) -> bool:
+        """A copy from `src` reaches `dst` now but for chance and buffers: neither range
+        nor a cut stops it (a receiver not attached is no cut of the pair)."""
+        return self._unreachable(src, dst) in ("", "absent")
+
     def hears(self, a: str, b: str) -> bool:
         """`a` and `b` are in range of each other now, both ways, no cut between them
         (spec `Hears`): a copy between them is lost only by chance."""

@@ -86,7 +86,7 @@ class RemoteAgent:
             self.lamport.tick,
         )
         self.view = _CostView({item.id for item in scenario.items})
-        self.recorder = TraceRecorder()
+        self.recorder = TraceRecorder(self.layer.reaches if self.layer.cuts else None)
         self.agent: RobotAgent | None = None
         self.planner: RoughPlanner | None = None
         self.stamped: list[tuple[int, Line]] = []

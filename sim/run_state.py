@@ -52,7 +52,6 @@ class RunState:
         self.seed = seed
         self.frame_every = frame_every
         self.trace: list[Record] = []
-        self.recorder = TraceRecorder()
         self.world = build_world(scenario, seed)
         faults = scenario.faults
         self.radio: Radio[Payload] = Radio(
@@ -63,6 +62,7 @@ class RunState:
             faults.of(Blackout),
             faults.of(LossWindow),
         )
+        self.recorder = TraceRecorder(self.radio.reaches if self.radio.cuts else None)
         self.agents: dict[str, RobotAgent] = {}
         self.alive: set[str] = set()
         self._where: dict[str, tuple[float, float]] | None = None

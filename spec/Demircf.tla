@@ -71,9 +71,11 @@ CONSTANTS
 \* both in its cfg (`InRange <- ...`), as definitions, so the other models name neither.
 InRange == {{r, q} : r, q \in Robots}
 MaxLinkChanges == 0
-\* Every pair of robots is in range, for good: no link of such a model changes
-\* (NetworkChangeLink).  A constant, which TLC evaluates once.
-FullRange == InRange = {{r, q} : r, q \in Robots}
+\* Every pair of robots is in range, for good: every pair is in range at the start and no
+\* link may change (NetworkChangeLink).  A trace of a real run starts with every pair in
+\* range and gives each change of a link as its own line (TraceDemircf), so only a run
+\* without one is of full range.  A constant, which TLC evaluates once.
+FullRange == InRange = {{r, q} : r, q \in Robots} /\ MaxLinkChanges = 0
 
 -----------------------------------------------------------------------------
 (* What the constants and the tables of DemircfTaskFSM and DemircfRobotFSM must be *)
@@ -738,11 +740,11 @@ RobotCrash(r) ==
     /\ UNCHANGED <<done, achievers, links, beliefVars, ownVars>>
 
 \* ACTION: the radio link between r and q goes down (out of range) or comes up again,
-\* within the budget MaxLinkChanges, in a model with limited range.  A link that goes
+\* within the budget MaxLinkChanges (a model of full range has none).  A link that goes
 \* down loses what is in flight on it both ways, unless the two are together where they
 \* went to meet.
 NetworkChangeLink(r, q) ==
-    /\ r # q /\ ~FullRange /\ faults.relinks < MaxLinkChanges
+    /\ r # q /\ faults.relinks < MaxLinkChanges
     /\ faults' = [faults EXCEPT !.relinks = @ + 1]
     /\ IF {r, q} \in links
        THEN /\ links' = links \ {{r, q}}

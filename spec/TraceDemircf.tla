@@ -37,6 +37,10 @@
 (* delivered that the spec does not have in flight (already delivered, or  *)
 (* late) must change no task belief and only refreshes the receiver's      *)
 (* model of its sender (ExtraCopy), as do geometry copies (Hear lines).    *)
+(* Where the radio cut a pair (range, a partition, a blackout), the trace  *)
+(* takes the spec's link down and up again in lines of their own          *)
+(* (NetworkChangeLink, LinkLine), and the cfg sets MaxLinkChanges to their *)
+(* number (TraceLinkChanges).                                              *)
 (***************************************************************************)
 EXTENDS Naturals, FiniteSets, Sequences, Json, IOUtils, TLC
 
@@ -86,6 +90,9 @@ TraceHardDeps == [t \in TraceTasks |-> ToSet(Header.hard[t])]
 TraceSoftDeps == [t \in TraceTasks |-> ToSet(Header.soft[t])]
 TraceUntraversable == ToSet(Header.untraversable)
 Late == ToSet(Header.late)
+\* How often the run's links changed: Demircf's MaxLinkChanges, set by the cfg.  A run
+\* whose radio cut no pair has none, and is of full range (FullRange).
+TraceLinkChanges == IF "link_changes" \in DOMAIN Header THEN Header.link_changes ELSE 0
 
 \* Ranks no logged cost order uses, distinct per robot, for costs no robot read.
 DefaultCost == [r \in Robots |-> [t \in Tasks |->
@@ -130,12 +137,13 @@ OwnMatch(e) ==
     /\ synced'[e.robot] = ToSet(e.own.synced)
 
 \* The copies logged are in flight after the step (but for a periodic copy the spec
-\* does not send, and a copy to a crashed robot, which the network drops: Carried), and
-\* every new copy is one of them (or to a late robot, which the runtime does not know of
-\* before it hears it).
+\* does not send, and a copy to a crashed robot or to one the sender does not hear, which
+\* the network drops: Carried), and every new copy is one of them (or to a late robot,
+\* which the runtime does not know of before it hears it).
 SentMatch(e) ==
     LET S == Copies(e.sent) IN
-    /\ e.action \notin PeriodicNames => {c \in S : alive'[c.dst]} \subseteq InFlight'
+    /\ e.action \notin PeriodicNames =>
+          {c \in S : alive'[c.dst] /\ Links!Hears(c.src, c.dst)} \subseteq InFlight'
     /\ \A c \in InFlight' \ InFlight : c \in S \/ c.dst \in Late
 
 Matches(e) ==
@@ -167,6 +175,17 @@ ReceiveLine(c, e) ==
        /\ IF e.dup THEN net'[m.src][e.robot] = net[m.src][e.robot]
                    ELSE net'[m.src][e.robot] # net[m.src][e.robot]
     \/ m \notin InFlight /\ ExtraCopy(c, e.robot, m)
+
+\* The radio's link between two robots goes down or comes up (issue 27, NetworkChangeLink).
+\* The trace puts a link down only where the spec has no copy in flight on it either way
+\* (demircf.runtime.trace), so the step loses nothing the runtime delivered.
+LinkLine(e) ==
+    LET r == e.robot
+        q == e.other
+    IN
+    /\ e.up \/ (net[r][q] = <<>> /\ net[q][r] = <<>>)
+    /\ Links!NetworkChangeLink(r, q)
+    /\ ({r, q} \in links') = e.up
 
 \* A geometry copy (or one about a task the robot cannot learn): the robot model only.
 HearLine(c, e) ==
@@ -240,6 +259,7 @@ LineAction(c, e) ==
     \/ e.action = "RobotTimeoutTask" /\ Core(c)!RobotTimeoutTask(r, e.task)
     \/ e.action = "RobotSuspectRobot" /\ Core(c)!RobotSuspectRobot(r, e.other)
     \/ e.action = "RobotCrash" /\ Core(c)!RobotCrash(r)
+    \/ e.action = "NetworkChangeLink" /\ LinkLine(e)
     \/ e.action \in PeriodicNames /\ PeriodicLine(c, e)
 
 \* The copies line e sends that are never delivered: those the trace marks lost, and

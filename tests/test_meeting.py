@@ -6,16 +6,16 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
-from pathlib import Path
 
 import pytest
 
 from demircf.runtime.agent import RobotAgent
 from generated.task_fsm import TaskState
+from sim.catalogue import SCENARIO_FOLDER
 from sim.runner import run_scenario
 from sim.scenario import load_scenario
 
-MEETING = Path(__file__).parent / "fixtures" / "scenarios" / "meeting_box.yaml"
+MEETING = SCENARIO_FOLDER / "meeting_box.yaml"
 
 
 @pytest.mark.parametrize("seed", [1, 2])

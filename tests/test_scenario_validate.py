@@ -70,7 +70,7 @@ def test_every_shipped_scenario_validates_without_warnings() -> None:
     files = sorted(str(path) for path in SCENARIO_FOLDER.glob("*.yaml"))
     done = _validate(*files)
     assert done.returncode == 0, done.stderr
-    assert done.stdout.count(": ok (scenario: ") == len(files) == 17
+    assert done.stdout.count(": ok (scenario: ") == len(files) == 18
     assert done.stderr == ""
 
 

@@ -3,18 +3,22 @@
 `TraceRecorder` listens to the transition hook of every agent (`demircf.runtime.hooks`) and
 keeps one line per spec action: the action and its robot, the copy it handled, its
 task-model and robot-model steps, the copies it sent, the order of the robots' costs
-it read, and the robot's own sets after it. The harness adds the crashes. `write`
-puts a header first (the team, the mission and the constants `spec/TraceDemircf.tla`
+it read, and the robot's own sets after it, and the pairs the radio could not reach
+when it sent them (``unreachable``). The harness adds the crashes. `write_trace` puts a
+header first (the team, the mission and the constants `spec/TraceDemircf.tla`
 instantiates `Demircf` with) and annotates the copies: which ones were never
 delivered (``lost``) and which deliveries leave a copy in flight for a second one
-(``dup``), so that the trace spec need not search for them. Everything is keyed with
-the spec's names: a task ``7`` is ``"t7"``, no robot is ``"none"``.
+(``dup``), so that the trace spec need not search for them; and where the radio cut a
+pair, it gives the link going down and coming up again as lines of their own
+(``NetworkChangeLink``, `link_changes`). Everything is keyed with the spec's names: a
+task ``7`` is ``"t7"``, no robot is ``"none"``.
 """
 
 from __future__ import annotations
 
 import json
-from collections.abc import Iterable, Mapping
+from collections import Counter
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -40,6 +44,12 @@ NO_ROW = "ignore"
 """The guard of a step no row applied to (spec `TaskDefault`)."""
 
 Line = dict[str, Any]
+
+Reach = Callable[[str, str], bool]
+"""Whether a copy from the first robot can reach the second now, but for chance: no
+range, partition or blackout cuts the pair (`sim.radio.Radio.reaches`)."""
+
+LINK_ACTION = "NetworkChangeLink"
 
 
 def task_name(task: int) -> str:
@@ -80,11 +90,17 @@ class _Open:
 
 
 class TraceRecorder:
-    """Collects the lines of one run from the hooks of its agents."""
+    """Collects the lines of one run from the hooks of its agents.
 
-    def __init__(self) -> None:
+    Args:
+        reach: asked of every copy sent, when the network can cut a pair (`Reach`); the
+            pairs it cuts are a line's ``unreachable``. None: the network cuts none.
+    """
+
+    def __init__(self, reach: Reach | None = None) -> None:
         self.lines: list[Line] = []
         self._open: dict[str, list[_Open]] = {}
+        self._reach = reach
 
     def hook(self, robot: str) -> Hook:
         """The hook to give `RobotAgent.add_hook` for the agent of `robot`."""
@@ -111,8 +127,12 @@ class TraceRecorder:
     def _on(self, robot: str, stack: list[_Open], transition: Transition) -> None:
         # By type, most frequent first: this runs for every copy every agent sends.
         if isinstance(transition, CopySent):
-            if stack and not is_geometry(transition.msg):
-                stack[-1].line["sent"].append(copy_record(transition.msg))
+            msg = transition.msg
+            if stack and not is_geometry(msg):
+                line = stack[-1].line
+                line["sent"].append(copy_record(msg))
+                if self._reach is not None and not self._reach(msg.src, msg.dst):
+                    line.setdefault("unreachable", []).append([msg.src, msg.dst])
         elif isinstance(transition, TaskStepped):
             if stack:
                 top = stack[-1]
@@ -260,7 +280,8 @@ def annotate(lines: list[Line]) -> list[Line]:
     The spec's links are FIFO (spec/README.md, "FIFO links"), so a delivery takes the
     oldest copy of its kind still waiting on its link. The copies a line sends on one
     link form one bundle, delivered in any order; a copy waiting behind a delivered one
-    of a later line was lost. A copy delivered again while none of its kind waits is a
+    of a later line was lost, and so is one the radio could not reach
+    (``unreachable``). A copy delivered again while none of its kind waits is a
     duplicate of the last delivery.
     """
     links: dict[tuple[str, str], _Link] = {}
@@ -270,10 +291,13 @@ def annotate(lines: list[Line]) -> list[Line]:
         if line["action"] == "RobotReceive":
             msg = line["msg"]
             links.setdefault((msg["src"], msg["dst"]), _Link()).deliver(index, _key(msg), gone, dup)
+        cut = {(src, dst) for src, dst in line.get("unreachable", ())}
         for copy in line.get("sent", ()):
-            links.setdefault((copy["src"], copy["dst"]), _Link()).waiting.append(
-                (index, _key(copy))
-            )
+            sent = (index, _key(copy))
+            if (copy["src"], copy["dst"]) in cut:
+                gone.append(sent)
+            else:
+                links.setdefault((copy["src"], copy["dst"]), _Link()).waiting.append(sent)
     gone.extend(w for link in links.values() for w in link.waiting)
     lost: dict[int, list[Any]] = {}
     for i, k in gone:
@@ -289,13 +313,80 @@ def annotate(lines: list[Line]) -> list[Line]:
     return out
 
 
+Pair = tuple[str, str]
+
+
+def _pair(a: str, b: str) -> Pair:
+    return (a, b) if a < b else (b, a)
+
+
+def _link_line(before: Line, pair: Pair, up: bool) -> Line:
+    return {
+        "t": before["t"],
+        "robot": pair[0],
+        "other": pair[1],
+        "action": LINK_ACTION,
+        "up": up,
+        "steps": [],
+        "sent": [],
+        "lost": [],
+        "costs": {},
+    }
+
+
+def with_links(lines: list[Line]) -> list[Line]:
+    """The annotated `lines` (`annotate`) with a `NetworkChangeLink` line wherever the
+    spec's link between two robots goes down or comes up (spec `NetworkChangeLink`).
+
+    Every link starts up (`Demircf`'s `InRange`). A link goes down before a line that
+    sent a copy the radio could not reach (``unreachable``) and delivered none on the
+    pair, when the spec has no copy in flight between the two either way: the step then
+    loses nothing the runtime delivers. It comes up again before the next line that
+    sends a copy on the pair that is delivered. The spec's copies in flight are followed
+    as TraceDemircf moves them: a line's copies but its ``lost`` ones join their link, a
+    delivery not ``dup`` takes one, a crash empties the robot's links.
+    """
+    down: set[Pair] = set()
+    flight: Counter[tuple[str, str, str]] = Counter()
+    on_pair: Counter[Pair] = Counter()
+    out: list[Line] = []
+    for line in lines:
+        lost = {_key(c) for c in line.get("lost", ())}
+        carried = {_key(c): c for c in line.get("sent", ()) if _key(c) not in lost}
+        reached = {_pair(c["src"], c["dst"]) for c in carried.values()}
+        for pair in sorted(reached & down):
+            out.append(_link_line(line, pair, True))
+            down.discard(pair)
+        for pair in sorted({_pair(*cut) for cut in line.get("unreachable", ())} - reached - down):
+            if not on_pair[pair]:
+                out.append(_link_line(line, pair, False))
+                down.add(pair)
+        out.append(line)
+        if line["action"] == "RobotCrash":
+            for key in [k for k in flight if line["robot"] in k[:2]]:
+                on_pair[_pair(key[0], key[1])] -= flight.pop(key)
+        elif line["action"] == "RobotReceive" and not line.get("dup"):
+            msg = line["msg"]
+            key = (msg["src"], msg["dst"], _key(msg))
+            if flight[key]:
+                flight[key] -= 1
+                on_pair[_pair(msg["src"], msg["dst"])] -= 1
+        for name, copy in carried.items():
+            flight[(copy["src"], copy["dst"], name)] += 1
+            on_pair[_pair(copy["src"], copy["dst"])] += 1
+    return out
+
+
 def write_trace(path: Path, head: Line, lines: list[Line]) -> None:
-    """Write the header and the annotated lines, one JSON object a line, keys sorted.
-    The header's ``untraversable`` are the tasks some robot found unachievable."""
+    """Write the header and the annotated lines with their link changes (`with_links`),
+    one JSON object a line, keys sorted. The header's ``untraversable`` are the tasks
+    some robot found unachievable, ``link_changes`` the number of link lines."""
     found = {line["task"] for line in lines if line["action"] == "RobotFindUnachievable"}
-    head = {**head, "untraversable": sorted(found)}
+    body = with_links(annotate(lines))
+    changes = sum(1 for line in body if line["action"] == LINK_ACTION)
+    head = {**head, "untraversable": sorted(found), "link_changes": changes}
     with open(path, "w", encoding="utf-8") as out:
-        for record in [head, *annotate(lines)]:
+        for record in [head, *body]:
             out.write(json.dumps(record, sort_keys=True, separators=(",", ":")) + "\n")
 
 

@@ -223,6 +223,15 @@ class FaultLayer(Generic[M]):
             self.inner.send_frame(out, self.now)
 
     def _cut(self, dst: str, draw: float, loss: float) -> str:
+        reason = self._unreachable(dst)
+        if reason:
+            return reason
+        if draw < loss:
+            return "loss"
+        return ""
+
+    def _unreachable(self, dst: str) -> str:
+        """Why no copy from this robot reaches `dst` now whatever the loss draw, or ""."""
         now, src = self.now, self.robot
         if dst in self.gone or dst not in self.peers:
             return "absent"
@@ -233,9 +242,18 @@ class FaultLayer(Generic[M]):
         here, there = self.positions.get(src), self.positions.get(dst)
         if here is not None and there is not None and math.dist(here, there) > self.config.range_m:
             return "range"
-        if draw < loss:
-            return "loss"
         return ""
+
+    @property
+    def cuts(self) -> bool:
+        """Whether range, a partition or a blackout can ever cut a pair."""
+        windows = self.windows
+        return self.config.range_m != math.inf or bool(windows.partitions or windows.blackouts)
+
+    def reaches(self, _src: str, dst: str) -> bool:
+        """A copy from this robot (the layer sends no other's) reaches `dst` now but for
+        chance and buffers: neither range nor a cut stops it (`demircf.runtime.trace.Reach`)."""
+        return self._unreachable(dst) in ("", "absent")
 
     def receive(self) -> list[Envelope[M]]:
         """The copies due by now (sent before now), oldest due first."""

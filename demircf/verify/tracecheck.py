@@ -40,6 +40,11 @@ _SETTINGS = {
 """How the cfg sets each constant TraceDemircf passes on to Demircf; budgets (`Max...`)
 are unbounded."""
 
+LINK_BUDGET = "MaxLinkChanges"
+"""Demircf's budget of link changes, a definition the cfg overrides with the number of
+the trace's `NetworkChangeLink` lines (the header's ``link_changes``): a run whose radio
+cut no pair stays of full range (spec `FullRange`)."""
+
 
 class TraceSpecError(RuntimeError):
     """TraceDemircf.tla has a shape check-trace cannot write a cfg for."""
@@ -82,6 +87,7 @@ def cfg_text(names: list[str], report_at: int = 0, strict: bool = False) -> str:
                 "add it to demircf/verify/tracecheck.py (_SETTINGS)"
             )
     lines += [
+        f"    {LINK_BUDGET} <- [Demircf] TraceLinkChanges",
         f"    ReportAt = {report_at}",
         f"    StrictPeriodic = {'TRUE' if strict else 'FALSE'}",
         "INIT TraceInit",
