@@ -32,10 +32,13 @@ from typing import Any
 from demircf.harness.sandbox import AgentFactory, Sandbox, SandboxSetup, Schedule, TaskDef
 from demircf.runtime.agent import RobotAgent
 from demircf.runtime.messages import Message
+from demircf.verify.model_cfg import cfg_entries, parse_cfg, render_cfg
 from demircf.verify.tlc import run_tlc
+from demircf.verify.tlc_job import ManifestError
 from demircf.verify.tracecheck import SPEC_DIR
 
 WRAPPER = "CexDemircf"
+ROOT = "MCDemircf"  # the module the wrapper extends: the models of Demircf
 _TIMED = {"RobotCloseAuction", "RobotTimeoutTask"}
 _SELECTS = {"RobotSelectTask", "RobotDirectExecute"}
 
@@ -46,13 +49,43 @@ class CexError(ValueError):
 
 def _wrapper(constants: Path) -> str:
     return f"""---- MODULE {WRAPPER} ----
-EXTENDS MCDemircf, Json
+EXTENDS {ROOT}, Json
 \\* Written by demircf.verify.cex: the model's constants, for replaying its counterexample.
 ASSUME JsonSerialize("{constants}", [robots |-> Robots, tasks |-> Tasks,
     robot_caps |-> RobotCaps, reqcap |-> ReqCap, reqno |-> ReqNo, hard |-> HardDeps,
     cost |-> Cost, untraversable |-> Untraversable])
 ====
 """
+
+
+def mutant_cfg(job: Mapping[str, Any], cfg_text: str, cfg_name: str) -> str:
+    """The cfg TLC checks a mutant job of spec/manifest.json on: its model's cfg with only
+    the property the job ``violates``, in the section the model checks it in (INVARIANTS
+    for a state invariant, PROPERTIES for an action property ``[][A]_v`` or a temporal
+    one, spec/DemircfProperties.tla), and the job's state constraint beside the model's.
+
+    Raises `CexError` naming the job and the property when the model checks it in
+    neither section (``cfg_name`` names the cfg in that message)."""
+    try:
+        sections = parse_cfg(cfg_text)
+    except ManifestError as error:
+        raise CexError(f"spec/{cfg_name}: {error}") from None
+    violated = job["violates"]
+    kinds = [s for s in ("INVARIANTS", "PROPERTIES") if violated in cfg_entries(sections, s)]
+    if not kinds:
+        raise CexError(
+            f"mutant {job['name']}: {violated!r} is neither an invariant nor a property of "
+            f"its model {job['model']} (spec/{cfg_name} lists it under neither INVARIANTS "
+            "nor PROPERTIES)"
+        )
+    checks = [s for s in sections if s[0] not in ("INVARIANTS", "PROPERTIES", "CONSTRAINTS")]
+    constraints = [e for name, entries in sections if name == "CONSTRAINTS" for e in entries]
+    if job.get("constraint") and job["constraint"] not in constraints:
+        constraints.append(job["constraint"])
+    if constraints:
+        checks.append(("CONSTRAINTS", constraints))
+    checks.append((kinds[0], [violated]))
+    return render_cfg(checks)
 
 
 def model_counterexample(mutant: str, out: Path, timeout: float = 300.0) -> Path:
@@ -64,20 +97,22 @@ def model_counterexample(mutant: str, out: Path, timeout: float = 300.0) -> Path
         names = ", ".join(m["name"] for m in manifest["mutants"])
         raise CexError(f"spec/manifest.json: no mutant {mutant!r} (mutants: {names})")
     job = found[0]
-    cfg_path = next(m["cfg"] for m in manifest["models"] if m["name"] == job["model"])
+    model = next(m for m in manifest["models"] if m["name"] == job["model"])
+    module = model.get("module", manifest["checker"]["root_module"])
+    if module != f"{ROOT}.tla":
+        raise CexError(
+            f"mutant {mutant}: its model {model['name']} is a model of spec/{module}; "
+            f"replay-cex replays counterexamples of spec/{ROOT}.tla only"
+        )
+    cfg = mutant_cfg(job, (SPEC_DIR / model["cfg"]).read_text(encoding="utf-8"), model["cfg"])
     constants = out.with_suffix(".constants.json").resolve()
     with tempfile.TemporaryDirectory(prefix="demircf-cex-") as scratch:
         work = Path(scratch)
-        for module in SPEC_DIR.glob("*.tla"):
-            shutil.copy(module, work / module.name)
+        for module_file in SPEC_DIR.glob("*.tla"):
+            shutil.copy(module_file, work / module_file.name)
         for edit in job["edits"]:
             target = work / edit["file"]
             target.write_text(target.read_text().replace(edit["find"], edit["replace"], 1))
-        cfg = (SPEC_DIR / cfg_path).read_text(encoding="utf-8")
-        cfg = re.sub(r"PROPERTY \w+\n", "", cfg)
-        cfg = re.sub(r"INVARIANTS\n(?:    \w+\n)+", f"INVARIANTS\n    {job['violates']}\n", cfg)
-        if job.get("constraint"):
-            cfg = cfg.replace("INVARIANTS\n", f"CONSTRAINT {job['constraint']}\nINVARIANTS\n")
         (work / f"{WRAPPER}.cfg").write_text(cfg, encoding="utf-8")
         (work / f"{WRAPPER}.tla").write_text(_wrapper(constants), encoding="utf-8")
         res = run_tlc(
@@ -87,7 +122,14 @@ def model_counterexample(mutant: str, out: Path, timeout: float = 300.0) -> Path
             extra=("-nowarning", "-dumpTrace", "json", str(out.resolve())),
         )
     if res.status != "violation" or not out.is_file():
-        raise CexError(f"mutant {mutant}: TLC found no counterexample ({res.status})")
+        why = res.status if res.status != "error" else "; ".join(res.error_lines(2))
+        raise CexError(f"mutant {mutant}: TLC found no counterexample ({why})")
+    # One property is checked: TLC's unnamed "Temporal properties were violated" is it.
+    expected = job["violates"]
+    if res.violated not in (expected, "temporal"):
+        raise CexError(
+            f"mutant {mutant}: TLC's counterexample violates {res.violated}, not {expected}"
+        )
     return out
 
 
