@@ -79,6 +79,29 @@ def test_replay_cex_command(tmp_path: Path, capsys: pytest.CaptureFixture[str]) 
         replay(tmp_path / "bad.json")
 
 
+def test_an_action_property_mutant_counterexample_replays(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # takeover_by_costlier violates TakeoversGoCheaper, an action property ([][A]_v, a
+    # PROPERTY of d_takeover, 1079 states: the cheapest such mutant of the manifest).
+    cex, saved = tmp_path / "cex.json", tmp_path / "schedule.json"
+    argv = ["replay-cex", str(cex), "--mutant", "takeover_by_costlier", "--save", str(saved)]
+    assert main([*argv, "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["violations"] == [] and report["unmatched"] == []
+    # TLC's last step is the takeover by the costlier robot: what the property forbids.
+    doc = json.loads(cex.read_text(encoding="utf-8"))
+    cost = json.loads(cex.with_suffix(".constants.json").read_text(encoding="utf-8"))["cost"]
+    before, last, _ = doc["counterexample"]["action"][-1]
+    robot, task = last["context"]["r"], last["context"]["t"]
+    assert last["name"] == "RobotTakeOverTask"
+    assert cost[before[1]["owner"][robot][task]][task] < cost[robot][task]
+    # The real agents take every step, and their run settles (liveness checks) after it.
+    schedule = Schedule.load(saved)
+    assert len(schedule.steps) == report["steps"] > 0
+    assert run_schedule(schedule, RobotAgent).ok
+
+
 def _record(kind: str, arg: list[str]) -> dict[str, object]:
     return {"type": kind, "src": "R1", "dst": "R2", "task": "t1", "arg": arg}
 
