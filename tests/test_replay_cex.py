@@ -106,12 +106,24 @@ def _record(kind: str, arg: list[str]) -> dict[str, object]:
     return {"type": kind, "src": "R1", "dst": "R2", "task": "t1", "arg": arg}
 
 
-def test_a_counterexample_that_reorders_a_link_is_reported(tmp_path: Path) -> None:
+@pytest.mark.parametrize(
+    ("bundles", "why"),
+    [
+        ([["AUCTION"]], "(the real agents' earlier copy AUCTION of task 1 [] is still in flight"),
+        ([["AUCTION", "EXECUTING"]], "within the copies one spec step sent on it, AUCTION"),
+    ],
+)
+def test_a_counterexample_that_reorders_a_link_is_reported(
+    bundles: list[list[str]], why: str, tmp_path: Path
+) -> None:
     # R1 announces t1, closes its auction alone and starts: AUCTION, then EXECUTING, on
     # the link R1->R2. Receiving the EXECUTING first reorders the link (a set network's
-    # behaviour); the replay names it and stops there.
+    # behaviour, or, when the spec's link holds both in its head bundle, the spec's own
+    # order among one step's copies); the replay names it and stops there.
     auction, executing = _record("AUCTION", []), _record("EXECUTING", ["R1"])
-    state = {"net": {"R1": {"R1": [], "R2": [[auction]]}, "R2": {"R1": [], "R2": []}}}
+    records = {"AUCTION": auction, "EXECUTING": executing}
+    link = [[records[kind] for kind in bundle] for bundle in bundles]
+    state = {"net": {"R1": {"R1": [], "R2": link}, "R2": {"R1": [], "R2": []}}}
 
     def action(name: str, context: dict[str, object]) -> list[object]:
         return [[0, state], {"name": name, "context": context}, [1, state]]
@@ -139,4 +151,5 @@ def test_a_counterexample_that_reorders_a_link_is_reported(tmp_path: Path) -> No
     assert len(outcome.unmatched) == 1
     assert "step 3" in outcome.unmatched[0]
     assert "reorders the link R1->R2" in outcome.unmatched[0]
+    assert why in outcome.unmatched[0]
     assert outcome.schedule.steps[-1] == ["fire", 0, 0]

@@ -234,6 +234,26 @@ def _steps(doc: Mapping[str, Any], path: Path) -> list[Step]:
         raise CexError(f"{path}: not a TLC counterexample (-dumpTrace json)") from None
 
 
+def _reorder(box: Sandbox, m: Mapping[str, Any], before: Mapping[str, Any]) -> str:
+    """Why the real agents cannot deliver copy `m` now: their link from m's sender to its
+    receiver has an earlier copy in flight. Either the spec took m out of the copies one
+    step sent on the link (its head bundle, which the spec delivers in any order and the
+    sandbox in send order), or the spec's link has no such copy at all."""
+    src, dst = m["src"], m["dst"]
+    first = next(msg for msg in box.inflight if (msg.src, msg.dst) == (src, dst))
+    earlier = f"{first.type} of task {first.task} {sorted(first.arg)}"
+    link = before["net"][src][dst]
+    bundle = link[0] if link else []
+    if m in bundle and any(_same(first, x) for x in bundle):
+        why = (
+            f"within the copies one spec step sent on it, {earlier} among them, which the "
+            "spec delivers in any order and the real agents in send order"
+        )
+    else:
+        why = f"(the real agents' earlier copy {earlier} is still in flight on it)"
+    return f"reorders the link {src}->{dst} {why}; replay stopped"
+
+
 def replay(path: Path, agent: AgentFactory = RobotAgent) -> Replay:
     """Replay the counterexample `path` (its constants beside it) on real agents."""
     constants_path = path.with_suffix(".constants.json")
@@ -271,8 +291,7 @@ def replay(path: Path, agent: AgentFactory = RobotAgent) -> Replay:
                 head = next((k for k, msg in enumerate(heads) if _same(msg, m)), None)
                 if head is None:
                     result.unmatched.append(
-                        f"step {number}: {name} of {m}: reorders the link {m['src']}->"
-                        f"{m['dst']} (an earlier copy on it is still in flight); replay stopped"
+                        f"step {number}: {name} of {m}: {_reorder(box, m, before)}"
                     )
                     break
                 kept = _count(_in_flight(after), m) == _count(_in_flight(before), m)
