@@ -19,10 +19,13 @@ def register(sub: Any) -> None:
             "the model's constants in FILE's .constants.json beside it) to a fault-schedule "
             "step and run the schedule on real agents, checking the spec's safety invariants "
             "after each step. --mutant NAME first model-checks that mutant of "
-            "spec/manifest.json with TLC and writes FILE. Prints the violations, the steps "
-            "the agents could not take and the crashes as simulator faults; --save writes "
-            "the schedule for `demircf replay` and tests/corpus. Exit 0 when the real agents "
-            "violate nothing, 1 when they reproduce a violation, 2 on a bad file."
+            "spec/manifest.json with TLC, for the property it violates alone (an invariant, "
+            "or an action property, as its model's cfg lists it), and writes FILE. Prints "
+            "the violations, the steps the agents could not take and the crashes as "
+            "simulator faults; --save writes the schedule for `demircf replay` and "
+            "tests/corpus. Exit 0 when the real agents violate nothing, 1 when they "
+            "reproduce a violation, 2 on a bad file or a mutant that cannot be model-checked "
+            "(one whose property its model checks in neither section, say)."
         ),
     )
     parser.add_argument("file", type=Path, help="counterexample JSON file")

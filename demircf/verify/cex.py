@@ -1,8 +1,11 @@
 """TLC counterexamples replayed on real agents (the other direction of trace validation).
 
-`model_counterexample` model-checks a mutant of spec/manifest.json with TLC and keeps
-its counterexample (``-dumpTrace json``: every step's action name and parameters) and
-the model's constants (written by an ASSUME of a small wrapper module). `replay` maps
+`model_counterexample` model-checks a mutant of spec/manifest.json with TLC, checking
+only the property the mutant violates, in the section of the cfg its model checks it in
+(`mutant_cfg`: INVARIANTS for an invariant, PROPERTIES for an action property such as
+`WarnedTeammatesStay`), and keeps its counterexample (``-dumpTrace json``: every step's
+action name and parameters) and the model's constants (written by an ASSUME of a small
+wrapper module of MCDemircf, so only the models of Demircf are replayed). `replay` maps
 each step to the fault-schedule operation of `demircf.harness.sandbox` that makes the real
 agents take it: a `RobotReceive` of copy m delivers (or duplicates) the link head equal
 to m (the sandbox's links are FIFO, as the spec's network), `NetworkDropMessage` drops
@@ -15,7 +18,9 @@ The schedule runs on `Sandbox` agents with the spec's safety invariants checked 
 each step; it is saved as JSON for `demircf replay` and the fuzz corpus, and its crashes
 as a simulator fault list. A step the real agents cannot take (a copy they never sent)
 is reported, not forced; a receive of a copy sent after another still in flight on its
-link (a reordering, which only a set network allows) is reported and ends the replay.
+link is reported and ends the replay: a reordering, which only a set network allows, or
+the spec's choice among the copies one step sent on a link (its head bundle), which the
+sandbox's links deliver in send order.
 """
 
 from __future__ import annotations
