@@ -41,7 +41,9 @@ def _checked(
     violation of the mutant's property and writes an empty counterexample."""
     seen: dict[str, str] = {}
 
-    def fake_tlc(module: Path, cfg: Path, **_: Any) -> TlcResult:
+    def fake_tlc(module: Path, cfg: Path, **options: Any) -> TlcResult:
+        # One worker: the counterexample is then the same every run.
+        assert options.get("workers") == "1"
         seen["cfg"] = cfg.read_text(encoding="utf-8")
         out.write_text("{}", encoding="utf-8")
         return TlcResult(status="violation", violated=_mutant(mutant)["violates"])

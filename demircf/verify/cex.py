@@ -94,8 +94,9 @@ def mutant_cfg(job: Mapping[str, Any], cfg_text: str, cfg_name: str) -> str:
 
 
 def model_counterexample(mutant: str, out: Path, timeout: float = 300.0) -> Path:
-    """Model-check the manifest's mutant `mutant`; write ``out`` (TLC's JSON
-    counterexample) and ``out`` with suffix ``.constants.json``; return `out`."""
+    """Model-check the manifest's mutant `mutant` (on one TLC worker, so that the run is
+    deterministic); write ``out`` (TLC's JSON counterexample) and ``out`` with suffix
+    ``.constants.json``; return `out`."""
     manifest = json.loads((SPEC_DIR / "manifest.json").read_text(encoding="utf-8"))
     found = [m for m in manifest["mutants"] if m["name"] == mutant]
     if not found:
@@ -123,6 +124,9 @@ def model_counterexample(mutant: str, out: Path, timeout: float = 300.0) -> Path
         res = run_tlc(
             work / f"{WRAPPER}.tla",
             work / f"{WRAPPER}.cfg",
+            # One worker: TLC's breadth-first search then finds the same counterexample
+            # every run (with two, holder_rival_ignores_coalition's differed between runs).
+            workers="1",
             timeout=timeout,
             extra=("-nowarning", "-dumpTrace", "json", str(out.resolve())),
         )
