@@ -79,16 +79,51 @@ def test_replay_cex_command(tmp_path: Path, capsys: pytest.CaptureFixture[str]) 
         replay(tmp_path / "bad.json")
 
 
+def test_an_action_property_mutant_counterexample_replays(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # takeover_by_costlier violates TakeoversGoCheaper, an action property ([][A]_v, a
+    # PROPERTY of d_takeover, 1079 states: the cheapest such mutant of the manifest).
+    cex, saved = tmp_path / "cex.json", tmp_path / "schedule.json"
+    argv = ["replay-cex", str(cex), "--mutant", "takeover_by_costlier", "--save", str(saved)]
+    assert main([*argv, "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["violations"] == [] and report["unmatched"] == []
+    # TLC's last step is the takeover by the costlier robot: what the property forbids.
+    doc = json.loads(cex.read_text(encoding="utf-8"))
+    cost = json.loads(cex.with_suffix(".constants.json").read_text(encoding="utf-8"))["cost"]
+    before, last, _ = doc["counterexample"]["action"][-1]
+    robot, task = last["context"]["r"], last["context"]["t"]
+    assert last["name"] == "RobotTakeOverTask"
+    assert cost[before[1]["owner"][robot][task]][task] < cost[robot][task]
+    # The real agents take every step, and their run settles (liveness checks) after it.
+    schedule = Schedule.load(saved)
+    assert len(schedule.steps) == report["steps"] > 0
+    assert run_schedule(schedule, RobotAgent).ok
+
+
 def _record(kind: str, arg: list[str]) -> dict[str, object]:
     return {"type": kind, "src": "R1", "dst": "R2", "task": "t1", "arg": arg}
 
 
-def test_a_counterexample_that_reorders_a_link_is_reported(tmp_path: Path) -> None:
+@pytest.mark.parametrize(
+    ("bundles", "why"),
+    [
+        ([["AUCTION"]], "(the real agents' earlier copy AUCTION of task 1 [] is still in flight"),
+        ([["AUCTION", "EXECUTING"]], "within the copies one spec step sent on it, AUCTION"),
+    ],
+)
+def test_a_counterexample_that_reorders_a_link_is_reported(
+    bundles: list[list[str]], why: str, tmp_path: Path
+) -> None:
     # R1 announces t1, closes its auction alone and starts: AUCTION, then EXECUTING, on
     # the link R1->R2. Receiving the EXECUTING first reorders the link (a set network's
-    # behaviour); the replay names it and stops there.
+    # behaviour, or, when the spec's link holds both in its head bundle, the spec's own
+    # order among one step's copies); the replay names it and stops there.
     auction, executing = _record("AUCTION", []), _record("EXECUTING", ["R1"])
-    state = {"net": {"R1": {"R1": [], "R2": [[auction]]}, "R2": {"R1": [], "R2": []}}}
+    records = {"AUCTION": auction, "EXECUTING": executing}
+    link = [[records[kind] for kind in bundle] for bundle in bundles]
+    state = {"net": {"R1": {"R1": [], "R2": link}, "R2": {"R1": [], "R2": []}}}
 
     def action(name: str, context: dict[str, object]) -> list[object]:
         return [[0, state], {"name": name, "context": context}, [1, state]]
@@ -116,4 +151,5 @@ def test_a_counterexample_that_reorders_a_link_is_reported(tmp_path: Path) -> No
     assert len(outcome.unmatched) == 1
     assert "step 3" in outcome.unmatched[0]
     assert "reorders the link R1->R2" in outcome.unmatched[0]
+    assert why in outcome.unmatched[0]
     assert outcome.schedule.steps[-1] == ["fire", 0, 0]

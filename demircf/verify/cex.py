@@ -1,8 +1,11 @@
 """TLC counterexamples replayed on real agents (the other direction of trace validation).
 
-`model_counterexample` model-checks a mutant of spec/manifest.json with TLC and keeps
-its counterexample (``-dumpTrace json``: every step's action name and parameters) and
-the model's constants (written by an ASSUME of a small wrapper module). `replay` maps
+`model_counterexample` model-checks a mutant of spec/manifest.json with TLC, checking
+only the property the mutant violates, in the section of the cfg its model checks it in
+(`mutant_cfg`: INVARIANTS for an invariant, PROPERTIES for an action property such as
+`WarnedTeammatesStay`), and keeps its counterexample (``-dumpTrace json``: every step's
+action name and parameters) and the model's constants (written by an ASSUME of a small
+wrapper module of MCDemircf, so only the models of Demircf are replayed). `replay` maps
 each step to the fault-schedule operation of `demircf.harness.sandbox` that makes the real
 agents take it: a `RobotReceive` of copy m delivers (or duplicates) the link head equal
 to m (the sandbox's links are FIFO, as the spec's network), `NetworkDropMessage` drops
@@ -15,7 +18,9 @@ The schedule runs on `Sandbox` agents with the spec's safety invariants checked 
 each step; it is saved as JSON for `demircf replay` and the fuzz corpus, and its crashes
 as a simulator fault list. A step the real agents cannot take (a copy they never sent)
 is reported, not forced; a receive of a copy sent after another still in flight on its
-link (a reordering, which only a set network allows) is reported and ends the replay.
+link is reported and ends the replay: a reordering, which only a set network allows, or
+the spec's choice among the copies one step sent on a link (its head bundle), which the
+sandbox's links deliver in send order.
 """
 
 from __future__ import annotations
@@ -32,10 +37,13 @@ from typing import Any
 from demircf.harness.sandbox import AgentFactory, Sandbox, SandboxSetup, Schedule, TaskDef
 from demircf.runtime.agent import RobotAgent
 from demircf.runtime.messages import Message
+from demircf.verify.model_cfg import cfg_entries, parse_cfg, render_cfg
 from demircf.verify.tlc import run_tlc
+from demircf.verify.tlc_job import ManifestError
 from demircf.verify.tracecheck import SPEC_DIR
 
 WRAPPER = "CexDemircf"
+ROOT = "MCDemircf"  # the module the wrapper extends: the models of Demircf
 _TIMED = {"RobotCloseAuction", "RobotTimeoutTask"}
 _SELECTS = {"RobotSelectTask", "RobotDirectExecute"}
 
@@ -46,7 +54,7 @@ class CexError(ValueError):
 
 def _wrapper(constants: Path) -> str:
     return f"""---- MODULE {WRAPPER} ----
-EXTENDS MCDemircf, Json
+EXTENDS {ROOT}, Json
 \\* Written by demircf.verify.cex: the model's constants, for replaying its counterexample.
 ASSUME JsonSerialize("{constants}", [robots |-> Robots, tasks |-> Tasks,
     robot_caps |-> RobotCaps, reqcap |-> ReqCap, reqno |-> ReqNo, hard |-> HardDeps,
@@ -55,39 +63,82 @@ ASSUME JsonSerialize("{constants}", [robots |-> Robots, tasks |-> Tasks,
 """
 
 
+def mutant_cfg(job: Mapping[str, Any], cfg_text: str, cfg_name: str) -> str:
+    """The cfg TLC checks a mutant job of spec/manifest.json on: its model's cfg with only
+    the property the job ``violates``, in the section the model checks it in (INVARIANTS
+    for a state invariant, PROPERTIES for an action property ``[][A]_v`` or a temporal
+    one, spec/DemircfProperties.tla), and the job's state constraint beside the model's.
+
+    Raises `CexError` naming the job and the property when the model checks it in
+    neither section (``cfg_name`` names the cfg in that message)."""
+    try:
+        sections = parse_cfg(cfg_text)
+    except ManifestError as error:
+        raise CexError(f"spec/{cfg_name}: {error}") from None
+    violated = job["violates"]
+    kinds = [s for s in ("INVARIANTS", "PROPERTIES") if violated in cfg_entries(sections, s)]
+    if not kinds:
+        raise CexError(
+            f"mutant {job['name']}: {violated!r} is neither an invariant nor a property of "
+            f"its model {job['model']} (spec/{cfg_name} lists it under neither INVARIANTS "
+            "nor PROPERTIES)"
+        )
+    checks = [s for s in sections if s[0] not in ("INVARIANTS", "PROPERTIES", "CONSTRAINTS")]
+    constraints = [e for name, entries in sections if name == "CONSTRAINTS" for e in entries]
+    if job.get("constraint") and job["constraint"] not in constraints:
+        constraints.append(job["constraint"])
+    if constraints:
+        checks.append(("CONSTRAINTS", constraints))
+    checks.append((kinds[0], [violated]))
+    return render_cfg(checks)
+
+
 def model_counterexample(mutant: str, out: Path, timeout: float = 300.0) -> Path:
-    """Model-check the manifest's mutant `mutant`; write ``out`` (TLC's JSON
-    counterexample) and ``out`` with suffix ``.constants.json``; return `out`."""
+    """Model-check the manifest's mutant `mutant` (on one TLC worker, so that the run is
+    deterministic); write ``out`` (TLC's JSON counterexample) and ``out`` with suffix
+    ``.constants.json``; return `out`."""
     manifest = json.loads((SPEC_DIR / "manifest.json").read_text(encoding="utf-8"))
     found = [m for m in manifest["mutants"] if m["name"] == mutant]
     if not found:
         names = ", ".join(m["name"] for m in manifest["mutants"])
         raise CexError(f"spec/manifest.json: no mutant {mutant!r} (mutants: {names})")
     job = found[0]
-    cfg_path = next(m["cfg"] for m in manifest["models"] if m["name"] == job["model"])
+    model = next(m for m in manifest["models"] if m["name"] == job["model"])
+    module = model.get("module", manifest["checker"]["root_module"])
+    if module != f"{ROOT}.tla":
+        raise CexError(
+            f"mutant {mutant}: its model {model['name']} is a model of spec/{module}; "
+            f"replay-cex replays counterexamples of spec/{ROOT}.tla only"
+        )
+    cfg = mutant_cfg(job, (SPEC_DIR / model["cfg"]).read_text(encoding="utf-8"), model["cfg"])
     constants = out.with_suffix(".constants.json").resolve()
     with tempfile.TemporaryDirectory(prefix="demircf-cex-") as scratch:
         work = Path(scratch)
-        for module in SPEC_DIR.glob("*.tla"):
-            shutil.copy(module, work / module.name)
+        for module_file in SPEC_DIR.glob("*.tla"):
+            shutil.copy(module_file, work / module_file.name)
         for edit in job["edits"]:
             target = work / edit["file"]
             target.write_text(target.read_text().replace(edit["find"], edit["replace"], 1))
-        cfg = (SPEC_DIR / cfg_path).read_text(encoding="utf-8")
-        cfg = re.sub(r"PROPERTY \w+\n", "", cfg)
-        cfg = re.sub(r"INVARIANTS\n(?:    \w+\n)+", f"INVARIANTS\n    {job['violates']}\n", cfg)
-        if job.get("constraint"):
-            cfg = cfg.replace("INVARIANTS\n", f"CONSTRAINT {job['constraint']}\nINVARIANTS\n")
         (work / f"{WRAPPER}.cfg").write_text(cfg, encoding="utf-8")
         (work / f"{WRAPPER}.tla").write_text(_wrapper(constants), encoding="utf-8")
         res = run_tlc(
             work / f"{WRAPPER}.tla",
             work / f"{WRAPPER}.cfg",
+            # One worker: TLC's breadth-first search then finds the same counterexample
+            # every run (with two, holder_rival_ignores_coalition's differed between runs).
+            workers="1",
             timeout=timeout,
             extra=("-nowarning", "-dumpTrace", "json", str(out.resolve())),
         )
     if res.status != "violation" or not out.is_file():
-        raise CexError(f"mutant {mutant}: TLC found no counterexample ({res.status})")
+        why = res.status if res.status != "error" else "; ".join(res.error_lines(2))
+        raise CexError(f"mutant {mutant}: TLC found no counterexample ({why})")
+    # One property is checked: TLC's unnamed "Temporal properties were violated" is it.
+    expected = job["violates"]
+    if res.violated not in (expected, "temporal"):
+        raise CexError(
+            f"mutant {mutant}: TLC's counterexample violates {res.violated}, not {expected}"
+        )
     return out
 
 
@@ -192,6 +243,26 @@ def _steps(doc: Mapping[str, Any], path: Path) -> list[Step]:
         raise CexError(f"{path}: not a TLC counterexample (-dumpTrace json)") from None
 
 
+def _reorder(box: Sandbox, m: Mapping[str, Any], before: Mapping[str, Any]) -> str:
+    """Why the real agents cannot deliver copy `m` now: their link from m's sender to its
+    receiver has an earlier copy in flight. Either the spec took m out of the copies one
+    step sent on the link (its head bundle, which the spec delivers in any order and the
+    sandbox in send order), or the spec's link has no such copy at all."""
+    src, dst = m["src"], m["dst"]
+    first = next(msg for msg in box.inflight if (msg.src, msg.dst) == (src, dst))
+    earlier = f"{first.type} of task {first.task} {sorted(first.arg)}"
+    link = before["net"][src][dst]
+    bundle = link[0] if link else []
+    if m in bundle and any(_same(first, x) for x in bundle):
+        why = (
+            f"within the copies one spec step sent on it, {earlier} among them, which the "
+            "spec delivers in any order and the real agents in send order"
+        )
+    else:
+        why = f"(the real agents' earlier copy {earlier} is still in flight on it)"
+    return f"reorders the link {src}->{dst} {why}; replay stopped"
+
+
 def replay(path: Path, agent: AgentFactory = RobotAgent) -> Replay:
     """Replay the counterexample `path` (its constants beside it) on real agents."""
     constants_path = path.with_suffix(".constants.json")
@@ -229,8 +300,7 @@ def replay(path: Path, agent: AgentFactory = RobotAgent) -> Replay:
                 head = next((k for k, msg in enumerate(heads) if _same(msg, m)), None)
                 if head is None:
                     result.unmatched.append(
-                        f"step {number}: {name} of {m}: reorders the link {m['src']}->"
-                        f"{m['dst']} (an earlier copy on it is still in flight); replay stopped"
+                        f"step {number}: {name} of {m}: {_reorder(box, m, before)}"
                     )
                     break
                 kept = _count(_in_flight(after), m) == _count(_in_flight(before), m)
