@@ -140,3 +140,27 @@ def test_the_command_names_the_job_and_the_property(
 def test_a_mutant_of_another_module_is_refused(tmp_path: Path) -> None:
     with pytest.raises(CexError, match=r"brigade_forgets_who_agreed: .*MCDemircfBrigade\.tla"):
         model_counterexample("brigade_forgets_who_agreed", tmp_path / "cex.json")
+
+
+def test_an_edit_whose_text_is_not_in_the_spec_once_is_named(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    """As `make check` does (demircf.verify.jobs.apply_edits), a mutant's `find` text must
+    occur exactly once: an edit that matches nothing, or twice, names the mutant and
+    the file instead of checking the unmutated spec or a half-mutated one."""
+    spec = tmp_path / "spec"
+    shutil.copytree(SPEC_DIR, spec)
+    manifest = json.loads((spec / "manifest.json").read_text(encoding="utf-8"))
+    job = _mutant("takeover_by_costlier")
+    edit = {**job["edits"][0], "find": "no such text in the spec"}
+    twice = {**job["edits"][0], "find": "\n"}
+    manifest["mutants"] += [
+        {**job, "name": "matches_nothing", "edits": [edit]},
+        {**job, "name": "matches_twice", "edits": [twice]},
+    ]
+    (spec / "manifest.json").write_text(json.dumps(manifest), encoding="utf-8")
+    monkeypatch.setattr(cex, "SPEC_DIR", spec)
+    with pytest.raises(CexError, match=r"matches_nothing: its edit's `find` text occurs 0 "):
+        model_counterexample("matches_nothing", tmp_path / "cex.json")
+    with pytest.raises(CexError, match=r"matches_twice: its edit's `find` text occurs \d+ "):
+        model_counterexample("matches_twice", tmp_path / "cex.json")

@@ -118,7 +118,14 @@ def model_counterexample(mutant: str, out: Path, timeout: float = 300.0) -> Path
             shutil.copy(module_file, work / module_file.name)
         for edit in job["edits"]:
             target = work / edit["file"]
-            target.write_text(target.read_text().replace(edit["find"], edit["replace"], 1))
+            text = target.read_text(encoding="utf-8") if target.is_file() else ""
+            if text.count(edit["find"]) != 1:
+                raise CexError(
+                    f"mutant {mutant}: its edit's `find` text occurs "
+                    f"{text.count(edit['find'])} times in spec/{edit['file']} (it must occur "
+                    f"once): {edit['find'][:60]!r}"
+                )
+            target.write_text(text.replace(edit["find"], edit["replace"]), encoding="utf-8")
         (work / f"{WRAPPER}.cfg").write_text(cfg, encoding="utf-8")
         (work / f"{WRAPPER}.tla").write_text(_wrapper(constants), encoding="utf-8")
         res = run_tlc(
