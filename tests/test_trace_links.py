@@ -87,6 +87,17 @@ def test_a_cut_pair_goes_down_before_the_line_and_up_before_a_delivered_copy() -
     and comes up before the line whose copy on the pair arrives, in either direction."""
     there, back = copy("R2", "R1"), copy("R1", "R2", kind="BID")
     lines = [sends(there, cut=(("R2", "R1"),)), sends(back), receives(back)]
+    assert with_links(annotate(lines))[0] == {
+        "t": 0.0,
+        "robot": "R1",
+        "other": "R2",
+        "action": LINK_ACTION,
+        "up": False,
+        "steps": [],
+        "sent": [],
+        "lost": [],
+        "costs": {},
+    }
     assert links(lines) == [
         ("R1", "R2", False),
         "RobotSelectTask",
@@ -101,12 +112,15 @@ def test_no_link_changes_without_a_cut_nor_a_second_time() -> None:
     up changes nothing either."""
     x, y = copy("R1", "R2"), copy("R1", "R2", task="t1")
     lines = [sends(x, cut=(("R1", "R2"),)), sends(x, cut=(("R1", "R2"),)), sends(y), receives(y)]
+    lines += [sends(x), receives(x)]
     assert links([sends(y), receives(y)]) == ["RobotSelectTask", "RobotReceive"]
     assert links(lines) == [
         ("R1", "R2", False),
         "RobotSelectTask",
         "RobotSelectTask",
         ("R1", "R2", True),
+        "RobotSelectTask",
+        "RobotReceive",
         "RobotSelectTask",
         "RobotReceive",
     ]
@@ -143,13 +157,24 @@ def test_a_duplicated_delivery_keeps_its_copy_in_flight() -> None:
     assert links(lines)[4] == ("R1", "R2", False)
 
 
-def test_a_crash_empties_the_robots_links() -> None:
-    """`RobotCrash` empties the links into and out of the robot: a copy it had in flight
-    no longer keeps the link up."""
+def test_each_copy_in_flight_counts_whatever_its_kind() -> None:
+    """Two copies of one bundle on a link, or the same copy sent by two lines: the link
+    goes down only once the last of them has arrived."""
+    x, y, cut = copy("R2", "R1"), copy("R2", "R1", task="t1"), copy("R1", "R2", kind="BID")
+    for first, second in ((sends(x, y), None), (sends(x), sends(x))):
+        lines = [first] if second is None else [first, second]
+        lines += [receives(x), sends(cut, cut=(("R1", "R2"),))]
+        lines += [receives(y if second is None else x), sends(cut, cut=(("R1", "R2"),))]
+        changes = [i for i, step in enumerate(links(lines)) if isinstance(step, tuple)]
+        assert changes == [len(lines) - 1], links(lines)
+
+
+def test_a_copy_no_line_sent_takes_nothing_from_the_link() -> None:
+    """A delivery of a copy no line sent before (the spec's ExtraCopy) leaves the link's
+    copies as they are: the same copy sent afterwards still holds the link up."""
     x, cut = copy("R2", "R1"), copy("R1", "R2", kind="BID")
-    crash = {"t": 0.0, "robot": "R2", "action": "RobotCrash", "sent": []}
-    lines = [sends(x), crash, sends(cut, cut=(("R1", "R2"),))]
-    assert links(lines)[2] == ("R1", "R2", False)
+    lines = [receives(x), sends(x), sends(cut, cut=(("R1", "R2"),)), receives(x)]
+    assert not [step for step in links(lines) if isinstance(step, tuple)]
 
 
 def test_the_header_counts_the_link_changes(tmp_path: Path) -> None:
@@ -172,8 +197,7 @@ def _auction(recorder: TraceRecorder, dst: str) -> dict[str, Any]:
 
 
 def test_the_recorder_asks_the_network_of_every_copy_it_logs() -> None:
-    far = {"R3"}
-    recorder = TraceRecorder(lambda src, dst: dst not in far)
+    recorder = TraceRecorder(lambda src, dst: (src, dst) != ("R1", "R3"))
     assert "unreachable" not in _auction(recorder, "R2")
     assert _auction(recorder, "R3")["unreachable"] == [["R1", "R3"]]
     assert "unreachable" not in _auction(TraceRecorder(), "R3")

@@ -344,11 +344,12 @@ def with_links(lines: list[Line]) -> list[Line]:
     loses nothing the runtime delivers. It comes up again before the next line that
     sends a copy on the pair that is delivered. The spec's copies in flight are followed
     as TraceDemircf moves them: a line's copies but its ``lost`` ones join their link, a
-    delivery not ``dup`` takes one, a crash empties the robot's links.
+    delivery not ``dup`` takes one. (A crash, which empties the robot's links, leaves
+    nothing to follow: no copy into or out of a crashed robot is delivered after it, so
+    each is ``lost`` on the line that sent it.)
     """
     down: set[Pair] = set()
     flight: Counter[tuple[str, str, str]] = Counter()
-    on_pair: Counter[Pair] = Counter()
     out: list[Line] = []
     for line in lines:
         lost = {_key(c) for c in line.get("lost", ())}
@@ -358,22 +359,17 @@ def with_links(lines: list[Line]) -> list[Line]:
             out.append(_link_line(line, pair, True))
             down.discard(pair)
         for pair in sorted({_pair(*cut) for cut in line.get("unreachable", ())} - reached - down):
-            if not on_pair[pair]:
+            if not any(n > 0 and _pair(s, d) == pair for (s, d, _), n in flight.items()):
                 out.append(_link_line(line, pair, False))
                 down.add(pair)
         out.append(line)
-        if line["action"] == "RobotCrash":
-            for key in [k for k in flight if line["robot"] in k[:2]]:
-                on_pair[_pair(key[0], key[1])] -= flight.pop(key)
-        elif line["action"] == "RobotReceive" and not line.get("dup"):
+        if line["action"] == "RobotReceive" and not line.get("dup"):
             msg = line["msg"]
             key = (msg["src"], msg["dst"], _key(msg))
-            if flight[key]:
+            if flight[key] > 0:
                 flight[key] -= 1
-                on_pair[_pair(msg["src"], msg["dst"])] -= 1
         for name, copy in carried.items():
             flight[(copy["src"], copy["dst"], name)] += 1
-            on_pair[_pair(copy["src"], copy["dst"])] += 1
     return out
 
 
