@@ -197,9 +197,23 @@ class _Analysis:
     level: Mapping[int, int]
 
 
-def _doable(task: Task, team: list[Robot]) -> bool:
-    """Enough of the robots not believed failed suit `task` to execute it."""
-    return sum(1 for robot in team if robot.suits(task)) >= task.reqno
+def _suitable(task: Task, team: list[Robot]) -> int:
+    """The number of suitable robots of `task` in `team` (reqcap ⊆ cap, §4.4)."""
+    return sum(1 for robot in team if robot.suits(task))
+
+
+def _criticality(task: Task, suitable: int) -> float:
+    """P_ct(t) = reqno / #suitable robots (Algorithm 9), 0 when no robot suits `task`:
+    the one definition behind `TaskSets.criticality` and `criticality`."""
+    return task.reqno / suitable if suitable else 0.0
+
+
+def _doable(task: Task, team: list[Robot], suitable: dict[frozenset[str], int]) -> bool:
+    """Enough of the robots not believed failed suit `task` to execute it; `suitable`
+    keeps their number by reqcap, the only part of a task it depends on."""
+    if task.reqcap not in suitable:
+        suitable[task.reqcap] = _suitable(task, team)
+    return suitable[task.reqcap] >= task.reqno
 
 
 def _team(beliefs: Beliefs) -> list[Robot]:
@@ -240,7 +254,10 @@ def _analyse(beliefs: Beliefs) -> _Analysis:
             before = dep.task
             if before in level and (
                 dep.kind is DepKind.HARD
-                or (state[before] not in IN_EXEC_TASK_STATES and _doable(tasks[before], team))
+                or (
+                    state[before] not in IN_EXEC_TASK_STATES
+                    and _doable(tasks[before], team, suitable)
+                )
             ):
                 arcs.append((before, task_id, dep.kind))
                 depth = max(depth, level[before] + 1)
@@ -252,13 +269,14 @@ def _analyse(beliefs: Beliefs) -> _Analysis:
         task = tasks[task_id]
         if state[task_id] in HELD_BY_OTHERS_TASK_STATES or not me.suits(task):
             continue
-        if task.reqcap not in suitable:
-            suitable[task.reqcap] = sum(1 for robot in team if robot.suits(task))
-        count = suitable[task.reqcap]
+        reqcap = task.reqcap
+        if reqcap not in suitable:
+            suitable[reqcap] = _suitable(task, team)
+        count = suitable[reqcap]
         if task.reqno > count:
             continue
         eligible.append(task_id)
-        criticality[task_id] = task.reqno / count
+        criticality[task_id] = _criticality(task, count)
     position = {task_id: index for index, task_id in enumerate(eligible)}
     critical = sorted(
         (task_id for task_id in eligible if criticality[task_id] >= CRITICAL_THRESHOLD),
@@ -367,8 +385,7 @@ def criticality(beliefs: Beliefs, task_id: int) -> float:
     """P_ct(t) = reqno / #suitable robots not believed failed (Algorithm 9), for any task
     of the mission, also one held by others (0 when no robot suits it)."""
     task = beliefs.mission.task(task_id)
-    count = sum(1 for robot in _team(beliefs) if robot.suits(task))
-    return task.reqno / count if count else 0.0
+    return _criticality(task, _suitable(task, _team(beliefs)))
 
 
 def fits(beliefs: Beliefs, task_id: int) -> bool:
