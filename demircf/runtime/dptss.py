@@ -240,9 +240,10 @@ def _analyse(beliefs: Beliefs) -> _Analysis:
     level: dict[int, int] = {}
     for task_id in mission.topological_order():
         task = tasks[task_id]
-        if any(
+        deplist = task.deplist
+        if deplist and any(
             dep.kind is DepKind.HARD and (state[dep.task] == "unachievable" or dep.task in blocked)
-            for dep in task.deplist
+            for dep in deplist
         ):
             blocked.add(task_id)
             continue
@@ -250,7 +251,7 @@ def _analyse(beliefs: Beliefs) -> _Analysis:
             continue
         unfinished.append(task_id)
         depth = 0
-        for dep in task.deplist:
+        for dep in deplist:
             before = dep.task
             if before in level and (
                 dep.kind is DepKind.HARD
