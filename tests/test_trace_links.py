@@ -281,24 +281,19 @@ def test_a_link_taken_down_with_a_copy_in_flight_is_rejected_at_its_line(
     assert result.record is not None and result.record["action"] == LINK_ACTION
     where = result.line
 
-    clause = "    /\\ e.up \\/ (net[r][q] = <<>> /\\ net[q][r] = <<>>)\n"
-    mutant = tmp_path / "mutant"
-    mutant.mkdir()
-    tracecheck.copy_spec(mutant)
-    module = mutant / f"{tracecheck.TRACE_MODULE}.tla"
-    text = module.read_text(encoding="utf-8")
-    assert text.count(clause) == 1
-    module.write_text(text.replace(clause, ""), encoding="utf-8")
-    original = tracecheck.copy_spec
-    monkeypatch.setattr(tracecheck, "copy_spec", lambda work: original(work, mutant))
+    _mutate(tmp_path, monkeypatch, "    /\\ e.up \\/ (net[r][q] = <<>> /\\ net[q][r] = <<>>)\n", "")
     loose = check_trace(bad)
     assert loose.ok or loose.line != where, loose.describe()
 
 
 @pytest.mark.usefixtures("tlc")
 def test_a_link_line_that_says_up_where_the_link_goes_down_is_rejected(
-    meeting: Path, tmp_path: Path
+    meeting: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
+    """LinkLine holds the link's new state to the line's `up`: the first link line of
+    the run, flipped to say the link comes up, is rejected at that line. Without that
+    clause (the mutant) NetworkChangeLink still toggles the link, and the line passes."""
+
     def flip(lines: list[dict[str, Any]]) -> list[dict[str, Any]]:
         first = next(i for i, line in enumerate(lines) if line["action"] == LINK_ACTION)
         lines[first]["up"] = not lines[first]["up"]
@@ -306,9 +301,29 @@ def test_a_link_line_that_says_up_where_the_link_goes_down_is_rejected(
 
     bad = tmp_path / "trace.jsonl"
     _rewrite(meeting, bad, flip)
+    _, lines = read_trace(bad)
+    flipped = 2 + next(i for i, line in enumerate(lines) if line["action"] == LINK_ACTION)
     result = check_trace(bad)
     assert not result.ok and result.error is None, result.describe()
-    assert result.record is not None and result.record["action"] == LINK_ACTION
+    assert result.line == flipped, result.describe()
+
+    _mutate(tmp_path, monkeypatch, "    /\\ ({r, q} \\in links') = e.up\n", "")
+    loose = check_trace(bad)
+    assert loose.ok or (loose.line or 0) > flipped, loose.describe()
+
+
+def _mutate(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, clause: str, by: str) -> None:
+    """check_trace runs on a copy of the spec whose TraceDemircf has `clause` (once)
+    replaced `by`."""
+    mutant = tmp_path / "mutant"
+    mutant.mkdir()
+    tracecheck.copy_spec(mutant)
+    module = mutant / f"{tracecheck.TRACE_MODULE}.tla"
+    text = module.read_text(encoding="utf-8")
+    assert text.count(clause) == 1
+    module.write_text(text.replace(clause, by), encoding="utf-8")
+    original = tracecheck.copy_spec
+    monkeypatch.setattr(tracecheck, "copy_spec", lambda work: original(work, mutant))
 
 
 @pytest.mark.usefixtures("tlc")
@@ -318,14 +333,6 @@ def test_sent_copies_to_a_robot_out_of_hearing_are_not_in_flight(
     """SentMatch asks only the copies the spec carries to be in flight (Carried, Hears):
     without that (the mutant) the run out of range is rejected."""
     clause = "{c \\in S : alive'[c.dst] /\\ Links!Hears(c.src, c.dst)}"
-    mutant = tmp_path / "mutant"
-    mutant.mkdir()
-    tracecheck.copy_spec(mutant)
-    module = mutant / f"{tracecheck.TRACE_MODULE}.tla"
-    text = module.read_text(encoding="utf-8")
-    assert text.count(clause) == 1
-    module.write_text(text.replace(clause, "{c \\in S : alive'[c.dst]}"), encoding="utf-8")
-    original = tracecheck.copy_spec
-    monkeypatch.setattr(tracecheck, "copy_spec", lambda work: original(work, mutant))
+    _mutate(tmp_path, monkeypatch, clause, "{c \\in S : alive'[c.dst]}")
     result = check_trace(meeting)
     assert not result.ok and result.error is None, result.describe()
