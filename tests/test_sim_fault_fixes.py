@@ -9,6 +9,7 @@ from pathlib import Path
 
 from demircf.mission.model import Mission, Robot, Task
 from demircf.runtime.agent import RobotAgent, Timing
+from demircf.runtime.trace import TraceRecorder
 from generated.message_types import MsgType
 from generated.task_fsm import LocalTaskEvent, TaskState
 from sim.controllers import ControlOutcome, GoTo
@@ -43,6 +44,21 @@ def test_abandon_makes_the_task_available_tells_everyone_and_backs_off() -> None
     agent.now = 17.0
     assert 0 in agent.candidates()
     assert agent.abandon_task(18.0, 1) == [] and 1 not in agent.shunned  # not worked on
+
+
+def test_an_abandon_of_a_task_not_worked_on_is_no_action() -> None:
+    """Spec `RobotAbandonTask` is enabled only in ExecutionTaskStates: a robot whose
+    controller fails on a task a partner's TERMINATE_COAL already ended (heard earlier
+    in the same tick) takes no action, so its trace has no abandon line the spec could
+    not match."""
+    robots = [Robot(r, frozenset(), 1.0, (0.0, 0.0)) for r in ("R1", "R2")]
+    mission = Mission([Task(0, "VISIT")], robots)
+    agent = RobotAgent(robots[0], mission, lambda task: 1.0)
+    recorder = TraceRecorder()
+    agent.add_hook(recorder.hook("R1"))
+    assert agent.state(0) is TaskState.AVAILABLE
+    assert agent.abandon_task(1.0, 0) == []
+    assert recorder.lines == []
 
 
 def test_a_robot_trapped_on_its_way_gives_the_task_up_and_another_does_it() -> None:

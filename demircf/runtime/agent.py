@@ -629,11 +629,13 @@ class RobotAgent:
         robot can take the task over. For `back_off` seconds (default:
         `timing.holder_timeout`) the robot does not select the task again and bids for it
         at its cost plus `ABANDON_PENALTY`, so that it wins the task back only if no other
-        robot bids. Returns the copies to send; none when the task is in no state the
-        rows start from.
+        robot bids. Returns the copies to send; none, and no action taken, when the
+        robot does not work on the task (the spec's guard: `tstate` in
+        ExecutionTaskStates), as when a partner's TERMINATE_COAL heard in the same tick
+        already ended it.
         """
         self.now = max(self.now, now)
-        if task not in self.tasks:
+        if task not in self.tasks or self.state(task) not in EXECUTION_TASK_STATES:
             return []
         self._abandon(task, self.timing.holder_timeout if back_off is None else back_off)
         return self._flush()
