@@ -1,5 +1,14 @@
-"""Box pushing (§7.3): `PushBox` pushes a box to its goal from behind, several robots at
-lateral offsets together, each inside the friction cone of the face it touches.
+"""Box pushing (§7.3): `PushBox` pushes a box to its goal on one of its faces, several
+robots at offsets along that face together, each inside the friction cone of the face.
+
+The thesis says only that a coalition pushes the heavy box synchronously; the geometry is
+ours. Robots on different faces of a box turned off the way to its goal squeeze it (one's
+cone turns its force across the other's), so partners always share a face: the one whose
+normal is nearest the goal's bearing, kept while the bearing lies within
+`PUSH_KEEP_FACE` of it (a goal outside the face's cone is reached in two legs, the
+second straight along the neighbouring face's normal). Their offsets shift together so
+that the combined line of push runs through the box's centre and does not turn it. A push
+whose progress towards the goal is slower than `PUSH_MIN_RATE` is a stall.
 """
 
 from __future__ import annotations
@@ -19,12 +28,15 @@ from sim.controllers import (
 from sim.world import World, distance
 
 PUSH_STALL_WINDOW = 20.0
-"""Seconds of pushing without the box getting `PUSH_PROGRESS` nearer its goal after
-which `PushBox` lets go and approaches the box afresh."""
+"""Seconds of pushing over which `PushBox` measures the box's progress towards its goal;
+a push slower than `PUSH_MIN_RATE` over one lets go and approaches the box afresh."""
 
-PUSH_PROGRESS = 0.1
-"""Progress, in robot radii, that counts for `PUSH_STALL_WINDOW`: a box that creeps on
-(against another, say) keeps its pushers; one that does not move at all does not."""
+PUSH_MIN_RATE = 0.1
+"""The slowest progress towards the goal, as a fraction of the pusher's top speed, that
+counts as pushing: a box held still, or squeezed by two pushers so that it only creeps
+(about 1 mm/s at a robot speed of 0.1 m/s), is stalled, and after `PUSH_STALLS` fresh
+approaches its robot gives the task up (Plan B, §4.8: another robot or coalition may
+take it over)."""
 
 PUSH_STALLS = 5
 """Fresh approaches after which `PushBox` gives up as stalled (its robot abandons)."""
@@ -34,9 +46,21 @@ PUSH_CONE = math.radians(15.0)
 robot-box friction (0.3, about 17°) holds, so it neither slides off the face nor wastes
 its force on sideways drift."""
 
+PUSH_STANDOFF = 4.0
+"""How far behind the face, in robot radii, a robot off its line of push goes before
+it closes in on the face: behind a partner that already pushes, not through it."""
+
+PUSH_KEEP_FACE = 0.5 * math.pi - PUSH_CONE
+"""How far the goal may lie off the normal of the face being pushed before the pushers
+move to another face: while it is farther off than `PUSH_CONE` the box goes along the
+edge of the cone and the goal's bearing turns further off, until the neighbouring face
+pushes it straight at the goal."""
+
 
 class PushBox:
-    """Push `box` to `goal` from behind, at `offset` sideways of its centre line (§7.3)."""
+    """Push `box` to `goal` on one of its faces, at `offset` along that face from its
+    centre (§7.3): several robots with their own offsets push side by side on the same
+    face, and their combined line of push passes through the box's centre."""
 
     def __init__(
         self,
@@ -53,24 +77,41 @@ class PushBox:
         self.tolerance = tolerance
         self.approach: GoTo | None = None
         self.pushing = False
-        self._best = math.inf
+        self.face: int | None = None
         self._since: float | None = None
+        self._start: float | None = None
         self._stalls = 0
 
-    def _stalled(self, world: World, gap: float, radius: float) -> bool:
-        """Whether a push that has stopped bringing the box nearer its goal for
-        `PUSH_STALL_WINDOW` s should start over: the robot lets go and approaches the
-        box afresh (from behind it as it lies now)."""
+    def _stalled(self, world: World, gap: float, speed: float) -> bool:
+        """Whether a push that has brought the box nearer its goal by less than
+        `PUSH_MIN_RATE` of `speed` over a window of `PUSH_STALL_WINDOW` s should start
+        over: the robot lets go and approaches the box afresh (on the face that suits
+        it as it lies now).
+
+        The windows are whole multiples of `PUSH_STALL_WINDOW` of simulated time, the
+        same for every pusher: partners of a coalition measure the one box over the
+        same windows, so that they give up at the same step, not one a tick after the
+        other (a member that hears its partner abandon first no longer executes the
+        task, and spec `RobotAbandonTask` does not take its abandoning then)."""
         if not self.pushing:
-            self._since = None
+            self._since, self._start = None, None
             return False
-        if self._since is None or gap < self._best - PUSH_PROGRESS * radius:
-            self._best, self._since = gap, world.time
+        if self._since is None:
+            self._since = PUSH_STALL_WINDOW * math.ceil(world.time / PUSH_STALL_WINDOW - 1e-9)
+        if world.time < self._since - 1e-9:
             return False
-        if world.time - self._since < PUSH_STALL_WINDOW:
+        if self._start is None:
+            self._start = gap
+            return False
+        if world.time - self._since < PUSH_STALL_WINDOW - 1e-9:
+            return False
+        moved = self._start - gap
+        self._since, self._start = self._since + PUSH_STALL_WINDOW, gap
+        if moved >= PUSH_MIN_RATE * speed * PUSH_STALL_WINDOW:
             return False
         self._stalls += 1
-        self.pushing, self.approach, self._since = False, None, None
+        self.pushing, self.approach, self._since, self._start = False, None, None, None
+        self.face = None
         return True
 
     def _against_occupant(self, world: World) -> bool:
@@ -82,7 +123,8 @@ class PushBox:
             if not edge.contact.touching:
                 continue
             for other in world.boxes.values():
-                if other is not box and edge.other is other.body:
+                # Box2D hands out a new proxy of a body at each access: compare, not `is`.
+                if other is not box and edge.other == other.body:
                     reach = other.half_diagonal
                     if distance(world.position(other.id), self.goal) <= reach:
                         return True
@@ -100,45 +142,48 @@ class PushBox:
         gap = distance((bx, by), self.goal)
         if gap <= tolerance or self._against_occupant(world):
             return DONE
-        dx, dy = (self.goal[0] - bx) / gap, (self.goal[1] - by) / gap
-        px, py = -dy, dx
-        # Half the box's extent along the push direction (its farthest back corner), and
-        # the depth of its back on this robot's own line of push: on a push off the box's
-        # axes the back is a corner, and a robot off the centre line meets it nearer the
-        # centre than the farthest corner. Both from the box's pose now (it turns).
-        cos, sin = math.cos(angle), math.sin(angle)
-        extent = 0.5 * (
-            box.size[0] * abs(dx * cos + dy * sin) + box.size[1] * abs(-dx * sin + dy * cos)
-        )
-        depth = box_depth(box.size, angle, (dx, dy), self.offset)
+        direction = ((self.goal[0] - bx) / gap, (self.goal[1] - by) / gap)
+        self.face = push_face(angle, direction, self.face)
+        (nx, ny), depth, half = face_frame(box.size, angle, self.face)
+        tx, ty = -ny, nx
+        # The goal's bearing off the face's normal, held to the cone; the offsets move
+        # along the face so that the combined line of push runs through the centre.
+        dx, dy = direction
+        off = math.atan2(nx * dy - ny * dx, nx * dx + ny * dy)
+        aim = max(-PUSH_CONE, min(PUSH_CONE, off))
+        shift = -depth * math.tan(aim)
+        reach = max(0.0, half - 0.5 * robot.radius)
+        room = max(0.0, reach - abs(shift))
+        offset = max(-room, min(room, self.offset)) + shift
         rx, ry = world.position(self.robot)
-        behind = (bx - rx) * dx + (by - ry) * dy
-        lateral = (rx - bx) * px + (ry - by) * py - self.offset
+        behind = (bx - rx) * nx + (by - ry) * ny
+        lateral = (rx - bx) * tx + (ry - by) * ty - offset
         in_place = (
-            depth + 0.5 * robot.radius <= behind <= extent + 2.0 * robot.radius
+            depth + 0.5 * robot.radius <= behind <= depth + 2.0 * robot.radius
             and abs(lateral) <= robot.radius
         )
         if self.pushing and not (behind >= depth and abs(lateral) <= 2.0 * robot.radius):
             self.pushing = False
         if not self.pushing and in_place:
             self.pushing, self.approach = True, None
-        if self._stalled(world, gap, robot.radius) and self._stalls >= PUSH_STALLS:
+        if self._stalled(world, gap, robot.max_speed) and self._stalls >= PUSH_STALLS:
             return FAILED("stalled")
         if self.pushing:
             steer = -lateral / max(robot.radius, 1e-9)
-            _, normal = back_face(box.size, angle, (dx, dy), lateral + self.offset)
-            push = within((dx + steer * px, dy + steer * py), normal, PUSH_CONE)
+            cos, sin = math.cos(aim), math.sin(aim)
+            heading = (cos * nx + (sin + steer) * tx, cos * ny + (sin + steer) * ty)
+            push = within(heading, (nx, ny), PUSH_CONE)
             world.push(self.robot, push)
             return RUNNING
-        spot = (
-            bx - dx * (extent + 1.2 * robot.radius) + px * self.offset,
-            by - dy * (extent + 1.2 * robot.radius) + py * self.offset,
-        )
+        # Up to the face from straight behind its spot, so as not to cut across a partner
+        # already pushing beside it: a robot off its line first goes farther back.
+        back = depth + (1.2 if abs(lateral) <= robot.radius else PUSH_STANDOFF) * robot.radius
+        spot = (bx - nx * back + tx * offset, by - ny * back + ty * offset)
         # Go round the box, not through it, when it stands between the robot and the spot.
-        if behind < extent + robot.radius:
-            side = 1.0 if lateral + self.offset >= 0 else -1.0
+        if behind < depth + robot.radius:
+            side = 1.0 if lateral + offset >= 0 else -1.0
             clear = box.half_diagonal + 1.5 * robot.radius
-            spot = (bx + side * px * clear - dx * clear, by + side * py * clear - dy * clear)
+            spot = (bx + side * tx * clear - nx * clear, by + side * ty * clear - ny * clear)
         if self.approach is None or distance(self.approach.point, spot) > 0.5 * robot.radius:
             self.approach = GoTo(self.robot, spot, tolerance=0.3 * robot.radius)
         status = self.approach.step(world)
@@ -148,6 +193,26 @@ class PushBox:
         elif status.outcome is ControlOutcome.FAILED:
             return status
         return RUNNING
+
+
+def push_face(angle: float, direction: Point, current: int | None) -> int:
+    """The face of a box turned by `angle` to push on towards the unit `direction`, as
+    the index k of its inward normal, at `angle + k·90°`: the `current` face while the
+    direction lies within `PUSH_KEEP_FACE` of its normal, else the face nearest it."""
+    heading = math.atan2(direction[1], direction[0])
+    if current is not None:
+        off = (heading - angle - current * 0.5 * math.pi + math.pi) % (2.0 * math.pi) - math.pi
+        if abs(off) <= PUSH_KEEP_FACE:
+            return current
+    return round((heading - angle) / (0.5 * math.pi)) % 4
+
+
+def face_frame(size: tuple[float, float], angle: float, face: int) -> tuple[Point, float, float]:
+    """Face `face` of a `size` box turned by `angle` (see `push_face`): its inward unit
+    normal, how far behind the centre it lies and half its length."""
+    turn = angle + face * 0.5 * math.pi
+    along, across = (size[0], size[1]) if face % 2 == 0 else (size[1], size[0])
+    return (math.cos(turn), math.sin(turn)), 0.5 * along, 0.5 * across
 
 
 def box_depth(size: tuple[float, float], angle: float, direction: Point, offset: float) -> float:
