@@ -71,11 +71,13 @@ CONSTANTS
 \* both in its cfg (`InRange <- ...`), as definitions, so the other models name neither.
 InRange == {{r, q} : r, q \in Robots}
 MaxLinkChanges == 0
-\* Every pair of robots is in range, for good: every pair is in range at the start and no
-\* link may change (NetworkChangeLink).  A trace of a real run starts with every pair in
-\* range and gives each change of a link as its own line (TraceDemircf), so only a run
-\* without one is of full range.  A constant, which TLC evaluates once.
-FullRange == InRange = {{r, q} : r, q \in Robots} /\ MaxLinkChanges = 0
+\* Every pair of robots is in range at the start.  Every model of full range keeps its
+\* links for good (MaxLinkChanges 0), so that where a robot is changes no hearing
+\* (NearAfter) and every live robot is joined to every other (DemircfProperties).  Only
+\* the trace spec, which checks no property, lets the links of a full start change
+\* (TraceDemircf): a trace brings a link up before any copy it delivers crosses it, so
+\* it never needs `near`.  A constant, which TLC evaluates once.
+FullRange == InRange = {{r, q} : r, q \in Robots}
 
 -----------------------------------------------------------------------------
 (* What the constants and the tables of DemircfTaskFSM and DemircfRobotFSM must be *)

@@ -91,7 +91,7 @@ TraceSoftDeps == [t \in TraceTasks |-> ToSet(Header.soft[t])]
 TraceUntraversable == ToSet(Header.untraversable)
 Late == ToSet(Header.late)
 \* How often the run's links changed: Demircf's MaxLinkChanges, set by the cfg.  A run
-\* whose radio cut no pair has none, and is of full range (FullRange).
+\* whose radio cut no pair has none: its links stay up, as in a model of full range.
 TraceLinkChanges == IF "link_changes" \in DOMAIN Header THEN Header.link_changes ELSE 0
 
 \* Ranks no logged cost order uses, distinct per robot, for costs no robot read.

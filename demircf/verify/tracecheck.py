@@ -42,8 +42,8 @@ are unbounded."""
 
 LINK_BUDGET = "MaxLinkChanges"
 """Demircf's budget of link changes, a definition the cfg overrides with the number of
-the trace's `NetworkChangeLink` lines (the header's ``link_changes``): a run whose radio
-cut no pair stays of full range (spec `FullRange`)."""
+the trace's `NetworkChangeLink` lines (the header's ``link_changes``): in a run whose
+radio cut no pair, no link changes, as in a model of full range (spec `FullRange`)."""
 
 
 class TraceSpecError(RuntimeError):
