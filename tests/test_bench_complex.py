@@ -64,6 +64,17 @@ def test_fig7_4_the_allocation_follows_the_costs_and_the_critical_task_list() ->
     assert row.achievers == {"0": ["R2"], "1": ["R1"], "2": ["R1"], "3": ["R2"]}
 
 
+def test_fig7_4_at_loss_0_5_the_gripper_keeps_its_capacity_for_the_deliver() -> None:
+    # Seed 11: R1 hears R2 push the box, then nothing for 10 s, believes it failed and
+    # finds the push critical (P_ct = 1/2, R1 and R3 left). Dropping the whole
+    # reservation for it (Algorithm 8 read literally) had R1 push the box, pick up the
+    # cylinder and stall with no unit left for the DELIVER only it can do.
+    row = run_figure("fig7_4", 0.5, 11, check=False)
+    assert row.completed
+    assert row.achievers["1"] == row.achievers["2"] == ["R1"]
+    assert "R1" not in row.achievers["0"]
+
+
 def test_fig7_4_s_why_table_names_each_robot_s_critical_list_and_reservation() -> None:
     basis = {b.robot: b for b in allocation_basis("fig7_4")}
     r1, r2, r3 = basis["R1"], basis["R2"], basis["R3"]

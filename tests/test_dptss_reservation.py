@@ -9,7 +9,16 @@ import pytest
 
 from demircf.mission.model import Dependency, Mission, RelInfo, Robot, Task
 from demircf.runtime.agent import RobotAgent, Timing
-from demircf.runtime.dptss import RESERVE_PENALTY, Beliefs, criticality, fits
+from demircf.runtime.dptss import (
+    RESERVE_PENALTY,
+    Beliefs,
+    Choice,
+    criticality,
+    decide,
+    fits,
+    rough_schedule,
+    task_sets,
+)
 from demircf.runtime.messages import Message
 from demircf.runtime.selection import DptssSelector, Reservation
 from generated.message_types import MsgType
@@ -152,8 +161,45 @@ def test_a_task_no_live_robot_suits_is_not_critical(fig7_4: Mission) -> None:
 
 def test_a_task_at_the_critical_threshold_is_critical(fig7_4: Mission) -> None:
     """P_ct >= 0.5 puts a task in L_C (Algorithm 9): with one of the three robots
-    believed failed, the push (reqno 1) has P_ct = 1/2 and fits the gripper robot
-    although its other critical tasks take all its capacity."""
+    believed failed, the push (reqno 1) has P_ct = 1/2 and is critical for the gripper
+    robot, after the PICKUP and DELIVER only it can do."""
     two_left = Beliefs(fig7_4, "G", failed=frozenset({"B"}), capacity=2.0)
     assert criticality(two_left, 0) == 0.5
-    assert fits(two_left, 0)
+    assert task_sets(two_left).critical == (1, 2, 0)
+
+
+def test_a_shared_critical_task_that_no_longer_fits_is_left_to_the_other_robot(
+    fig7_4: Mission,
+) -> None:
+    """Fig. 7.4 at loss 0.5: the gripper robot believes the pusher failed (a silence,
+    not a crash), so the push it could leave to the bumper-only robot turns critical
+    (P_ct = 1/2). Its PICKUP and DELIVER, which only it can do, take both its units: the
+    mission stays achievable, the push is not reserved and the robot neither auctions
+    it nor bids for it without the penalty; it would have had no unit for the DELIVER."""
+    two_left = Beliefs(fig7_4, "G", failed=frozenset({"C"}), capacity=2.0)
+    schedule = rough_schedule(two_left)
+    assert schedule.achievable and schedule.reserve == 0.0
+    assert schedule.reserved == {1, 2}
+    assert schedule.order[0] == 0 and schedule.selected is None
+    assert decide(two_left).choice is Choice.IDLE
+    assert not fits(two_left, 0)
+    # As for a push another robot auctions (in no eligible set, placed in L_C by P_ct).
+    assert not fits(dataclasses.replace(two_left, states={0: "others_auctioned"}), 0)
+    # With a unit to spare after the DELIVER the push is reserved too.
+    spare = dataclasses.replace(two_left, capacity=3.0)
+    assert rough_schedule(spare).reserved == {0, 1, 2} and rough_schedule(spare).selected == 0
+    assert fits(dataclasses.replace(spare, states={0: "others_auctioned"}), 0)
+
+
+def test_a_task_only_the_robot_can_do_that_does_not_fit_makes_the_mission_unachievable(
+    fig7_4: Mission,
+) -> None:
+    """Algorithm 8: with both other robots believed failed the push is as indispensable
+    (P_ct = 1) as the PICKUP and DELIVER; the three do not fit in two units, the mission
+    is believed unachievable, the reservation is dropped and the robot pushes."""
+    alone = Beliefs(fig7_4, "G", failed=frozenset({"B", "C"}), capacity=2.0)
+    schedule = rough_schedule(alone)
+    assert not schedule.achievable and schedule.reserve == 2.0
+    assert schedule.reserved == {0, 1, 2}
+    assert (decide(alone).choice, decide(alone).task) == (Choice.AUCTION, 0)
+    assert fits(alone, 0)

@@ -25,6 +25,16 @@ Readings of the thesis made here, where its text leaves the choice open:
   successors are not left open for ever.
 * The number of suitable robots counts the team members not believed failed; a task is
   executable when that number reaches its reqno.
+* Algorithm 8's achievability loop believes the mission unachievable, and drops the whole
+  reservation, only when a critical task the robot is indispensable for (P_ct = 1: every
+  suitable robot not believed failed is needed) does not fit. A critical task that other
+  robots can do too (0.5 <= P_ct < 1) and that no longer fits is left to them: it is not
+  reserved, and the robot takes it on only from the capacity left (`_reserve`). Read
+  literally, the loop drops the reservation for any critical task that does not fit:
+  then a false belief of failure (Table 4.5 timers fire on silence under loss) that
+  makes a task two robots can do critical spends a robot's capacity on it and leaves a
+  task only that robot can do undone (Fig. 7.4 at loss 0.5: the gripper robot pushed the
+  box it believed orphaned and had no capacity left for the DELIVER).
 * Algorithm 8's capacity test (`fits`: the capacity left after the critical tasks) holds
   for a task another robot auctions as for the robot's own choice: the agent raises its
   own cost of a task that does not fit by `RESERVE_PENALTY`, which its BIDs carry
@@ -158,10 +168,15 @@ class RoughSchedule:
     Attributes:
         order: S_Rj, the eligible tasks as a priority list in topological order.
         selected: t_s, the most suitable active task, or None.
-        achievable: whether the capacity covers every critical task.
+        achievable: whether the capacity covers every critical task the robot is
+            indispensable for (P_ct = 1; `_reserve`).
         reserve: the capacity R left after reserving the critical tasks (the whole
-            capacity when they do not fit); infinite when capacity is not limited.
+            capacity when the mission is believed unachievable); infinite when capacity
+            is not limited.
         sets: the task sets the schedule was formed from.
+        reserved: the critical tasks whose capacity is set aside (all of L_C when the
+            mission is believed unachievable); a critical task left out is one other
+            robots can do that no longer fits.
     """
 
     order: tuple[int, ...]
@@ -169,6 +184,7 @@ class RoughSchedule:
     achievable: bool
     reserve: float
     sets: TaskSets
+    reserved: frozenset[int] = frozenset()
 
 
 @dataclass(frozen=True)
@@ -319,15 +335,28 @@ def _reqcs(task: Task) -> float:
     return task.relinfo.reqcs or 0.0
 
 
-def _reserve(mission: Mission, critical: tuple[int, ...], capacity: float) -> tuple[bool, float]:
-    """Algorithm 8's achievability loop: reserve the critical tasks in turn; when they do
-    not all fit, the mission is believed unachievable and R is the whole capacity."""
+def _reserve(
+    mission: Mission,
+    critical: tuple[int, ...],
+    capacity: float,
+    criticality: Mapping[int, float],
+) -> tuple[bool, float, frozenset[int]]:
+    """Algorithm 8's achievability loop: reserve the critical tasks in turn (highest P_ct
+    first). A task that does not fit and that other robots can do too (P_ct < 1) is left
+    to them, unreserved; when one the robot is indispensable for (P_ct = 1) does not fit,
+    the mission is believed unachievable, R is the whole capacity and every critical task
+    counts as reserved (the thesis's reading: the robot may take on any active task).
+    Returns achievable, R and the reserved tasks."""
     reserve = capacity
+    reserved: list[int] = []
     for task_id in critical:
-        reserve -= _reqcs(mission.task(task_id))
-        if reserve < 0:
-            return False, capacity
-    return True, reserve
+        need = _reqcs(mission.task(task_id))
+        if reserve - need >= 0:
+            reserve -= need
+            reserved.append(task_id)
+        elif criticality[task_id] >= 1.0:
+            return False, capacity, frozenset(critical)
+    return True, reserve, frozenset(reserved)
 
 
 def task_sets(beliefs: Beliefs) -> TaskSets:
@@ -345,9 +374,10 @@ def rough_schedule(beliefs: Beliefs, rule: str = DEFAULT_RULE) -> RoughSchedule:
     order, and the active tasks come first.
 
     The capacity check follows Algorithm 1: the critical tasks are reserved in turn;
-    when they do not all fit the mission is believed unachievable and the reservation is
-    dropped. The top of the list is selected when it is active and either critical or
-    coverable by the capacity left. Two guards are added: a task needing more than the
+    when one the robot is indispensable for does not fit, the mission is believed
+    unachievable and the reservation is dropped (`_reserve`). The top of the list is
+    selected when it is active and either a reserved critical task or coverable by the
+    capacity left. Two guards are added: a task needing more than the
     whole remaining capacity is never selected, and the current task is exempt from the
     check (its requirement was checked when it was selected).
     """
@@ -369,17 +399,17 @@ def rough_schedule(beliefs: Beliefs, rule: str = DEFAULT_RULE) -> RoughSchedule:
 
     mission = beliefs.mission
     capacity = _capacity(beliefs)
-    achievable, reserve = _reserve(mission, sets.critical, capacity)
+    achievable, reserve, reserved = _reserve(mission, sets.critical, capacity, sets.criticality)
 
     selected: int | None = None
     if order and order[0] in sets.active:
         top = order[0]
         need = _reqcs(mission.task(top))
         if top == beliefs.current or (
-            need <= capacity and (top in sets.critical or reserve - need >= 0)
+            need <= capacity and (top in reserved or reserve - need >= 0)
         ):
             selected = top
-    return RoughSchedule(order, selected, achievable, reserve, sets)
+    return RoughSchedule(order, selected, achievable, reserve, sets, reserved)
 
 
 def criticality(beliefs: Beliefs, task_id: int) -> float:
@@ -392,9 +422,10 @@ def criticality(beliefs: Beliefs, task_id: int) -> float:
 def fits(beliefs: Beliefs, task_id: int) -> bool:
     """Whether the robot may take on `task_id` within its capacity (Algorithm 8's test):
     it is the current task, or it needs no more than the remaining capacity curcs_j and
-    is critical for the robot (P_ct >= 0.5) or fits in R, the capacity left after the
-    robot's critical tasks other than itself are reserved (the whole capacity when the
-    mission is believed unachievable, that is, when those do not all fit).
+    is a critical task (P_ct >= 0.5) that `_reserve` reserves, with the task in its place
+    in L_C, or fits in R, the capacity left after the robot's other critical tasks are
+    reserved (the whole capacity when the mission is believed unachievable, that is,
+    when a task the robot is indispensable for does not fit).
 
     Selection applies this test to the top of the rough schedule (`rough_schedule`);
     the agent applies it to a task another robot auctions too, whose bid it makes, so
@@ -409,10 +440,16 @@ def fits(beliefs: Beliefs, task_id: int) -> bool:
     capacity = _capacity(beliefs)
     if need > capacity:
         return False
-    if criticality(beliefs, task_id) >= CRITICAL_THRESHOLD:
-        return True
-    others = tuple(t for t in task_sets(beliefs).critical if t != task_id)
-    _, reserve = _reserve(mission, others, capacity)
+    sets = task_sets(beliefs)
+    others = [t for t in sets.critical if t != task_id]
+    own = criticality(beliefs, task_id)
+    if own >= CRITICAL_THRESHOLD:
+        # A task others hold is in no eligible set: place it in L_C as `_analyse` would.
+        rank = {t: i for i, t in enumerate(mission.topological_order())}
+        values = {**sets.criticality, task_id: own}
+        listed = tuple(sorted([*others, task_id], key=lambda t: (-values[t], rank[t])))
+        return task_id in _reserve(mission, listed, capacity, values)[2]
+    _, reserve, _ = _reserve(mission, tuple(others), capacity, sets.criticality)
     return reserve - need >= 0
 
 
