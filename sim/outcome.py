@@ -186,4 +186,8 @@ def _waits_for(state: RunState, robot: str, task: int) -> str:
         return f"the end of its own task {current}"
     if agent.reqno(task) > 1:
         return f"{agent.reqno(task) - 1} partner(s) for a coalition"
+    left = agent.capacity_left()
+    need = agent.specs[task].relinfo.reqcs or 0.0
+    if left is not None and need > left:
+        return f"capacity it no longer has (reqcs {need:g}, {left:g} left; Algorithm 8)"
     return "its turn to auction it"

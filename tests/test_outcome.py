@@ -131,3 +131,20 @@ def test_a_robot_out_of_range_of_all_that_know_is_named_not_waited_for(tmp_path:
     near = replace(near, radio=replace(near.radio, range_m=math.inf))
     told = run_scenario(near, 1).summary
     assert told["completed"] and "out_of_range" not in told["outcome"]
+
+
+def test_a_robot_out_of_capacity_says_so_rather_than_waiting_for_its_turn(
+    tmp_path: Path,
+) -> None:
+    """Fig. 7.4 with the only gripper robot's capacity cut to one unit: its critical
+    PICKUP and DELIVER do not fit, the mission is believed unachievable (Algorithm 8),
+    it spends the unit on the push and then waits for a PICKUP it cannot afford."""
+    text = (SCENARIOS / "fig7_4.yaml").read_text(encoding="utf-8")
+    cut = text.replace("start: [1.2, 2.0], capacity: 2}", "start: [1.2, 2.0], capacity: 1}")
+    assert cut != text
+    path = tmp_path / "fig7_4_cut.yaml"
+    path.write_text(cut, encoding="utf-8")
+    summary = run_scenario(prepare(path, Overrides(time_limit=150.0)), 1).summary
+    assert summary["outcome"]["status"] == TIME_LIMIT
+    (row,) = [r for r in summary["outcome"]["unsettled"] if r["robot"] == "R1" and r["task"] == 1]
+    assert row["waits_for"] == "capacity it no longer has (reqcs 1, 0 left; Algorithm 8)"
