@@ -203,3 +203,16 @@ def test_a_task_only_the_robot_can_do_that_does_not_fit_makes_the_mission_unachi
     assert schedule.reserved == {0, 1, 2}
     assert (decide(alone).choice, decide(alone).task) == (Choice.AUCTION, 0)
     assert fits(alone, 0)
+
+
+def test_a_task_at_the_threshold_takes_its_place_in_the_critical_list() -> None:
+    """`fits` places a task of P_ct exactly 0.5 in L_C, in its order (Algorithm 9: P_ct
+    >= 0.5 is critical): of two such pushes and one unit, the first in L_C is reserved
+    and fits, the second is left to the other robot. Taken as not critical, the first
+    would have to fit beside the second's reservation, and would not."""
+    team = [robot("P", "BUMPER", capacity=1.0), robot("Q", "BUMPER", capacity=1.0)]
+    pushes = Mission([task(0, "BUMPER"), task(1, "BUMPER")], team)
+    beliefs = Beliefs(pushes, "P", capacity=1.0)
+    assert criticality(beliefs, 0) == criticality(beliefs, 1) == 0.5
+    assert task_sets(beliefs).critical == (0, 1)
+    assert fits(beliefs, 0) and not fits(beliefs, 1)
