@@ -8,11 +8,12 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from builders import robot, task
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from demircf.mission.files import load_mission
-from demircf.mission.model import TASK_STATES, Dependency, DepKind, Mission, RelInfo, Robot, Task
+from demircf.mission.model import TASK_STATES, Dependency, DepKind, Mission, RelInfo, Task
 from demircf.runtime.dptss import (
     Beliefs,
     Choice,
@@ -29,21 +30,6 @@ EXAMPLES = Path(__file__).resolve().parent.parent / "examples" / "missions"
 def box() -> Mission:
     """Tables 4.1-4.2: R1, R3 have BUMPER+GRIPPER, R2 also BRUSH; task 4 needs BRUSH."""
     return load_mission(EXAMPLES / "box_mailing.yaml")
-
-
-def robot(robot_id: str, *caps: str) -> Robot:
-    return Robot(robot_id, frozenset(caps), speed=1.0, start=(0.0, 0.0))
-
-
-def task(task_id: int, cap: str, *deps: str, reqno: int = 1, reqcs: float | None = None) -> Task:
-    return Task(
-        task_id,
-        "VISIT",
-        frozenset({cap}),
-        tuple(Dependency.parse(dep) for dep in deps),
-        reqno,
-        RelInfo(reqcs=reqcs),
-    )
 
 
 # --- task sets (§4.4 definitions, Algorithm 9) -------------------------------------------

@@ -7,24 +7,10 @@ demircf/runtime/dptss.py broke without any other test failing.
 
 from __future__ import annotations
 
-from demircf.mission.model import Dependency, Mission, RelInfo, Robot, Task
+from builders import robot, task
+
+from demircf.mission.model import Mission, Task
 from demircf.runtime.dptss import Beliefs, Choice, decide, rough_schedule, task_sets
-
-
-def robot(robot_id: str, *caps: str) -> Robot:
-    return Robot(robot_id, frozenset(caps), speed=1.0, start=(0.0, 0.0))
-
-
-def task(task_id: int, cap: str, *deps: str, reqno: int = 1, reqcs: float | None = None) -> Task:
-    return Task(
-        task_id,
-        "VISIT",
-        frozenset({cap}),
-        tuple(Dependency.parse(dep) for dep in deps),
-        reqno,
-        RelInfo(reqcs=reqcs),
-    )
-
 
 # --- task sets (§4.4, spec DepsBelievedAchieved) -------------------------------------------
 

@@ -8,6 +8,7 @@ import math
 from pathlib import Path
 
 import pytest
+from control_loop import run
 
 from sim.controllers import Controller, ControlOutcome, Status
 from sim.pushing import (
@@ -25,19 +26,6 @@ from sim.world import World
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 RADIUS, SPEED, FORCE = 0.035, 0.1, 0.5
 """Fig. 7.3's robots: radius (m), top speed (m/s) and motor force (N)."""
-
-
-def run(world: World, controllers: dict[str, Controller], limit: float) -> dict[str, Status]:
-    """Step every controller until none is running or `limit` simulated seconds pass."""
-    status = {id: Status(ControlOutcome.RUNNING) for id in controllers}
-    while world.time < limit:
-        for id, controller in controllers.items():
-            if status[id].outcome is ControlOutcome.RUNNING:
-                status[id] = controller.step(world)
-        if all(s.outcome is not ControlOutcome.RUNNING for s in status.values()):
-            break
-        world.step()
-    return status
 
 
 def heavy_box(world: World, at: tuple[float, float], goal: tuple[float, float]) -> list[PushBox]:

@@ -8,6 +8,7 @@ import math
 from pathlib import Path
 
 import pytest
+from control_loop import run
 
 from bench import sim_speed
 from sim.bodies import GRAVITY, GROUND_FRICTION
@@ -22,7 +23,6 @@ from sim.controllers import (
     GoTo,
     PickUp,
     SpiralSearch,
-    Status,
     lawnmower,
 )
 from sim.pushing import PushBox, box_depth
@@ -34,19 +34,6 @@ MAX_FORCE = 2.0
 
 def robot(world: World, id: str, pos: tuple[float, float], *caps: str) -> None:
     world.add_robot(id, pos, frozenset(caps), RADIUS, 0.4, MAX_FORCE, mass=0.5)
-
-
-def run(world: World, controllers: dict[str, Controller], limit: float) -> dict[str, Status]:
-    """Step every controller until none is running or `limit` simulated seconds pass."""
-    status = {id: Status(ControlOutcome.RUNNING) for id in controllers}
-    while world.time < limit:
-        for id, controller in controllers.items():
-            if status[id].outcome is ControlOutcome.RUNNING:
-                status[id] = controller.step(world)
-        if all(s.outcome is not ControlOutcome.RUNNING for s in status.values()):
-            break
-        world.step()
-    return status
 
 
 def test_goto_reaches_a_point_behind_a_wall() -> None:
